@@ -15,7 +15,7 @@ fn dynamics(c: &mut Criterion) {
     let q_dot = Vector3::new(0.0, 0.4, 0.4);
     let q_ddot = Vector3::new(-0.16, 0.0, 0.0);
     let tau = Vector4::new(0.3, -0.2, 0.25, -0.1);
-    for variant in [ModelVariant::Derived, ModelVariant::AsPrinted] {
+    for variant in ModelVariant::ALL {
         let Ok(robot) = Robot::new(RobotParams {
             variant,
             ..RobotParams::paper()
@@ -42,7 +42,11 @@ fn dynamics(c: &mut Criterion) {
         });
     }
     let robot = Robot::paper();
-    c.bench_function("kinetic_energy/derived", |b| {
+    let nu = Vector3::new(0.4, 0.0, 0.4);
+    c.bench_function("body_forward_dynamics/nonholonomic", |b| {
+        b.iter(|| black_box(&robot).body_forward_dynamics(black_box(&nu), black_box(&tau)))
+    });
+    c.bench_function("kinetic_energy/nonholonomic", |b| {
         b.iter(|| black_box(&robot).kinetic_energy(black_box(&q), black_box(&q_dot)))
     });
 }

@@ -8,8 +8,10 @@
 //!   [`rotation`] R(θ) (equation 4), inverse and forward kinematics in the body and global
 //!   frames (equations 2, 3, 5, 6). Dynamics: M(q), C(q, q̇), B(q), the regularized friction of
 //!   S f (equations 11–19), forward and inverse dynamics, kinetic energy.
-//! * [`ModelVariant`]: `Derived` (the energy-consistent Lagrangian of equation 9, the default) or
-//!   `AsPrinted` (equations 13–17 as the paper prints them).
+//! * [`ModelVariant`]: `Nonholonomic` (the physically correct dynamics of the rolling
+//!   constraint, by Lagrange–d'Alembert; the default), `PaperLagrangian` (the paper's method,
+//!   the constraint substituted into the Lagrangian of equation 9, typos fixed) or `AsPrinted`
+//!   (equations 13–17 as the paper prints them).
 //!
 //! Conventions: q = (x, y, θ) is the pose of the wheel-rectangle centre C in the global frame,
 //! θ counter-clockwise, and q̇ is global; the body frame has x forward, y left; the wheels are

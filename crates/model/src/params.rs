@@ -4,17 +4,28 @@ use std::fmt;
 
 use crate::error::ModelError;
 
-/// Which form of the dynamic model (equations 11–17) to use.
+/// Which form of the dynamic model (equations 7–19) to use.
 ///
-/// The two variants share the kinematics (equations 1–6), the input matrix B (equation 18) and
-/// the friction model (equation 19); they differ only in M(q) and C(q, q̇). See `docs/model.md`.
+/// The three variants share the kinematics (equations 1–6), the input matrix B (equation 18) and
+/// the friction model (equation 19); they differ in M(q) and in the velocity terms. See
+/// `docs/model.md`, section "Three models".
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum ModelVariant {
-    /// The energy-consistent Lagrangian of equation 9 (with ½ on every term):
-    /// M(θ) = R(θ)ᵀ M_b R(θ) and C from the Christoffel symbols of M, so Ṁ − 2C is
-    /// skew-symmetric and the kinetic energy is conserved when τ = 0 and μ = 0. The default.
+    /// The physically correct dynamics of the nonholonomic rolling constraint
+    /// (Lagrange–d'Alembert: the constraint φ̇ = J R(θ) q̇ is imposed after differentiation).
+    /// In the body frame (M_p + G) ν̇ + c_p(ν) = Jᵀ (τ − τ_f), with the wheels' hub masses at
+    /// (±a, ±b), G = Jᵀ I_w J the wheels' spin inertia and c_p the rigid platform's
+    /// velocity-product term; in the global frame this is the paper-lagrangian model plus the
+    /// workless gyroscopic term k θ̇ (ẏ, −ẋ, 0), k = 4 I_w / r². The default.
     #[default]
-    Derived,
+    Nonholonomic,
+    /// The paper's method with its sign typos fixed: the rolling constraint substituted into
+    /// the kinetic energy of equation 9 (with ½ on every term, the hub moving at the rim speed
+    /// r φ̇), then the Euler–Lagrange equations in q. M(θ) = R(θ)ᵀ M_b R(θ) and C from the
+    /// Christoffel symbols of M: energy-consistent, but substitution is not valid for a
+    /// nonholonomic constraint, so it lacks the gyroscopic term of
+    /// [`Nonholonomic`](Self::Nonholonomic) and puts the wheel mass at the rim.
+    PaperLagrangian,
     /// Equations 13–17 as printed, with "M11 = M12" of equation 13 read as M11 = M22 (and
     /// M12 = 0). Its signs in M13, M23 (equations 14–15) and C13, C23 (equation 17) differ from
     /// the derivation, so it is not energy-consistent; it exists to measure what the printed
@@ -23,12 +34,33 @@ pub enum ModelVariant {
 }
 
 impl ModelVariant {
-    /// The name used in scenario files: `"derived"` or `"as-printed"`.
-    pub fn as_str(self) -> &'static str {
+    /// Every variant, in the order the documentation and error messages list them.
+    pub const ALL: [ModelVariant; 3] = [
+        ModelVariant::Nonholonomic,
+        ModelVariant::PaperLagrangian,
+        ModelVariant::AsPrinted,
+    ];
+
+    /// The name used in scenario files: `"nonholonomic"`, `"paper-lagrangian"` or
+    /// `"as-printed"`.
+    pub const fn as_str(self) -> &'static str {
         match self {
-            ModelVariant::Derived => "derived",
+            ModelVariant::Nonholonomic => "nonholonomic",
+            ModelVariant::PaperLagrangian => "paper-lagrangian",
             ModelVariant::AsPrinted => "as-printed",
         }
+    }
+
+    /// The variant of a scenario-file name ([`as_str`](Self::as_str)), or `None` for any other
+    /// string (including the retired name `"derived"`, now `"paper-lagrangian"`).
+    ///
+    /// ```
+    /// use mecanum_model::ModelVariant;
+    /// assert_eq!(ModelVariant::from_name("nonholonomic"), Some(ModelVariant::Nonholonomic));
+    /// assert_eq!(ModelVariant::from_name("derived"), None);
+    /// ```
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|v| v.as_str() == name)
     }
 }
 
@@ -57,8 +89,10 @@ pub struct RobotParams {
     /// Must be finite and > 0.
     pub platform_mass: f64,
     /// m_w, kg: mass of one wheel, m_wi of equation 9 (all four equal). Not given by the paper;
-    /// default 0. Following equation 9, the wheel mass enters the kinetic energy as
-    /// ½ m_w (r φ̇_i)². May be 0; must be finite and ≥ 0.
+    /// default 0. In the nonholonomic model it is a point mass at the wheel's hub (±a, ±b),
+    /// moving with the platform; the paper-lagrangian and as-printed models follow equation 9,
+    /// where it enters the kinetic energy as ½ m_w (r φ̇_i)² (the hub at the rim speed). May be
+    /// 0; must be finite and ≥ 0.
     pub wheel_mass: f64,
     /// I_r, kg m²: moment of inertia of the platform about its mass centre D (equation 9). The
     /// paper's "I_b = 0.2 kg m²". Must be finite and > 0.
@@ -69,8 +103,9 @@ pub struct RobotParams {
     /// r, m: wheel radius, r_wi of equation 1. The paper's 0.05 m. Must be finite and > 0.
     pub wheel_radius: f64,
     /// a, m: half the wheelbase (distance from C to the front and the rear axle, along the body
-    /// x axis), equation 1. Not given by the paper; default 0.2 m. Only L = a + b enters the
-    /// model. Must be finite and ≥ 0, with a + b > 0.
+    /// x axis), equation 1. Not given by the paper; default 0.2 m. The kinematics see only
+    /// L = a + b; the nonholonomic model's hub masses see a and b separately (4 m_w (a² + b²)).
+    /// Must be finite and ≥ 0, with a + b > 0.
     pub half_length: f64,
     /// b, m: half the track (distance from C to the left and the right wheels, along the body
     /// y axis), equation 1. Not given by the paper; default 0.15 m. Must be finite and ≥ 0,
@@ -101,7 +136,8 @@ pub struct RobotParams {
     ///   of 2.78 (the step could be about 280 times longer, or ε 280 times smaller). Robots
     ///   with much lighter wheels (small I_w / r²) are stiffer: check with that method.
     pub friction_smoothing: f64,
-    /// Which dynamic model to use (scenario key `model`): [`ModelVariant::Derived`] by default.
+    /// Which dynamic model to use (scenario key `model`): [`ModelVariant::Nonholonomic`] by
+    /// default.
     pub variant: ModelVariant,
 }
 
@@ -109,7 +145,7 @@ impl RobotParams {
     /// The paper's parameters (section 4), with the documented defaults for what it leaves out:
     /// m_r = 8 kg, I_r = 0.2 kg m², I_w = 0.1 kg m², r = 0.05 m, (h1, h2) = (0.35, 0.25) m,
     /// μ = 0.01 from the paper; m_w = 0, a = 0.2 m, b = 0.15 m, g = 9.81 m/s²,
-    /// ε = 0.01 rad/s and the derived model as defaults.
+    /// ε = 0.01 rad/s and the nonholonomic model as defaults.
     pub fn paper() -> Self {
         RobotParams {
             platform_mass: 8.0,
@@ -123,7 +159,7 @@ impl RobotParams {
             friction_coefficient: 0.01,
             gravity: 9.81,
             friction_smoothing: DEFAULT_FRICTION_SMOOTHING,
-            variant: ModelVariant::Derived,
+            variant: ModelVariant::Nonholonomic,
         }
     }
 

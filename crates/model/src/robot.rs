@@ -11,7 +11,8 @@ use crate::params::{ModelVariant, RobotParams};
 
 /// The smallest accepted ratio of the worst-case Schur complement of M(θ) to I. Below it M(θ)
 /// is so close to singular (condition number beyond ~1e10) that accelerations would be mostly
-/// round-off; the derived model with sane parameters is many orders of magnitude above it.
+/// round-off; the nonholonomic and paper-lagrangian models with sane parameters are many orders of
+/// magnitude above it.
 const MIN_RELATIVE_SCHUR_COMPLEMENT: f64 = 1e-10;
 
 /// A four-mecanum-wheeled robot: validated [`RobotParams`] plus the constant matrices of the
@@ -31,7 +32,7 @@ pub struct Robot {
     jacobian_pinv: Matrix3x4<f64>,
     inertia: InertiaTerms,
     body_mass_matrix: Matrix3<f64>,
-    /// M_b⁻¹, so that the derived forward dynamics needs no factorization per call.
+    /// M_b⁻¹, so that the body-frame forward dynamics needs no factorization per call.
     body_mass_inverse: Matrix3<f64>,
     normal_load: f64,
     friction_amplitude: f64,
@@ -98,8 +99,9 @@ impl Robot {
             jacobian_pinv: kinematics::jacobian_pinv(params.wheel_radius, half_sum),
             inertia,
             body_mass_matrix: inertia.body_mass_matrix(),
-            // M_b is the derived M(0), positive definite for every valid parameter set (the
-            // diagonal dominates: m I > m_r² (h1² + h2²) since I ≥ m_r (h1² + h2²) and m > m_r),
+            // M_b is M(0) of the nonholonomic or paper-lagrangian model, positive definite for
+            // every valid parameter set (m I > m_r² (h1² + h2²) since I > m_r (h1² + h2²) and
+            // m > m_r),
             // so the inverse exists; the identity fallback is unreachable.
             body_mass_inverse: inertia
                 .body_mass_matrix()
@@ -163,22 +165,63 @@ impl Robot {
         rotation(theta).transpose() * (self.jacobian_pinv * wheel_speeds)
     }
 
-    /// M_b, kg / kg m / kg m²: the derived body-frame mass matrix, T = ½ νᵀ M_b ν:
+    /// M_b, kg / kg m / kg m²: the body-frame mass matrix, T = ½ νᵀ M_b ν:
     /// M_b = [[m, 0, −m_r h2], [0, m, m_r h1], [−m_r h2, m_r h1, I]] with
-    /// m = m_r + 4 (m_w + I_w/r²) and I = I_r + m_r (h1² + h2²) + 4 (m_w + I_w/r²) L².
+    /// m = m_r + 4 m_w + 4 I_w / r² and
+    /// * nonholonomic: I = I_r + m_r (h1² + h2²) + 4 m_w (a² + b²) + 4 I_w L² / r², i.e.
+    ///   M_b = M_p + G with M_p the rigid platform's (hubs at (±a, ±b)) and G = Jᵀ I_w J the
+    ///   wheels' spin inertia;
+    /// * paper-lagrangian: I = I_r + m_r (h1² + h2²) + 4 (m_w + I_w/r²) L² (equation 9).
     ///
-    /// This is the derived M_b for both variants: the as-printed M(θ) is not R(θ)ᵀ X R(θ) for any
-    /// constant X, so it has no body-frame matrix. Controller design models built from M_b (see
-    /// [`wheel_space_inertia`](Self::wheel_space_inertia)) are therefore the same whichever
-    /// variant is simulated; only the plant ([`mass_matrix`](Self::mass_matrix),
-    /// [`coriolis_matrix`](Self::coriolis_matrix) and what uses them) follows the variant.
+    /// The as-printed M(θ) is not R(θ)ᵀ X R(θ) for any constant X, so it has no body-frame
+    /// matrix; for it this returns the paper-lagrangian M_b, whose scalars its M(θ) shares.
+    /// Controller design models built from M_b (see
+    /// [`wheel_space_inertia`](Self::wheel_space_inertia)) follow the variant.
     pub fn body_mass_matrix(&self) -> Matrix3<f64> {
         self.body_mass_matrix
     }
 
+    /// k = 4 I_w / r², kg, for the nonholonomic model (0 for the others): the coefficient of
+    /// its gyroscopic velocity term k θ̇ (ẏ, −ẋ, 0) in the global frame. With the paper's
+    /// I_w = 0.1 kg m² and r = 0.05 m it is 160 kg, twenty times the platform's mass.
+    pub fn gyroscopic_coefficient(&self) -> f64 {
+        self.inertia.gyroscopic_coefficient()
+    }
+
+    /// c(ν), N / N / N m: the body-frame velocity terms of M_b ν̇ + c(ν) = Jᵀ (τ − τ_f), for the
+    /// nonholonomic and paper-lagrangian models (the rate of change of the body-frame momentum
+    /// due to the frame's rotation):
+    /// c = (−m_p ω v_y − m_r h1 ω², m_p ω v_x − m_r h2 ω², m_r ω (h1 v_x + h2 v_y)), where m_p is
+    /// m_r + 4 m_w (nonholonomic: the spinning wheels carry no linear momentum) or
+    /// m_r + 4 (m_w + I_w / r²) (paper-lagrangian).
+    ///
+    /// The as-printed model has no body-frame form; for it this is the paper-lagrangian c.
+    pub fn body_velocity_terms(&self, body_velocity: &Vector3<f64>) -> Vector3<f64> {
+        self.inertia.body_velocity_terms(body_velocity)
+    }
+
+    /// Forward dynamics in the body frame: ν̇ = M_b⁻¹ (Jᵀ (τ − τ_f(J ν)) − c(ν)), in
+    /// (m/s², m/s², rad/s²), from the body velocity ν = (v_x, v_y, ω) and the wheel torques τ.
+    /// M_b⁻¹ is precomputed, so this is a handful of fixed-size products: the model's hot path.
+    ///
+    /// ν̇ is the derivative of the body-frame velocity components, ν̇ = R(θ) q̈ + ω (v_y, −v_x, 0).
+    /// For the as-printed model, which has no body-frame form, use
+    /// [`forward_dynamics`](Self::forward_dynamics); this returns the paper-lagrangian ν̇.
+    pub fn body_forward_dynamics(
+        &self,
+        body_velocity: &Vector3<f64>,
+        wheel_torques: &Vector4<f64>,
+    ) -> Vector3<f64> {
+        let wheel_speeds = self.jacobian * body_velocity;
+        let net_torques = wheel_torques - self.friction_torques(&wheel_speeds);
+        let body_force = self.jacobian.transpose() * net_torques;
+        self.body_mass_inverse * (body_force - self.inertia.body_velocity_terms(body_velocity))
+    }
+
     /// M(q) of equations 12–16 for the chosen variant (it depends on θ only):
-    /// M11 = M22 = m, M12 = 0, M33 = I, and
-    /// * derived: M(θ) = R(θ)ᵀ M_b R(θ), i.e. M13 = −m_r (h1 sin θ + h2 cos θ),
+    /// M11 = M22 = m, M12 = 0, M33 = I (see [`body_mass_matrix`](Self::body_mass_matrix)), and
+    /// * nonholonomic and paper-lagrangian: M(θ) = R(θ)ᵀ M_b R(θ), i.e.
+    ///   M13 = −m_r (h1 sin θ + h2 cos θ),
     ///   M23 = m_r (h1 cos θ − h2 sin θ);
     /// * as printed: M13 = m_r (h1 sin θ + h2 cos θ) (equation 14),
     ///   M23 = m_r (h1 cos θ + h2 sin θ) (equation 15).
@@ -189,10 +232,15 @@ impl Robot {
             .mass_matrix(self.params.variant, theta.sin_cos())
     }
 
-    /// C(q, q̇) of equation 17 for the chosen variant; only C13 and C23 are non-zero:
-    /// * derived (from the Christoffel symbols of M, so that Ṁ − 2C is skew-symmetric):
-    ///   C13 = −m_r θ̇ (h1 cos θ − h2 sin θ), C23 = −m_r θ̇ (h1 sin θ + h2 cos θ);
-    /// * as printed: C13 = m_r θ̇ (h1 cos θ + h2 sin θ), C23 = m_r θ̇ (h1 sin θ + h2 cos θ).
+    /// C(q, q̇) of equation 17 for the chosen variant, such that C q̇ holds the velocity terms
+    /// of M(θ) q̈ + C q̇ = R(θ)ᵀ Jᵀ (τ − τ_f):
+    /// * paper-lagrangian (from the Christoffel symbols of M, so that Ṁ − 2C is
+    ///   skew-symmetric): only C13 = −m_r θ̇ (h1 cos θ − h2 sin θ) and
+    ///   C23 = −m_r θ̇ (h1 sin θ + h2 cos θ) are non-zero;
+    /// * nonholonomic: the same plus the gyroscopic C12 = k θ̇, C21 = −k θ̇ with
+    ///   k = [`gyroscopic_coefficient`](Self::gyroscopic_coefficient) = 4 I_w / r²; it is
+    ///   skew-symmetric, so Ṁ − 2C stays skew-symmetric and the term does no work;
+    /// * as printed: only C13 = m_r θ̇ (h1 cos θ + h2 sin θ), C23 = m_r θ̇ (h1 sin θ + h2 cos θ).
     pub fn coriolis_matrix(&self, theta: f64, theta_dot: f64) -> Matrix3<f64> {
         self.inertia
             .coriolis_matrix(self.params.variant, theta.sin_cos(), theta_dot)
@@ -232,14 +280,15 @@ impl Robot {
     }
 
     /// Forward dynamics: q̈ from equation 11,
-    /// M(θ) q̈ = R(θ)ᵀ Jᵀ (τ − τ_f(φ̇)) − C(θ, θ̇) q̇ with φ̇ = J R(θ) q̇,
+    /// M(θ) q̈ + C(θ, θ̇) q̇ = R(θ)ᵀ Jᵀ (τ − τ_f(φ̇)) with φ̇ = J R(θ) q̇,
     /// in (m/s², m/s², rad/s²). Only θ = `q[2]` of the pose enters.
     ///
-    /// For the derived variant M(θ) = R(θ)ᵀ M_b R(θ), so q̈ = R(θ)ᵀ M_b⁻¹ (Jᵀ (τ − τ_f) −
-    /// R(θ) C q̇) with M_b⁻¹ precomputed: no factorization per call (this is the simulator's
-    /// hot path). The as-printed M(θ) has no such factorization; it is solved with a
-    /// fixed-size Cholesky factorization, which exists because [`Robot::new`] checked that
-    /// M(θ) is positive definite for every θ.
+    /// The nonholonomic and paper-lagrangian models are evaluated in the body frame,
+    /// ν = R(θ) q̇, ν̇ from [`body_forward_dynamics`](Self::body_forward_dynamics) (M_b⁻¹ is
+    /// precomputed, no factorization per call: this is the simulator's hot path), and
+    /// q̈ = R(θ)ᵀ ν̇ + θ̇ (−ẏ, ẋ, 0). The as-printed M(θ) has no such factorization; it is solved
+    /// with a fixed-size Cholesky factorization, which exists because [`Robot::new`] checked
+    /// that M(θ) is positive definite for every θ.
     pub fn forward_dynamics(
         &self,
         q: &Vector3<f64>,
@@ -249,17 +298,19 @@ impl Robot {
         let variant = self.params.variant;
         let sin_cos = q[2].sin_cos();
         let r = rotation_from_sin_cos(sin_cos);
-        let wheel_speeds = self.jacobian * (r * q_dot);
-        let net_torques = wheel_torques - self.friction_torques(&wheel_speeds);
-        let body_torque = self.jacobian.transpose() * net_torques;
-        let coriolis = self.inertia.coriolis_matrix(variant, sin_cos, q_dot[2]) * q_dot;
+        let nu = r * q_dot;
         match variant {
-            ModelVariant::Derived => {
-                r.transpose() * (self.body_mass_inverse * (body_torque - r * coriolis))
+            ModelVariant::Nonholonomic | ModelVariant::PaperLagrangian => {
+                let nu_dot = self.body_forward_dynamics(&nu, wheel_torques);
+                let omega = q_dot[2];
+                r.transpose() * nu_dot + Vector3::new(-omega * q_dot[1], omega * q_dot[0], 0.0)
             }
             ModelVariant::AsPrinted => {
+                let net_torques = wheel_torques - self.friction_torques(&(self.jacobian * nu));
+                let force = r.transpose() * (self.jacobian.transpose() * net_torques);
+                let coriolis = self.inertia.coriolis_matrix(variant, sin_cos, q_dot[2]) * q_dot;
                 Cholesky::new_unchecked(self.inertia.mass_matrix(variant, sin_cos))
-                    .solve(&(r.transpose() * body_torque - coriolis))
+                    .solve(&(force - coriolis))
             }
         }
     }
@@ -289,8 +340,9 @@ impl Robot {
         self.jacobian_pinv.transpose() * body_force
     }
 
-    /// Kinetic energy T = ½ q̇ᵀ M(θ) q̇, J (equation 9 with ½ on every term; for the as-printed
-    /// variant, with its M).
+    /// Kinetic energy T = ½ q̇ᵀ M(θ) q̇, J: the platform's, the hubs' and the wheels' spin
+    /// energy ½ I_w ‖φ̇‖² (nonholonomic); equation 9 with ½ on every term (paper-lagrangian);
+    /// with the printed M (as-printed).
     pub fn kinetic_energy(&self, q: &Vector3<f64>, q_dot: &Vector3<f64>) -> f64 {
         0.5 * q_dot.dot(&(self.mass_matrix(q[2]) * q_dot))
     }
@@ -302,8 +354,11 @@ impl Robot {
     /// is the inertia the wheel torques see; it is singular along the null direction n, where
     /// the rigid model has no motion. Adding I_w n nᵀ (the wheels' own axle inertia along n)
     /// makes it invertible, so that A = 0, B = its inverse is a controllable linear model of
-    /// φ̈ = B τ at rest. Uses the derived M_b for both variants (see
-    /// [`body_mass_matrix`](Self::body_mass_matrix)).
+    /// φ̈ = B τ at rest. Uses the variant's M_b (see
+    /// [`body_mass_matrix`](Self::body_mass_matrix)). For the nonholonomic model
+    /// J⁺ᵀ G J⁺ = I_w J J⁺ = I_w (I − n nᵀ), so this is J⁺ᵀ M_p J⁺ + I_w I: the platform seen
+    /// through the wheels plus each wheel's own spin inertia, invertible without any
+    /// regularization argument.
     pub fn wheel_space_inertia(&self) -> Matrix4<f64> {
         let n = null_direction();
         self.jacobian_pinv.transpose() * self.body_mass_matrix * self.jacobian_pinv

@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{any_robot, max_abs, pose, robot, torques, vector3, velocity};
+use common::{any_robot, body_frame_robot, max_abs, pose, robot, torques, vector3, velocity};
 use mecanum_model::{ModelVariant, Robot, RobotParams, null_direction, rotation};
 use nalgebra::{Cholesky, Matrix3, Vector3, Vector4};
 use proptest::prelude::*;
@@ -32,8 +32,8 @@ proptest! {
     }
 
     #[test]
-    fn derived_mass_matrix_is_the_rotated_body_matrix(
-        robot in robot(ModelVariant::Derived),
+    fn mass_matrix_is_the_rotated_body_matrix(
+        robot in body_frame_robot(),
         theta in -10.0..10.0f64,
     ) {
         let r = rotation(theta);
@@ -42,12 +42,12 @@ proptest! {
         prop_assert!(err < 1e-12 * mass_scale(&robot), "error {err}");
     }
 
-    /// The derived T = ½ q̇ᵀ M q̇ equals equation 9 (with ½ on every term) evaluated term by term
-    /// from the velocity of D (equations 7–8) and the wheel speeds (equation 3). This checks M
-    /// against the Lagrangian itself, not against another formula for M.
+    /// The paper-lagrangian T = ½ q̇ᵀ M q̇ equals equation 9 (with ½ on every term) evaluated
+    /// term by term from the velocity of D (equations 7–8) and the wheel speeds (equation 3).
+    /// This checks M against the Lagrangian itself, not against another formula for M.
     #[test]
-    fn derived_kinetic_energy_is_equation_9(
-        robot in robot(ModelVariant::Derived),
+    fn paper_lagrangian_kinetic_energy_is_equation_9(
+        robot in robot(ModelVariant::PaperLagrangian),
         q in pose(),
         q_dot in velocity(),
     ) {
@@ -66,9 +66,37 @@ proptest! {
         prop_assert!((t - equation_9).abs() < 1e-12 * (1.0 + equation_9), "{t} vs {equation_9}");
     }
 
+    /// The nonholonomic T sums the bodies: the platform (D and its yaw), the hub masses at
+    /// (±a, ±b) at their own velocities, and the wheels' spin ½ I_w φ̇².
     #[test]
-    fn m_dot_minus_two_c_is_skew_symmetric_for_the_derived_model(
-        robot in robot(ModelVariant::Derived),
+    fn nonholonomic_kinetic_energy_sums_the_bodies(
+        robot in robot(ModelVariant::Nonholonomic),
+        q in pose(),
+        q_dot in velocity(),
+    ) {
+        let p = robot.params();
+        let [h1, h2] = p.mass_center_offset;
+        let nu = rotation(q[2]) * q_dot;
+        let point = |x: f64, y: f64| (nu[0] - nu[2] * y, nu[1] + nu[2] * x); // v_C + ω × (x, y)
+        let speed_squared = |(u, v): (f64, f64)| u * u + v * v;
+        let (a, b) = (p.half_length, p.half_width);
+        let hubs: f64 = [(a, b), (a, -b), (-a, b), (-a, -b)]
+            .iter()
+            .map(|&(x, y)| speed_squared(point(x, y)))
+            .sum();
+        let phi_dot = robot.wheel_speeds_from_global(q[2], &q_dot);
+        let bodies = 0.5
+            * (p.platform_mass * speed_squared(point(h1, h2))
+                + p.platform_inertia * nu[2] * nu[2]
+                + p.wheel_mass * hubs
+                + p.wheel_inertia * phi_dot.norm_squared());
+        let t = robot.kinetic_energy(&q, &q_dot);
+        prop_assert!((t - bodies).abs() < 1e-12 * (1.0 + bodies), "{t} vs {bodies}");
+    }
+
+    #[test]
+    fn m_dot_minus_two_c_is_skew_symmetric(
+        robot in body_frame_robot(),
         theta in -10.0..10.0f64,
         theta_dot in -5.0..5.0f64,
     ) {
@@ -81,8 +109,8 @@ proptest! {
 
     /// dT/dt = τᵀ φ̇ − τ_fᵀ φ̇ along the dynamics, where dT/dt = q̇ᵀ M q̈ + ½ θ̇ q̇ᵀ (dM/dθ) q̇.
     #[test]
-    fn power_balance_holds_for_the_derived_model(
-        robot in robot(ModelVariant::Derived),
+    fn power_balance_holds(
+        robot in body_frame_robot(),
         q in pose(),
         q_dot in velocity(),
         tau in torques(),
@@ -159,7 +187,7 @@ proptest! {
     /// positive definite.
     #[test]
     fn wheel_space_inertia_is_the_kinetic_energy_in_wheel_coordinates(
-        robot in robot(ModelVariant::Derived),
+        robot in body_frame_robot(),
         nu in vector3(3.0),
     ) {
         let w = robot.wheel_space_inertia();
@@ -176,7 +204,7 @@ proptest! {
 
 /// The printed model is not energy-consistent: with τ = 0 and μ = 0, its dT/dt is not zero.
 /// This is the inconsistency `docs/model.md` reports; the test fails if the as-printed variant
-/// ever silently becomes the derived one.
+/// ever silently becomes an energy-consistent one.
 #[test]
 fn as_printed_model_does_not_conserve_energy() {
     let params = RobotParams {
@@ -201,7 +229,7 @@ fn as_printed_model_does_not_conserve_energy() {
 }
 
 #[test]
-fn derived_model_at_rest_with_no_torque_stays_at_rest() {
+fn nonholonomic_model_at_rest_with_no_torque_stays_at_rest() {
     let robot = Robot::paper();
     let q_ddot = robot.forward_dynamics(
         &Vector3::new(1.0, 2.0, 3.0),

@@ -6,9 +6,14 @@
 //!
 //! m = m_r + 4 (m_w + I_w/r²) = 8 + 4 · 0.1/0.0025 = 8 + 160 = 168 kg
 //! I = I_r + m_r (h1² + h2²) + 4 (m_w + I_w/r²) L² = 0.2 + 8 · 0.185 + 160 · 0.1225 = 21.28 kg m²
+//! (with m_w = 0 the nonholonomic and the paper-lagrangian M agree; their C do not: the
+//! nonholonomic C12 = −C21 = k θ̇ with k = 4 I_w / r² = 160 kg)
 //! h1 sin θ + h2 cos θ = 0.175 + 0.216506... = 0.391506...
 //! h1 cos θ − h2 sin θ = 0.303109... − 0.125 = 0.178109...
 //! h1 cos θ + h2 sin θ = 0.303109... + 0.125 = 0.428109...
+
+// Test helpers outside #[test] functions unwrap too: a panic there is a failed test.
+#![allow(clippy::unwrap_used)]
 
 use mecanum_model::{ModelVariant, Robot, RobotParams};
 use nalgebra::{Matrix3, Matrix4x3, Vector4};
@@ -27,9 +32,17 @@ fn assert_close<const R: usize, const C: usize>(
     assert!(err < TOL, "{what}: got {actual}, expected {expected}");
 }
 
+fn paper_robot(variant: ModelVariant) -> Robot {
+    Robot::new(RobotParams {
+        variant,
+        ..RobotParams::paper()
+    })
+    .unwrap()
+}
+
 #[test]
-fn derived_model_at_pi_over_6() {
-    let robot = Robot::paper();
+fn paper_lagrangian_model_at_pi_over_6() {
+    let robot = paper_robot(ModelVariant::PaperLagrangian);
     // M13 = −8 · 0.391506 = −3.13205, M23 = 8 · 0.178109 = 1.42487.
     let m13 = -3.132050807569;
     let m23 = 1.424871130596;
@@ -43,6 +56,51 @@ fn derived_model_at_pi_over_6() {
     // M_b = M(0): couplings −m_r h2 = −2, m_r h1 = 2.8.
     let m_b = Matrix3::new(168.0, 0.0, -2.0, 0.0, 168.0, 2.8, -2.0, 2.8, 21.28);
     assert_close("M_b", &robot.body_mass_matrix(), &m_b);
+}
+
+#[test]
+fn nonholonomic_model_at_pi_over_6() {
+    let robot = Robot::paper();
+    assert_eq!(robot.variant(), ModelVariant::Nonholonomic);
+    let m13 = -3.132050807569;
+    let m23 = 1.424871130596;
+    let m = Matrix3::new(168.0, 0.0, m13, 0.0, 168.0, m23, m13, m23, 21.28);
+    assert_close("M", &robot.mass_matrix(THETA), &m);
+    // The paper-lagrangian C plus C12 = 160 · 2 = 320, C21 = −320.
+    let c = Matrix3::new(
+        0.0,
+        320.0,
+        -2.849742261193,
+        -320.0,
+        0.0,
+        -6.264101615138,
+        0.0,
+        0.0,
+        0.0,
+    );
+    assert_close("C", &robot.coriolis_matrix(THETA, THETA_DOT), &c);
+    assert!((robot.gyroscopic_coefficient() - 160.0).abs() < TOL);
+}
+
+/// Hub masses: with m_w = 1 kg, a = 0.2, b = 0.15 the nonholonomic M33 gains
+/// 4 m_w (a² + b²) = 4 · 0.0625 = 0.25 kg m², the paper-lagrangian one 4 m_w L² = 0.49 kg m²;
+/// both gain 4 m_w = 4 kg in M11 (168 → 172).
+#[test]
+fn hub_masses_enter_at_the_hubs() {
+    let with_wheel_mass = |variant| {
+        Robot::new(RobotParams {
+            wheel_mass: 1.0,
+            variant,
+            ..RobotParams::paper()
+        })
+        .unwrap()
+        .body_mass_matrix()
+    };
+    let hubs = with_wheel_mass(ModelVariant::Nonholonomic);
+    let rim = with_wheel_mass(ModelVariant::PaperLagrangian);
+    assert!((hubs[(0, 0)] - 172.0).abs() < TOL && (rim[(0, 0)] - 172.0).abs() < TOL);
+    assert!((hubs[(2, 2)] - 21.53).abs() < TOL, "{}", hubs[(2, 2)]);
+    assert!((rim[(2, 2)] - 21.77).abs() < TOL, "{}", rim[(2, 2)]);
 }
 
 #[test]
@@ -74,13 +132,8 @@ fn input_matrix_is_equation_18_at_pi_over_6() {
         n, p, -l, // (cos − sin, sin + cos, −(a + b))
         p, -n, l, // (cos + sin, sin − cos, a + b)
     );
-    for variant in [ModelVariant::Derived, ModelVariant::AsPrinted] {
-        let robot = Robot::new(RobotParams {
-            variant,
-            ..RobotParams::paper()
-        })
-        .unwrap();
-        assert_close("B", &robot.input_matrix(THETA), &b);
+    for variant in ModelVariant::ALL {
+        assert_close("B", &paper_robot(variant).input_matrix(THETA), &b);
     }
 }
 

@@ -38,13 +38,13 @@ fn pinv_closed_form_matches_its_definition() {
 
 proptest! {
     #[test]
-    fn pinv_is_a_left_inverse(robot in robot(ModelVariant::Derived)) {
+    fn pinv_is_a_left_inverse(robot in robot(ModelVariant::Nonholonomic)) {
         let product = robot.jacobian_pinv() * robot.jacobian();
         prop_assert!(max_abs(&(product - Matrix3::identity())) < TOL, "J⁺J = {product}");
     }
 
     #[test]
-    fn jj_pinv_is_the_projector_orthogonal_to_n(robot in robot(ModelVariant::Derived)) {
+    fn jj_pinv_is_the_projector_orthogonal_to_n(robot in robot(ModelVariant::Nonholonomic)) {
         let p = robot.jacobian() * robot.jacobian_pinv();
         let n = null_direction();
         prop_assert!(max_abs(&(p - p.transpose())) < TOL, "not symmetric: {p}");
@@ -57,14 +57,14 @@ proptest! {
     }
 
     #[test]
-    fn body_kinematics_round_trip(robot in robot(ModelVariant::Derived), nu in vector3(5.0)) {
+    fn body_kinematics_round_trip(robot in robot(ModelVariant::Nonholonomic), nu in vector3(5.0)) {
         let back = robot.body_velocity_from_wheels(&robot.wheel_speeds_from_body(&nu));
         prop_assert!((back - nu).norm() < TOL * (1.0 + nu.norm()), "{nu} -> {back}");
     }
 
     #[test]
     fn global_kinematics_round_trip(
-        robot in robot(ModelVariant::Derived),
+        robot in robot(ModelVariant::Nonholonomic),
         q in pose(),
         q_dot in vector3(5.0),
     ) {
@@ -78,7 +78,7 @@ proptest! {
 
     #[test]
     fn wheel_speeds_in_the_range_of_j_round_trip(
-        robot in robot(ModelVariant::Derived),
+        robot in robot(ModelVariant::Nonholonomic),
         theta in -10.0..10.0f64,
         phi in vector4(50.0),
     ) {
@@ -104,7 +104,7 @@ proptest! {
 
     #[test]
     fn ros2_order_reproduces_the_ros2_controller_formulas(
-        robot in robot(ModelVariant::Derived),
+        robot in robot(ModelVariant::Nonholonomic),
         nu in vector3(3.0),
     ) {
         // The inverse kinematics of ROS 2 mecanum_drive_controller, written out in its own order

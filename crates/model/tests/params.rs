@@ -18,8 +18,8 @@ fn paper_parameters_are_valid_and_robot_paper_is_robot_new() {
         robot.friction_torques(&nalgebra::Vector4::repeat(1.0)),
         paper.friction_torques(&nalgebra::Vector4::repeat(1.0))
     );
-    assert_eq!(params.variant, ModelVariant::Derived);
-    assert_eq!(ModelVariant::default(), ModelVariant::Derived);
+    assert_eq!(params.variant, ModelVariant::Nonholonomic);
+    assert_eq!(ModelVariant::default(), ModelVariant::Nonholonomic);
 }
 
 fn error_name(params: RobotParams) -> Option<&'static str> {
@@ -136,7 +136,7 @@ fn error_message_names_key_value_and_expectation() {
     );
 }
 
-/// A heavy platform with its mass centre far out and almost massless wheels: the derived M is
+/// A heavy platform with its mass centre far out and almost massless wheels: the nonholonomic M is
 /// positive definite (it always is), the as-printed one is not near θ = π/4, and `Robot::new`
 /// says so instead of letting forward dynamics divide by a non-positive pivot.
 #[test]
@@ -151,7 +151,7 @@ fn as_printed_mass_matrix_that_is_indefinite_is_rejected() {
     };
     // m = 50 + 4 · 1e-4 / 0.04 = 50.01; I = 0.01 + 50 · 0.5 + 0.01 · 0.1225 = 25.0112...
     // As printed at θ = π/4: M13 = M23 = 50 · 0.5 · √2 = 35.36, and m I = 1250.8 < 2500 =
-    // M13² + M23², so M is indefinite. Derived: M13² + M23² = 1250 < m I, still definite.
+    // M13² + M23², so M is indefinite. Nonholonomic: M13² + M23² = 1250 < m I, still definite.
     assert!(Robot::new(params).is_ok());
     let printed = RobotParams {
         variant: ModelVariant::AsPrinted,
@@ -191,6 +191,13 @@ fn overflowing_parameters_are_rejected_not_propagated() {
 
 #[test]
 fn variant_names_are_the_scenario_values() {
-    assert_eq!(ModelVariant::Derived.to_string(), "derived");
+    assert_eq!(ModelVariant::Nonholonomic.to_string(), "nonholonomic");
+    assert_eq!(ModelVariant::PaperLagrangian.as_str(), "paper-lagrangian");
     assert_eq!(ModelVariant::AsPrinted.as_str(), "as-printed");
+    for variant in ModelVariant::ALL {
+        assert_eq!(ModelVariant::from_name(variant.as_str()), Some(variant));
+    }
+    // The retired name of the paper-lagrangian model is not silently accepted.
+    assert_eq!(ModelVariant::from_name("derived"), None);
+    assert_eq!(ModelVariant::from_name("Nonholonomic"), None);
 }

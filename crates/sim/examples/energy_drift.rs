@@ -66,7 +66,7 @@ fn drift(variant: ModelVariant, step: f64) -> Result<(f64, f64), Box<dyn Error>>
 
 fn rows() -> Result<Vec<String>, Box<dyn Error>> {
     let mut rows = Vec::new();
-    for variant in [ModelVariant::Derived, ModelVariant::AsPrinted] {
+    for variant in [ModelVariant::Nonholonomic, ModelVariant::AsPrinted] {
         for step in STEPS {
             let (max, last) = drift(variant, step)?;
             rows.push(format!(

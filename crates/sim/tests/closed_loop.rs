@@ -1,5 +1,5 @@
 //! Closed-loop behaviour of the paper's hybrid controller with the paper's Q and R
-//! (equations 35–36), K_p = 5 /s, on the paper's plant (derived model).
+//! (equations 35–36), K_p = 5 /s, on the paper's plant (the default nonholonomic model).
 //!
 //! The measured figures quoted in comments come from `cargo test -p mecanum-sim --release
 //! --test closed_loop -- --nocapture` (x86-64, rustc 1.95); bounds leave margins stated per test.
@@ -41,7 +41,7 @@ fn max_torque_after(out: &mecanum_sim::SimulationOutput, t0: f64) -> f64 {
 /// feed-forward (next test).
 #[test]
 fn circle_with_feedforward_from_reference_speed_stays_at_round_off() {
-    let plant = robot(ModelVariant::Derived, 0.01);
+    let plant = robot(ModelVariant::Nonholonomic, 0.01);
     let circle = Circle::paper();
     let out = run_hybrid(
         &plant,
@@ -65,13 +65,15 @@ fn circle_with_feedforward_from_reference_speed_stays_at_round_off() {
 /// Without the feed-forward the LQR can only produce the steady torques τ_ss that the circle
 /// needs from a steady error. In the body frame, τ = K (φ̇_ref − φ̇) ≈ K J K_p e_b once
 /// q̇ ≈ q̇_d, so e_b ≈ (K_p K J)⁺ τ_ss (least squares: 4 equations, 3 unknowns), ignoring the
-/// rotation of e at ω = 0.4 rad/s. Predicted |e_position| = 1.9692e-3 m; measured
-/// 1.9667e-3 m (model.md's prototype: "about 2e-3"), θ 4.1e-4 rad. The test checks the level
-/// against the prediction within 2 % (measured 0.13 %; the neglected rotation coupling is what
-/// the margin is for) and that it stays bounded and steady.
+/// rotation of e at ω = 0.4 rad/s. Predicted |e_position| = 6.004e-5 m; measured 6.028e-5 m,
+/// θ 2.4e-4 rad. (On the paper-lagrangian plant the same run settles at 1.97e-3 m: there the
+/// 160 kg of wheel spin inertia wrongly carries linear momentum, so the circle needs a 27 N
+/// centripetal force instead of the platform's 1.3 N.) The test checks the level against the
+/// prediction within 2 % (measured 0.39 %; the neglected rotation coupling is what the margin
+/// is for) and that it stays bounded and steady.
 #[test]
 fn circle_without_feedforward_settles_at_the_predicted_level() {
-    let plant = robot(ModelVariant::Derived, 0.01);
+    let plant = robot(ModelVariant::Nonholonomic, 0.01);
     let circle = Circle::paper();
     let settings = SimulationSettings::paper_circle();
     let out = run_hybrid(
@@ -116,7 +118,7 @@ fn circle_without_feedforward_settles_at_the_predicted_level() {
 /// keep decaying to round-off at the end of the lap.
 #[test]
 fn circle_from_rest_torques_are_bounded_and_errors_settle() {
-    let plant = robot(ModelVariant::Derived, 0.01);
+    let plant = robot(ModelVariant::Nonholonomic, 0.01);
     let circle = Circle::paper();
     let out = run_hybrid(
         &plant,
@@ -141,10 +143,12 @@ fn circle_from_rest_torques_are_bounded_and_errors_settle() {
     assert!(m.final_abs_error.iter().all(|e| *e < 1e-10), "{m:?}");
 }
 
-/// The same start from rest without feed-forward settles at the level of the at-speed run.
+/// The same start from rest without feed-forward settles at the level of the at-speed run
+/// (measured 6.03e-5 m on x and y, 2.4e-4 rad; bound 1.5e-4 m, 2.5 times the level, and far
+/// below the 1.97e-3 m the paper-lagrangian plant settles at).
 #[test]
 fn circle_from_rest_without_feedforward_settles() {
-    let plant = robot(ModelVariant::Derived, 0.01);
+    let plant = robot(ModelVariant::Nonholonomic, 0.01);
     let circle = Circle::paper();
     let out = run_hybrid(
         &plant,
@@ -159,7 +163,7 @@ fn circle_from_rest_without_feedforward_settles() {
         m.max_abs_error, m.settled_max_abs_error
     );
     assert!(
-        m.settled_max_abs_error[..2].iter().all(|e| *e < 2.5e-3),
+        m.settled_max_abs_error[..2].iter().all(|e| *e < 1.5e-4),
         "{m:?}"
     );
     assert!(m.settled_max_abs_error[2] < 1e-3, "{m:?}");
@@ -173,7 +177,7 @@ fn circle_from_rest_without_feedforward_settles() {
 /// the torques are back inside ±1.5 N m (measured 0.53 N m) half a second after the start.
 #[test]
 fn figure_eight_settles() {
-    let plant = robot(ModelVariant::Derived, 0.01);
+    let plant = robot(ModelVariant::Nonholonomic, 0.01);
     let figure_eight = Lissajous::paper_infinity();
     let settings = SimulationSettings {
         duration: 10.0 * std::f64::consts::PI,
@@ -200,7 +204,7 @@ fn figure_eight_settles() {
 /// so it vanishes in the continuous-time limit where model and feed-forward agree exactly.
 #[test]
 fn figure_eight_residual_error_is_first_order_in_the_step() {
-    let plant = robot(ModelVariant::Derived, 0.01);
+    let plant = robot(ModelVariant::Nonholonomic, 0.01);
     let figure_eight = Lissajous::paper_infinity();
     let level = |step: f64| {
         let settings = SimulationSettings {
@@ -230,7 +234,7 @@ fn figure_eight_residual_error_is_first_order_in_the_step() {
 /// 1 ms RK4 steps), tracks the circle from rest as well as the continuous design does.
 #[test]
 fn discrete_design_with_sampled_controller_settles() {
-    let plant = robot(ModelVariant::Derived, 0.01);
+    let plant = robot(ModelVariant::Nonholonomic, 0.01);
     let circle = Circle::paper();
     let controller = HybridLqrSettings {
         design: LqrDesign::Discrete { period: 0.01 },
@@ -275,11 +279,11 @@ fn as_printed_plant_is_tracked_too() {
 /// Model mismatch: the controller is designed (K, V and feed-forward) on the paper's robot, the
 /// plant carries 25 % more platform mass and twice the friction. The feed-forward then
 /// under-compensates, and the feedback must supply the missing part of the steady torques from a
-/// steady error, which scales like the no-feed-forward level (≈ 2e-3 m) times the unmatched
-/// fraction of τ_ss. The platform is a small part of the translational mass (8 of 168 kg; the
-/// wheels' I_w/r² dominate), so that fraction is a few per cent: measured settled max
-/// 7.6e-5 m (x, y) and 5.6e-5 rad. Bound 2e-4, a factor 2.6 of margin and still ten times below
-/// the no-feed-forward level.
+/// steady error: the extra platform mass's centripetal force Δm_r v²/R = 2 · 0.16 = 0.32 N (the
+/// same in every model, since it is the platform's) and the doubled friction. Measured settled
+/// max 7.6e-5 m (x, y) and 5.6e-5 rad; bound 2e-4, a factor 2.6 of margin. (On this plant
+/// that is of the order of the no-feed-forward level, 6e-5 m: the steady forces left to the
+/// feedback are of the same size in both runs.)
 #[test]
 fn mismatched_plant_is_still_tracked() {
     let design = mecanum_model::Robot::paper();

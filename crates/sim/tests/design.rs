@@ -167,7 +167,7 @@ fn discrete_design_has_v_equal_k_and_tends_to_the_continuous_one() {
 #[test]
 fn both_variants_share_the_wheel_space_design() {
     let derived = HybridLqr::design(
-        &common::robot(ModelVariant::Derived, 0.01),
+        &common::robot(ModelVariant::Nonholonomic, 0.01),
         &HybridLqrSettings::paper(),
     )
     .unwrap();

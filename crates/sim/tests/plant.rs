@@ -40,32 +40,40 @@ fn max_relative_energy_drift(plant: &Robot, duration: f64, step: f64) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// The derived model conserves T = ½ q̇ᵀ M q̇ exactly when τ = 0 and μ = 0 (Ṁ − 2C is
-/// skew-symmetric), so any drift is the integrator's. RK4's energy error is O(h⁴): at h = 10 ms
-/// it is measured at 6.2e-12 over 10 s, so at 1 ms the truncation part is ~6e-16 and what is
-/// measured (8.3e-14) is accumulated round-off over 10 000 steps. The bound 1e-11 is the
-/// issue's 1e-9 tightened to two orders above the measurement.
+/// The nonholonomic model conserves T = ½ q̇ᵀ M q̇ exactly when τ = 0 and μ = 0 (Ṁ − 2C is
+/// skew-symmetric and the gyroscopic term is workless), so any drift is the integrator's.
+/// Measured: 3.8e-10 at h = 10 ms and 1.6e-14 at 1 ms over 10 s (accumulated round-off over
+/// 10 000 steps). The bound 1e-11 is the 1e-9 tightened, far above the measurement.
 #[test]
-fn derived_model_conserves_energy() {
-    let plant = robot(ModelVariant::Derived, 0.0);
+fn nonholonomic_model_conserves_energy() {
+    let plant = robot(ModelVariant::Nonholonomic, 0.0);
     let drift = max_relative_energy_drift(&plant, 10.0, 1e-3);
-    println!("derived: relative energy drift over 10 s at 1 ms: {drift:e}");
+    println!("nonholonomic: relative energy drift over 10 s at 1 ms: {drift:e}");
     assert!(drift < 1e-11, "{drift}");
 }
 
-/// The drift that remains at large steps is RK4's truncation error: it falls as h⁴ (ratio 16
-/// per halving; measured 16.002 between 40 ms and 20 ms, accepted 14–18 as for the integrator's
-/// own convergence tests).
+/// The drift that remains at large steps is RK4's truncation error, which falls at least as
+/// fast as h⁴. On the nonholonomic plant (whose gyroscopic term couples the translation to the
+/// spin) the measured ratios per halving are 28.6 (40 → 20 ms), 26.4, 23.7, 20.7 (5 → 2.5 ms):
+/// a fifth-order term still dominates at these steps and the ratio falls towards RK4's 16 as h
+/// shrinks, until round-off (≈ 1e-14) takes over below ~1 ms. Accepted: every ratio between
+/// 14 (fourth order, as for the integrator's own convergence tests) and 34 (fifth order plus
+/// margin), and falling.
 #[test]
-fn derived_model_energy_error_is_fourth_order() {
-    let plant = robot(ModelVariant::Derived, 0.0);
-    let coarse = max_relative_energy_drift(&plant, 10.0, 0.04);
-    let fine = max_relative_energy_drift(&plant, 10.0, 0.02);
-    println!(
-        "derived: drift at 40 ms {coarse:e}, at 20 ms {fine:e}, ratio {}",
-        coarse / fine
-    );
-    assert!((14.0..18.0).contains(&(coarse / fine)), "{coarse} {fine}");
+fn energy_error_is_at_least_fourth_order() {
+    let plant = robot(ModelVariant::Nonholonomic, 0.0);
+    let drifts: Vec<f64> = [0.04, 0.02, 0.01, 0.005]
+        .iter()
+        .map(|&h| max_relative_energy_drift(&plant, 10.0, h))
+        .collect();
+    let ratios: Vec<f64> = drifts.windows(2).map(|w| w[0] / w[1]).collect();
+    println!("nonholonomic: drifts {drifts:?}, ratios {ratios:?}");
+    for pair in ratios.windows(2) {
+        assert!(pair[1] < pair[0], "ratios {ratios:?} do not fall");
+    }
+    for ratio in &ratios {
+        assert!((14.0..34.0).contains(ratio), "ratios {ratios:?}");
+    }
 }
 
 /// The as-printed M and C (equations 13–17) are not an energy-consistent pair: with no torque
@@ -79,8 +87,8 @@ fn as_printed_model_does_not_conserve_energy() {
     println!("as printed: drift over 10 s: {fine:e} at 1 ms, {coarse:e} at 10 ms");
     assert!(fine > 1e-3, "{fine}");
     assert!(((fine - coarse) / fine).abs() < 1e-6, "{fine} {coarse}");
-    let derived = max_relative_energy_drift(&robot(ModelVariant::Derived, 0.0), 10.0, 1e-3);
-    assert!(fine > 1e6 * derived);
+    let consistent = max_relative_energy_drift(&robot(ModelVariant::Nonholonomic, 0.0), 10.0, 1e-3);
+    assert!(fine > 1e6 * consistent);
 }
 
 /// The plant state augmented with the work done on it, W = ∫ (τ − τ_f(φ̇))ᵀ φ̇ dt (the power of
@@ -101,13 +109,13 @@ impl OdeState for WithWork {
     }
 }
 
-/// Power balance: with constant torques and friction, T(t) − T(0) = W(t) for the derived model
+/// Power balance: with constant torques and friction, T(t) − T(0) = W(t) for the nonholonomic model
 /// (the generalized force R Jᵀ τ does power q̇ᵀ Rᵀ Jᵀ τ = φ̇ᵀ τ). Both sides come from the same
 /// RK4 trajectory, so they differ by the integrator's error only: measured worst mismatch
 /// 2.4e-11 J over 5 s for energies up to 67 J (3.6e-13 relative); bound 1e-10 relative.
 #[test]
 fn power_balance_with_constant_torques_and_friction() {
-    let plant = robot(ModelVariant::Derived, 0.01);
+    let plant = robot(ModelVariant::Nonholonomic, 0.01);
     let tau = Vector4::new(0.3, -0.1, 0.2, 0.05);
     let rate = |_t: f64, y: &WithWork| {
         let wheel_speeds = plant.wheel_speeds_from_global(y.plant.q.z, &y.plant.q_dot);

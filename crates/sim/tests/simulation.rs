@@ -436,7 +436,7 @@ fn bad_settings_and_initial_states_are_rejected_before_running() {
 
 #[test]
 fn open_loop_zero_torque_keeps_a_resting_robot_at_rest() {
-    let plant = robot(ModelVariant::Derived, 0.01);
+    let plant = robot(ModelVariant::Nonholonomic, 0.01);
     let out = simulate(
         &plant,
         &mut OpenLoop::zero(),

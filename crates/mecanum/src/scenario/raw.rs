@@ -34,7 +34,8 @@ pub(crate) struct RawScenario {
 #[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawRobot {
-    /// "derived" | "as-printed" (which mass and Coriolis matrices, see the model crate).
+    /// "nonholonomic" | "paper-lagrangian" | "as-printed" (which dynamic model, see the model
+    /// crate's `ModelVariant`).
     pub(crate) model: Option<String>,
     /// m_r, kg.
     pub(crate) platform_mass: Option<f64>,

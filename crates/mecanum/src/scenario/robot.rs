@@ -8,8 +8,12 @@ use super::check::{Checker, Range, toml_array, toml_number};
 use super::raw::RawRobot;
 use super::trajectory::quoted_list;
 
-/// The accepted values of `robot.model`.
-pub const MODEL_VARIANTS: [&str; 2] = ["derived", "as-printed"];
+/// The accepted values of `robot.model`: the names of `ModelVariant::ALL`, in its order.
+pub const MODEL_VARIANTS: [&str; 3] = [
+    ModelVariant::ALL[0].as_str(),
+    ModelVariant::ALL[1].as_str(),
+    ModelVariant::ALL[2].as_str(),
+];
 
 /// Validates `[robot]`: applies the paper's defaults, then `Robot::new` (which calls
 /// `RobotParams::validate` and checks that M(θ) is positive definite).
@@ -17,15 +21,20 @@ pub(crate) fn build(raw: &RawRobot, check: Checker<'_>) -> Result<RobotParams, S
     let paper = RobotParams::paper();
     let variant = match raw.model.as_deref() {
         None => paper.variant,
-        Some("derived") => ModelVariant::Derived,
-        Some("as-printed") => ModelVariant::AsPrinted,
-        Some(other) => {
-            return Err(check.invalid(
+        Some(name) => ModelVariant::from_name(name).ok_or_else(|| {
+            // The old default's name gets a pointer to what it became.
+            let renamed = if name == "derived" {
+                " (\"derived\" was renamed \"paper-lagrangian\"; the default is now the \
+                 physically correct \"nonholonomic\")"
+            } else {
+                ""
+            };
+            check.invalid(
                 "robot.model",
-                format!("{other:?}"),
-                format!("one of {}", quoted_list(&MODEL_VARIANTS)),
-            ));
-        }
+                format!("{name:?}"),
+                format!("one of {}{renamed}", quoted_list(&MODEL_VARIANTS)),
+            )
+        })?,
     };
     let params = RobotParams {
         platform_mass: raw.platform_mass.unwrap_or(paper.platform_mass),

@@ -246,7 +246,19 @@ fn robot_parameters_are_checked_by_the_model_and_named_as_keys() {
     );
     assert_eq!(
         message("[robot]\nmodel = \"printed\"\n"),
-        "x.toml: key `robot.model` = \"printed\": expected one of \"derived\", \"as-printed\""
+        "x.toml: key `robot.model` = \"printed\": expected one of \"nonholonomic\", \"paper-lagrangian\", \"as-printed\""
+    );
+    // The retired default is refused, with a pointer to its new name.
+    let retired = message("[robot]\nmodel = \"derived\"\n");
+    assert!(
+        retired.starts_with(
+            "x.toml: key `robot.model` = \"derived\": expected one of \"nonholonomic\""
+        ),
+        "{retired}"
+    );
+    assert!(
+        retired.contains("renamed \"paper-lagrangian\""),
+        "{retired}"
     );
 }
 

@@ -51,9 +51,22 @@ pub fn robot(variant: ModelVariant) -> impl Strategy<Value = Robot> {
     params(variant).prop_filter_map("M(θ) not positive definite", |p| Robot::new(p).ok())
 }
 
-/// Either variant.
+/// Any of the three variants.
 pub fn any_robot() -> impl Strategy<Value = Robot> {
-    prop_oneof![robot(ModelVariant::Derived), robot(ModelVariant::AsPrinted)]
+    prop_oneof![
+        robot(ModelVariant::Nonholonomic),
+        robot(ModelVariant::PaperLagrangian),
+        robot(ModelVariant::AsPrinted)
+    ]
+}
+
+/// The two variants with a body-frame form, M(θ) = R(θ)ᵀ M_b R(θ): nonholonomic and
+/// paper-lagrangian.
+pub fn body_frame_robot() -> impl Strategy<Value = Robot> {
+    prop_oneof![
+        robot(ModelVariant::Nonholonomic),
+        robot(ModelVariant::PaperLagrangian)
+    ]
 }
 
 pub fn vector3(bound: f64) -> impl Strategy<Value = Vector3<f64>> {
