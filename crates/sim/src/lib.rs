@@ -17,8 +17,9 @@
 //!
 //! # Example
 //!
-//! The paper's circle with the paper's Q and R, starting on the reference at the reference
-//! speed, for two seconds:
+//! The paper's circle with the paper's method (its Q and R, no feed-forward), starting on the
+//! reference at the reference speed, for two seconds; the LQR holds the robot within a
+//! millimetre and a milliradian of the circle (it needs a steady error to produce the torques):
 //!
 //! ```
 //! use mecanum_model::Robot;
@@ -33,7 +34,7 @@
 //! let settings = SimulationSettings { duration: 2.0, settling_time: 1.0, ..SimulationSettings::paper_circle() };
 //! let out = simulate(&robot, &mut controller, &circle, initial, &settings, Recording::FullLog)?;
 //! assert_eq!(out.log.len(), 2001);
-//! assert!(out.metrics.max_abs_error.iter().all(|e| *e < 1e-5));
+//! assert!(out.metrics.max_abs_error.iter().all(|e| *e < 1e-3));
 //! assert!(out.metrics.torque_max < 1.5 && out.metrics.torque_min > -1.5);
 //! # Ok::<(), mecanum_sim::SimError>(())
 //! ```

@@ -89,7 +89,8 @@ pub fn pose_error(desired: &Vector3<f64>, actual: &Vector3<f64>) -> Vector3<f64>
 /// let out = simulate(&robot, &mut controller, &circle, start,
 ///                    &SimulationSettings::paper_circle(), Recording::MetricsOnly)?;
 /// assert_eq!(out.metrics.steps, 15_708);
-/// assert!(out.metrics.settled_max_abs_error.iter().all(|e| *e < 1e-7));
+/// // The paper's method (no feed-forward) settles at 6e-5 m and 2.4e-4 rad.
+/// assert!(out.metrics.settled_max_abs_error.iter().all(|e| *e < 1e-3));
 /// assert!(out.log.is_empty());
 /// # Ok::<(), mecanum_sim::SimError>(())
 /// ```

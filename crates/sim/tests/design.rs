@@ -185,6 +185,7 @@ fn torques_follow_the_control_law() {
     let robot = Robot::paper();
     let settings = HybridLqrSettings {
         kinematic_gain: [5.0, 4.0, 3.0],
+        feedforward: true,
         ..HybridLqrSettings::paper()
     };
     let mut controller = HybridLqr::design(&robot, &settings).unwrap();

@@ -185,16 +185,25 @@ fn torque_saturation_is_respected() {
     // From rest the unsaturated controller asks for 29 N m: the limit is active, and held.
     assert_eq!(peak, limit);
     assert!(out.metrics.torque_max <= limit && out.metrics.torque_min >= -limit);
-    // Saturated at start, the robot still converges onto the circle (slower).
+    // Saturated at start, the robot still converges (slower) to the steady state of the
+    // unsaturated run: the paper's method's steady error (6e-5 m, 2.4e-4 rad), to 1 %.
+    let free = paper_run(&SimulationSettings::paper_circle(), Recording::MetricsOnly);
     println!(
-        "saturated at 1.5 N m: settled {:?}",
-        out.metrics.settled_max_abs_error
+        "saturated at 1.5 N m: settled {:?}, final {:?}; unsaturated final {:?}",
+        out.metrics.settled_max_abs_error,
+        out.metrics.final_abs_error,
+        free.metrics.final_abs_error
     );
-    assert!(
-        out.metrics.final_abs_error.iter().all(|e| *e < 1e-6),
-        "{:?}",
-        out.metrics
-    );
+    for axis in 0..3 {
+        let (saturated, unsaturated) = (
+            out.metrics.final_abs_error[axis],
+            free.metrics.final_abs_error[axis],
+        );
+        assert!(
+            (saturated - unsaturated).abs() <= 0.01 * unsaturated,
+            "axis {axis}: {saturated} vs {unsaturated}"
+        );
+    }
 }
 
 #[test]

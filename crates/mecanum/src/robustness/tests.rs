@@ -271,7 +271,10 @@ fn study_and_scenario_mismatches_are_input_errors_naming_the_key() {
 
 #[test]
 fn discrete_design_is_stable_at_every_period_and_the_continuous_one_breaks_down_at_t_star() {
-    let scenario = short_scenario("");
+    // With the feed-forward, whose K_p (q̇_d − q̇) term makes an unstable sampled loop blow up
+    // within the short run; without it the growth beyond T* (ρ = 1.065 per 100 ms sample) is
+    // too slow to show in 1.5 s.
+    let scenario = short_scenario("[controller]\nfeedforward = true\n");
     let rows = sampled_data_study(&scenario, &DEFAULT_SAMPLED_DATA_PERIODS).expect("runs");
     assert_eq!(rows.len(), DEFAULT_SAMPLED_DATA_PERIODS.len());
     for row in &rows {
@@ -349,10 +352,14 @@ fn full_loop_with_feedforward_breaks_down_before_the_inner_loop_does() {
     // continuous design diverges at 90 ms although its inner loop's ρ is still 0.86 — the
     // feed-forward's K_p (q̇_d − q̇) term adds a second velocity feedback (estimate: breakdown
     // at 2 / (max μ + K_p) ≈ 78 ms); at 70 ms it still tracks to round-off.
-    let scenario = Scenario::from_toml_path(
+    let mut scenario = Scenario::from_toml_path(
         &Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/scenarios/paper-circle.toml"),
     )
     .expect("fixture");
+    // The fixture is the paper's method; this test is about our feed-forward.
+    if let crate::scenario::ControllerSpec::HybridLqr(settings) = &mut scenario.controller {
+        settings.feedforward = true;
+    }
     let rows = sampled_data_study(&scenario, &[0.07, 0.09]).expect("runs");
     let (at_70, at_90) = (&rows[0].continuous, &rows[1].continuous);
     assert!(

@@ -37,7 +37,8 @@ use crate::state::PlantState;
 /// use mecanum_trajectories::{Circle, Trajectory};
 ///
 /// let robot = Robot::paper();
-/// let mut controller = HybridLqr::design(&robot, &HybridLqrSettings::paper())?;
+/// let settings = HybridLqrSettings { feedforward: true, ..HybridLqrSettings::paper() };
+/// let mut controller = HybridLqr::design(&robot, &settings)?;
 /// // On the reference, at the reference speed, only the feed-forward acts.
 /// let reference = Circle::paper().reference(0.0);
 /// let state = PlantState { q: reference.pose, q_dot: reference.velocity };

@@ -50,14 +50,16 @@ const KP_NAMES: [&str; 3] = [
 ];
 
 impl HybridLqrSettings {
-    /// The paper's Q and R (equations 35–36), K_p = 5 /s on every axis, feed-forward on,
+    /// The paper's method: its Q and R (equations 35–36), its law U = −KX + V Y_d (equation 28)
+    /// without a feed-forward (the paper describes none; ours is an extension, switch it on
+    /// with `feedforward: true`), K_p = 5 /s on every axis (the paper gives no value),
     /// continuous design.
     pub fn paper() -> Self {
         Self {
             q: [12.59, 27.35, 18.22, 14.87],
             r: [4.36, 5.88, 7.21, 7.28],
             kinematic_gain: [5.0; 3],
-            feedforward: true,
+            feedforward: false,
             design: LqrDesign::Continuous,
         }
     }
