@@ -589,13 +589,16 @@ pub(crate) fn write_all(
     }
     for track in Track::BOTH {
         if let Some(log) = fixed
-            .ablation(Ablation::MismatchAsPrintedPlant, track)
+            .ablation(Ablation::WithFeedforward, track)
             .and_then(|o| o.log.as_deref())
         {
             errors_figure(
                 out,
-                &format!("{}-mismatch", track.key()),
-                &format!("{}, model mismatch (as-printed plant)", track.title()),
+                &format!("{}-feedforward", track.key()),
+                &format!(
+                    "{}, the paper's Q/R with our feed-forward (extension)",
+                    track.title()
+                ),
                 &thinned(log),
                 &mut figures,
             )?;

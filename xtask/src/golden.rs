@@ -143,14 +143,10 @@ impl Golden {
             }
         }
         for row in &results.comparison {
-            if let Some(v) = row.ours_paper_weights {
-                put(format!("comparison.{}.paper_weights", row.key), v);
-            }
-            if let Some(v) = row.ours_tuned_weights {
-                put(format!("comparison.{}.tuned_weights", row.key), v);
-            }
-            if let Some(v) = row.ours_tuned_saturated {
-                put(format!("comparison.{}.tuned_saturated", row.key), v);
+            for cell in &row.cells {
+                if let Some(v) = cell.ours {
+                    put(format!("comparison.{}.{}", row.key, cell.column), v);
+                }
             }
         }
         for t in &results.tuning {

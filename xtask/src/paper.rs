@@ -177,6 +177,78 @@ pub(crate) fn ours(measure: Measure, run: &RunSummary) -> Option<f64> {
     }
 }
 
+/// Whether our number for `number` holds by construction in a run, so that it says nothing
+/// about the controller: the settled speeds are the reference trajectory's own (any working
+/// tracker reproduces them), and a peak torque cannot exceed the bound when the run clips the
+/// torques at it (`saturated`). Such rows are shown but left out of every agreement count.
+pub(crate) fn by_construction(number: &PaperNumber, saturated: bool) -> bool {
+    match number.measure {
+        Measure::SettledSpeed { .. } => true,
+        Measure::TorqueWithin => saturated && number.value >= PAPER_TORQUE_BOUND,
+        _ => false,
+    }
+}
+
+/// ours / paper, when both exist and the paper's value is not zero.
+pub(crate) fn ratio(number: &PaperNumber, ours: Option<f64>) -> Option<f64> {
+    match (number.rule, ours) {
+        (Rule::NotComparable, _) | (_, None) => None,
+        (_, Some(_)) if number.value == 0.0 => None,
+        // A settling time of 0 means "never above the threshold": no ratio to speak of.
+        (_, Some(v)) if v == 0.0 && matches!(number.measure, Measure::SettlingTime { .. }) => None,
+        (_, Some(v)) => Some(v / number.value),
+    }
+}
+
+/// The band of a verdict: its first words, which the counts and the sweep compare.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub(crate) enum Band {
+    /// Within a factor of 3 (or within the bound).
+    Agrees,
+    /// Within a factor of 10.
+    SameOrder,
+    /// Beyond.
+    Differs,
+    /// True by construction (see [`by_construction`]); not counted.
+    ByConstruction,
+    /// Not comparable or not available; not counted.
+    NotApplicable,
+}
+
+impl Band {
+    /// The band of a verdict string of [`verdict`].
+    pub(crate) fn of(verdict: &str, by_construction: bool) -> Band {
+        if by_construction {
+            Band::ByConstruction
+        } else if verdict.starts_with("agrees") {
+            Band::Agrees
+        } else if verdict.starts_with("same order") {
+            Band::SameOrder
+        } else if verdict.starts_with("differs") {
+            Band::Differs
+        } else {
+            Band::NotApplicable
+        }
+    }
+
+    /// One letter for the sweep table: A, S, D, c (by construction), - (n/a).
+    pub(crate) fn letter(self) -> &'static str {
+        match self {
+            Band::Agrees => "A",
+            Band::SameOrder => "S",
+            Band::Differs => "D",
+            Band::ByConstruction => "c",
+            Band::NotApplicable => "-",
+        }
+    }
+
+    /// Whether it enters the agreement counts.
+    pub(crate) fn counted(self) -> bool {
+        matches!(self, Band::Agrees | Band::SameOrder | Band::Differs)
+    }
+}
+
 /// A verdict, with the reason when it is not plain agreement.
 pub(crate) fn verdict(number: &PaperNumber, ours: Option<f64>) -> String {
     let Some(ours) = ours else {
@@ -232,7 +304,10 @@ pub(crate) fn verdict_rule() -> String {
          it. Tuned Q and R: **n/a** (the optimum of a plant whose undocumented parameters are \
          ours). \"e after t s\" is max |e| over [t, T]; the settling time is the first time \
          after which |e| stays below {SETTLING_THRESHOLD:e} (m or rad) until the end of the run; \
-         velocities are max |q̇| after {VELOCITY_WINDOW_START} s (after the start-up transient)."
+         velocities are max |q̇| after {VELOCITY_WINDOW_START} s (after the start-up transient). \
+         Rows marked **by construction** say nothing about the controller and are left out of \
+         every count: the settled speeds are the reference's own, and a peak torque cannot \
+         exceed ±1.5 N m in a run that clips the torques there."
     )
 }
 
@@ -246,6 +321,29 @@ mod tests {
         assert_eq!(level_verdict(1.0, 1.0 / 3.0), "agrees");
         assert!(level_verdict(1.0, 3.5).starts_with("same order (ours larger"));
         assert!(level_verdict(1.0, 0.05).starts_with("differs (ours smaller"));
+    }
+
+    /// Reference speeds always, a clipped peak torque only when clipped, are by construction;
+    /// errors never.
+    #[test]
+    fn rows_true_by_construction() {
+        let numbers = numbers();
+        let get = |key: &str| numbers.iter().find(|n| n.key == key).copied().unwrap();
+        assert!(by_construction(&get("circle.speed_x"), false));
+        assert!(by_construction(&get("circle.torque"), true));
+        assert!(!by_construction(&get("circle.torque"), false));
+        assert!(!by_construction(&get("circle.ex_after_2s"), true));
+        assert_eq!(Band::of("agrees", true), Band::ByConstruction);
+        assert_eq!(
+            Band::of("same order (ours smaller, ×0.2)", false),
+            Band::SameOrder
+        );
+        assert!(!Band::of("n/a", false).counted());
+        assert_eq!(
+            ratio(&get("circle.ex_after_2s"), Some(6.436e-5)),
+            Some(6.436e-5 / 3.218e-5)
+        );
+        assert_eq!(ratio(&get("weights.q1"), Some(1.0)), None);
     }
 
     #[test]

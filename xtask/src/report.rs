@@ -7,9 +7,9 @@ use std::fmt::Write as _;
 use crate::Timings;
 use crate::analysis::{PAPER_TORQUE_BOUND, RunSummary};
 use crate::figures::Figure;
-use crate::paper;
-use crate::results::{ComparisonRow, Results};
-use crate::runs::Track;
+use crate::paper::{self, Band};
+use crate::results::{COLUMNS, ComparisonCell, ComparisonRow, Results};
+use crate::runs::{Ablation, AblationGroup, Track};
 
 /// A number with about four significant digits: fixed notation between 0.01 and 10⁴,
 /// scientific otherwise (`3.218e-5`).
@@ -47,6 +47,49 @@ pub(crate) fn value_cell(row: &ComparisonRow, value: Option<f64>) -> String {
     cell(&text)
 }
 
+/// ours / paper with two significant digits: `×0.52`, `×7.4e-3`, `×41`.
+pub(crate) fn ratio_text(ratio: f64) -> String {
+    let a = ratio.abs();
+    if (0.1..10.0).contains(&a) {
+        format!("×{ratio:.2}")
+    } else if (10.0..1e4).contains(&a) {
+        format!("×{ratio:.0}")
+    } else {
+        format!("×{ratio:.1e}")
+    }
+}
+
+/// The words of a band.
+pub(crate) fn band_words(band: Band) -> &'static str {
+    match band {
+        Band::Agrees => "agrees",
+        Band::SameOrder => "same order",
+        Band::Differs => "differs",
+        Band::ByConstruction => "by construction (not counted)",
+        Band::NotApplicable => "n/a",
+    }
+}
+
+/// One cell of the comparison table: value · ours/paper · verdict (markdown-escaped).
+pub(crate) fn comparison_cell(row: &ComparisonRow, c: &ComparisonCell) -> String {
+    let value = value_cell(row, c.ours);
+    if row.trajectory == "weights" {
+        return value;
+    }
+    let verdict = if c.verdict.starts_with("differs (does not settle)")
+        || c.verdict.starts_with("differs (never")
+        || c.verdict.starts_with("differs (peak")
+    {
+        cell(&c.verdict)
+    } else {
+        band_words(c.band).to_owned()
+    };
+    match c.ratio {
+        Some(r) => format!("{value} · {} · {verdict}", ratio_text(r)),
+        None => format!("{value} · {verdict}"),
+    }
+}
+
 fn errors3(e: &[f64; 3]) -> String {
     format!("{}, {}, {}", sci(e[0]), sci(e[1]), sci(e[2]))
 }
@@ -78,7 +121,8 @@ pub(crate) fn render(results: &Results, timings: &Timings, figures: &[Figure]) -
     let _ = writeln!(s, "## Set-up\n");
     let _ = writeln!(
         s,
-        "- Robot (section 4): m_r = 8 kg, I_r = 0.2 kg m², I_w = 0.1 kg m², r = 0.05 m, (h1, h2) = (0.35, 0.25) m, μ = 0.01; derived (energy-consistent) model."
+        "- Robot (section 4): m_r = 8 kg, I_r = 0.2 kg m², I_w = 0.1 kg m², r = 0.05 m, (h1, h2) = (0.35, 0.25) m, μ = 0.01; the `{}` model (the physically correct dynamics of the rolling constraint, see `docs/model.md`; the paper's own substituted Lagrangian and its printed equations are ablations).",
+        setup.model
     );
     let _ = writeln!(
         s,
@@ -90,8 +134,13 @@ pub(crate) fn render(results: &Results, timings: &Timings, figures: &[Figure]) -
     );
     let _ = writeln!(
         s,
-        "- Controller: kinematic outer loop with K_p = {:?} 1/s, LQR inner loop on the wheel speeds (continuous design), dynamic feed-forward on (see `docs/controller.md`).",
-        setup.kinematic_gain
+        "- Controller, the paper's method: kinematic outer loop with K_p = {:?} 1/s (not given by the paper; swept below), LQR inner loop on the wheel speeds with the law U = −KX + V Y_d of equation 28 (continuous design), {} (see `docs/controller.md`). Our dynamic feed-forward is an extension, reported in its own column and ablations.",
+        setup.kinematic_gain,
+        if setup.feedforward {
+            "with our feed-forward"
+        } else {
+            "no feed-forward"
+        }
     );
     let _ = writeln!(
         s,
@@ -108,36 +157,37 @@ pub(crate) fn render(results: &Results, timings: &Timings, figures: &[Figure]) -
     );
     let _ = writeln!(
         s,
-        "- Tuning: each tuner spends 3000 evaluations (graph ACO: 30 ants × 100 iterations, as the paper) with seed {}, over Q_i ∈ [0, 30], R_i ∈ [0.01, 30]; the cost is the mean objective over both trajectories simulated for their first {} s (one evaluation of the full runs costs about 40 ms, a minute of two cores per tuner; the weights act on the start-up transient, which is over within 2 s). The tuned weights are then run on the full trajectories.\n",
-        setup.seed, setup.tuning_horizon
+        "- Tuning: each tuner spends 3000 evaluations (graph ACO: 30 ants × 100 iterations, as the paper) with seed {}, over Q_i ∈ [0, 30], R_i ∈ [0.01, 30]; the cost is the mean objective over both trajectories simulated for their first {} s (one evaluation of the full runs costs about 40 ms, a minute of two cores per tuner). The tuned weights are then run on the full trajectories. `mecanum tune --horizon {}` on either scenario file reproduces one trajectory's tuning.\n",
+        setup.seed, setup.tuning_horizon, setup.tuning_horizon
     );
 
     let _ = writeln!(s, "## The paper's numbers beside ours\n");
     let _ = writeln!(s, "{}\n", paper::verdict_rule());
+    let _ = writeln!(s, "Columns:\n");
+    for (key, label, title) in COLUMNS {
+        let _ = writeln!(s, "- *{label}* (`{key}`): {title}.");
+    }
     let _ = writeln!(
         s,
-        "Columns: the paper's Q/R (eqs. 35–36); the Q/R tuned by the paper's ACO; the Q/R tuned by the paper's ACO with the wheel torques saturated at ±1.5 N m, in the tuning and in the run (the bound the paper reports).\n"
+        "\nEach cell: our value · ours/paper · verdict.\n\n{}\n",
+        results.verdict_summary()
     );
-    let _ = writeln!(s, "{}\n", results.verdict_summary());
     let _ = writeln!(
         s,
-        "| trajectory | quantity | source | paper | ours, paper's Q/R | verdict | ours, ACO-tuned Q/R | verdict | ours, ACO-tuned under ±1.5 N m | verdict |\n|---|---|---|---|---|---|---|---|---|---|"
+        "| trajectory | quantity | source | paper | {} |\n|---|---|---|---|---|---|---|---|",
+        COLUMNS.map(|(_, label, _)| label).join(" | ")
     );
     for row in &results.comparison {
+        let cells: Vec<String> = row.cells.iter().map(|c| comparison_cell(row, c)).collect();
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {} {} | {} | {} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {} {} | {} |",
             row.trajectory,
             cell(row.quantity),
             row.source,
             sci(row.paper),
             row.unit,
-            value_cell(row, row.ours_paper_weights),
-            cell(&row.verdict_paper_weights),
-            value_cell(row, row.ours_tuned_weights),
-            cell(&row.verdict_tuned_weights),
-            value_cell(row, row.ours_tuned_saturated),
-            cell(&row.verdict_tuned_saturated)
+            cells.join(" | ")
         );
     }
     let _ = writeln!(s);
@@ -152,6 +202,8 @@ pub(crate) fn render(results: &Results, timings: &Timings, figures: &[Figure]) -
     explain(&mut s, results);
 
     settled_levels_section(&mut s, results);
+    sweep_section(&mut s, results);
+    gain_section(&mut s, results);
     tuning_section(&mut s, results);
     ablation_section(&mut s, results);
     sensitivity_section(&mut s, results);
@@ -178,27 +230,36 @@ pub(crate) fn render(results: &Results, timings: &Timings, figures: &[Figure]) -
 
 /// Facts that explain the differences, computed from the runs.
 fn explain(s: &mut String, results: &Results) {
-    let base = |t: Track| results.summary(&format!("baseline.{}", t.key()));
-    let on_speed = |t: Track| results.summary(&format!("start-on-speed.{}", t.key()));
-    let no_ff = |t: Track| results.summary(&format!("no-feedforward.{}", t.key()));
+    let run = |ablation: &str, t: Track| results.summary(&format!("{ablation}.{}", t.key()));
+    let base = |t: Track| run("baseline", t);
+    let settled = |ablation: &str, t: Track| {
+        run(ablation, t).map_or("—".to_owned(), |r| errors3(&r.settled_max_abs_error))
+    };
     if let (Some(c), Some(i)) = (base(Track::Circle), base(Track::Infinity)) {
         let _ = writeln!(
             s,
-            "- **Errors after settling are far smaller than the paper's.** With the dynamic feed-forward computed from the same model as the plant, the controller cancels the dynamics once the transient is over: max |e| after 3 s is ({}) on the circle and ({}) on the figure-eight (m, m, rad), where the paper reports 2e-5 to 5e-4. The paper's levels are those of a controller that does not cancel the dynamics: without the feed-forward ours are ({}) and ({}), the paper's order of magnitude.",
+            "- **Errors after settling.** The paper's method leaves a steady error, because the LQR supplies the torques the motion needs only from an error: max |e| after 3 s is ({}) on the circle and ({}) on the figure-eight (m, m, rad); the paper reports 2e-5 to 5e-4. Our feed-forward (an extension) cancels the modelled dynamics and leaves ({}) and ({}). On the paper-lagrangian plant, where the wheels' 160 kg of spin inertia wrongly carries linear momentum, the paper's method leaves ({}) and ({}).",
             errors3(&c.settled_max_abs_error),
             errors3(&i.settled_max_abs_error),
-            no_ff(Track::Circle).map_or("—".to_owned(), |r| errors3(&r.settled_max_abs_error)),
-            no_ff(Track::Infinity).map_or("—".to_owned(), |r| errors3(&r.settled_max_abs_error))
+            settled("feedforward", Track::Circle),
+            settled("feedforward", Track::Infinity),
+            settled("paper-lagrangian", Track::Circle),
+            settled("paper-lagrangian", Track::Infinity)
         );
         let _ = writeln!(
             s,
-            "- **The peak errors come from the start from rest.** Both runs start at the desired pose but at rest while the reference moves at 0.4 m/s: the whole-run maxima are ({}) on the circle and ({}) on the figure-eight; the paper's figure-eight maxima (0.05 m, 0.01 m, 0.08 rad) and its circle's 0.103 rad suggest a start off the reference or a slower loop (our K_p = 5 /s, the paper gives none).",
+            "- **The peak errors come from the start from rest.** Both runs start at the desired pose but at rest while the reference moves at 0.4 m/s: the whole-run maxima are ({}) on the circle and ({}) on the figure-eight; started on speed, ({}) and ({}).",
             errors3(&c.max_abs_error),
-            errors3(&i.max_abs_error)
+            errors3(&i.max_abs_error),
+            run("start-on-speed", Track::Circle)
+                .map_or("—".to_owned(), |r| errors3(&r.max_abs_error)),
+            run("start-on-speed", Track::Infinity)
+                .map_or("—".to_owned(), |r| errors3(&r.max_abs_error))
         );
+        let on_speed_peak = |t| run("start-on-speed", t).map(RunSummary::peak_torque);
         let _ = writeln!(
             s,
-            "- **Torques.** Catching up from rest takes a torque peak of {} N m on the circle and {} N m on the figure-eight for {} s and {} s above ±{PAPER_TORQUE_BOUND} N m; after {} s the peak is {} N m and {} N m. Starting at the desired velocity instead: peak {} and {} N m. {}",
+            "- **Torques.** Catching up from rest takes a torque peak of {} N m on the circle and {} N m on the figure-eight, {} s and {} s above ±{PAPER_TORQUE_BOUND} N m; after {} s the peak is {} N m and {} N m. Started on speed: peak {} and {} N m. {}",
             sci(c.peak_torque()),
             sci(i.peak_torque()),
             sci(c.time_above_torque_bound),
@@ -206,11 +267,11 @@ fn explain(s: &mut String, results: &Results) {
             crate::analysis::VELOCITY_WINDOW_START,
             sci(c.settled_peak_torque),
             sci(i.settled_peak_torque),
-            on_speed(Track::Circle).map_or("—".to_owned(), |r| sci(r.peak_torque())),
-            on_speed(Track::Infinity).map_or("—".to_owned(), |r| sci(r.peak_torque())),
+            opt(on_speed_peak(Track::Circle)),
+            opt(on_speed_peak(Track::Infinity)),
             if Track::BOTH
                 .iter()
-                .all(|&t| on_speed(t).is_some_and(|r| r.peak_torque() <= PAPER_TORQUE_BOUND))
+                .all(|&t| on_speed_peak(t).is_some_and(|p| p <= PAPER_TORQUE_BOUND))
             {
                 "The paper's ±1.5 N m is consistent with a start on speed (or with saturated actuators, see the ablations)."
             } else {
@@ -219,26 +280,28 @@ fn explain(s: &mut String, results: &Results) {
         );
     }
     if let (Some(full), Some(half)) = (
-        on_speed(Track::Infinity),
-        results.summary("start-on-speed-half-step.infinity"),
+        run("start-on-speed", Track::Infinity),
+        run("start-on-speed-half-step", Track::Infinity),
     ) {
-        let ratio = full.max_abs_error[2] / half.max_abs_error[2];
+        let ratio = full.settled_max_abs_error[0] / half.settled_max_abs_error[0];
         let _ = writeln!(
             s,
-            "- **What is left after settling is discretization.** Started on speed, the figure-eight keeps max |e| = ({}) over the whole run; with the step and control period halved to 0.5 ms it is ({}), {:.2}× smaller in e_θ. {}",
-            errors3(&full.max_abs_error),
-            errors3(&half.max_abs_error),
+            "- **Step size.** Started on speed, the figure-eight's max |e| after 3 s is ({}); with the step and control period halved to 0.5 ms it is ({}) (ratio {:.3} in e_x). {}",
+            errors3(&full.settled_max_abs_error),
+            errors3(&half.settled_max_abs_error),
             ratio,
             if (1.8..2.2).contains(&ratio) {
-                "The error is first order in the step: the torques are held constant over each step (zero-order hold) while the figure-eight's torques vary (the circle's barely do, its errors stay at round-off)."
+                "It is first order in the step: a zero-order-hold error."
+            } else if (0.9..1.1).contains(&ratio) {
+                "It does not depend on the step: it is the controller's own steady tracking error, not a discretization error."
             } else {
-                "It does not scale with the step as a first-order hold error would."
+                "It changes with the step, but not as a first-order hold error would."
             }
         );
     }
     let _ = writeln!(
         s,
-        "- **Undocumented parameters.** a, b, m_w, K_p, the initial velocity and the figure-eight's initial pose are ours (the set-up above); the sensitivity table shows how much a + b and m_w move the objective and the torques."
+        "- **Undocumented parameters.** a, b, m_w, K_p, the initial velocity, the control period and the figure-eight's initial pose and heading are ours (the set-up above); the sweep section shows which of them moves which verdict, the sensitivity table how much a, b and m_w move the objective and the torques."
     );
     if let (Some(t), Some(tc), Some(c)) = (
         results.tuning.first(),
@@ -247,7 +310,7 @@ fn explain(s: &mut String, results: &Results) {
     ) {
         let _ = writeln!(
             s,
-            "- **Tuned weights.** {} (the paper's ACO: Q = diag({}), R = diag({})). Scaling Q and R by a common factor leaves the LQR gain K = R⁻¹BᵀP unchanged, so only their ratio matters, and the paper's objective has no torque term, so a stiffer wheel-speed loop always tracks better: on the full circle the tuned weights lower the objective from {} to {}, at the price of a start-up torque peak of {} N m (paper's Q/R: {} N m). Equations 35–36 are therefore not an optimum of the stated objective on this plant; the paper's optimum must reflect something it does not state (a torque limit, another objective or the search's stopping point).",
+            "- **Tuned weights.** {} (the paper's ACO: Q = diag({}), R = diag({})). Scaling Q and R by a common factor leaves the LQR gain K = R⁻¹BᵀP unchanged, so only their ratio matters, and the paper's objective has no torque term, so a stiffer wheel-speed loop tracks better: on the full circle the tuned weights lower the objective from {} to {}, at the price of a start-up torque peak of {} N m (paper's Q/R: {} N m). The loop-gain sweep below shows the objective falling monotonically along Q R⁻¹. Equations 35–36 are therefore not an optimum of the stated objective on this plant; the paper's optimum must reflect something it does not state (a torque limit, another objective or the search's stopping point).",
             if at_corner(&t.q, &t.r) {
                 "The tuners push Q to the top of the box and R to its bottom"
             } else {
@@ -289,43 +352,53 @@ fn explain(s: &mut String, results: &Results) {
     let _ = writeln!(s);
 }
 
-/// One cell of the settled-levels table: run label, our value, verdict.
-pub(crate) type LevelCell = (String, Option<f64>, String);
-
-/// The rows of the paper's error levels after settling, with our values for the runs that
-/// could explain them: (number, [(run label, value, verdict)]).
-pub(crate) fn settled_levels(results: &Results) -> Vec<(paper::PaperNumber, Vec<LevelCell>)> {
-    let runs = [
-        ("mismatch-as-printed-plant", "model mismatch"),
-        ("sampled-10ms", "sampled at 10 ms"),
-    ];
-    paper::numbers()
-        .into_iter()
-        .filter(|n| matches!(n.measure, paper::Measure::ErrorAfter { .. }))
-        .filter_map(|n| {
-            let track = n.track?;
-            let cells = runs
+/// The paper's error levels after settling (the `ErrorAfter` rows): the sweep rows, and for
+/// each ablation how many of them agree (within a factor of 3), best first.
+pub(crate) fn settled_levels(results: &Results) -> (usize, usize, Vec<(Ablation, usize)>) {
+    let numbers = paper::numbers();
+    let rows: Vec<_> = results
+        .sweep
+        .iter()
+        .filter(|r| {
+            numbers
                 .iter()
-                .map(|(key, label)| {
-                    let value = results
-                        .summary(&format!("{key}.{}", track.key()))
-                        .and_then(|r| paper::ours(n.measure, r));
-                    ((*label).to_owned(), value, paper::verdict(&n, value))
-                })
-                .collect();
-            Some((n, cells))
+                .any(|n| n.key == r.key && matches!(n.measure, paper::Measure::ErrorAfter { .. }))
         })
-        .collect()
+        .collect();
+    let baseline = rows.iter().filter(|r| r.baseline == Band::Agrees).count();
+    let mut per_ablation: Vec<(Ablation, usize)> = Ablation::ALL
+        .into_iter()
+        .filter(|a| *a != Ablation::Baseline)
+        .map(|a| {
+            let agree = rows
+                .iter()
+                .filter(|r| {
+                    r.cells
+                        .iter()
+                        .any(|c| c.ablation == a.key() && c.band == Band::Agrees)
+                })
+                .count();
+            (a, agree)
+        })
+        .collect();
+    // Stable: ties keep table order.
+    per_ablation.sort_by_key(|&(_, agree)| std::cmp::Reverse(agree));
+    (baseline, rows.len(), per_ablation)
 }
 
-/// How many of the settled levels agree for the model-mismatch run, and how many there are.
-pub(crate) fn mismatch_agreement(results: &Results) -> (usize, usize) {
-    let levels = settled_levels(results);
-    let agree = levels
+/// One sentence on the settled levels, for the README and the report: counts only, and the
+/// strength the evidence allows.
+pub(crate) fn settled_levels_sentence(results: &Results) -> String {
+    let (baseline, total, per_ablation) = settled_levels(results);
+    let best: Vec<String> = per_ablation
         .iter()
-        .filter(|(_, cells)| cells.first().is_some_and(|c| c.2 == "agrees"))
-        .count();
-    (agree, levels.len())
+        .take(3)
+        .map(|(a, n)| format!("{}: {n} of {total}", a.label()))
+        .collect();
+    format!(
+        "Of the paper's {total} error levels after settling, the paper's method on our plant reproduces {baseline} within a factor of 3; the single changes that reproduce the most are: {} (report: \"Where the paper's error levels after settling could come from\"). Agreement of a few levels is consistent with such a change, not a proof of how the paper's numbers were produced.",
+        best.join(", ")
+    )
 }
 
 fn settled_levels_section(s: &mut String, results: &Results) {
@@ -335,57 +408,115 @@ fn settled_levels_section(s: &mut String, results: &Results) {
     );
     let _ = writeln!(
         s,
-        "With an exact model the feed-forward leaves errors at round-off (circle) or at the zero-order-hold level (figure-eight), far below the paper's. Two imperfections the paper's simulation could have had are tried here (rows of the ablation table, the paper's Q/R): a model mismatch (the plant follows the printed equations 13–17, the controller is designed on the derived model) and a controller sampled every 10 ms.\n"
+        "Every single change of the sweep below is a hypothesis about how the paper's simulation differed from ours. For each, how many of the paper's error levels after settling it reproduces within a factor of 3 (all with the paper's Q/R):\n"
     );
+    let (baseline, total, per_ablation) = settled_levels(results);
+    let _ = writeln!(s, "| run | levels within ×3 (of {total}) |\n|---|---|");
+    let _ = writeln!(s, "| the paper's method (baseline) | {baseline} |");
+    for (a, n) in &per_ablation {
+        let _ = writeln!(s, "| {} | {n} |", cell(a.description()));
+    }
+    let _ = writeln!(s, "\n{}\n", settled_levels_sentence(results));
+}
+
+/// Which single change moves which verdict across a band.
+fn sweep_section(s: &mut String, results: &Results) {
+    let _ = writeln!(s, "## Which open choice moves which verdict\n");
     let _ = writeln!(
         s,
-        "| trajectory | quantity | source | paper | model mismatch | verdict | sampled at 10 ms | verdict |\n|---|---|---|---|---|---|---|---|"
+        "One change at a time from the paper's method (the paper's Q/R). Letters: **A** agrees (×3), **S** same order (×10), **D** differs, **c** by construction (not counted), - not applicable; a letter in bold moves the verdict across a band. The columns are the ablations of the table further down; open choices first, then other plant models, then our extensions.\n"
     );
-    for (n, cells) in settled_levels(results) {
-        let mut line = format!(
-            "| {} | {} | {} | {} {} |",
-            n.track.map_or("", Track::key),
-            cell(n.quantity),
-            n.source,
-            sci(n.value),
-            n.unit
-        );
-        for (_, value, verdict) in &cells {
-            line.push_str(&format!(
-                " {} | {} |",
-                opt(*value).replace('—', "failed") + " " + n.unit,
-                cell(verdict)
-            ));
+    let ablations: Vec<Ablation> = Ablation::ALL
+        .into_iter()
+        .filter(|a| *a != Ablation::Baseline)
+        .collect();
+    let mut header = "| row | paper's method |".to_owned();
+    let mut rule = "|---|---|".to_owned();
+    for a in &ablations {
+        header.push_str(&format!(" {} |", cell(a.label())));
+        rule.push_str("---|");
+    }
+    let _ = writeln!(s, "{header}\n{rule}");
+    for row in &results.sweep {
+        let mut line = format!("| {} | {} |", row.key, row.baseline.letter());
+        for a in &ablations {
+            let text =
+                row.cells
+                    .iter()
+                    .find(|c| c.ablation == a.key())
+                    .map_or(" |".to_owned(), |c| {
+                        if c.band != row.baseline && c.band.counted() && row.baseline.counted() {
+                            format!(" **{}** |", c.band.letter())
+                        } else {
+                            format!(" {} |", c.band.letter())
+                        }
+                    });
+            line.push_str(&text);
         }
         let _ = writeln!(s, "{line}");
     }
-    let (agree, total) = mismatch_agreement(results);
-    if 2 * agree > total {
-        let _ = writeln!(
-            s,
-            "\nThe model mismatch agrees with {agree} of the paper's {total} settled levels: errors of the paper's size after settling are what a controller that does not cancel the plant exactly leaves — for example one designed on a model whose signs differ from the simulated robot's, as those of equations 13–17 differ from the derivation. This is consistent with, not a proof of, how the paper's results were produced.\n"
-        );
-    } else {
-        let _ = writeln!(
-            s,
-            "\nThe model mismatch agrees with only {agree} of the paper's {total} settled levels; neither run explains them.\n"
-        );
+    let _ = writeln!(s, "\nWhat moves each verdict:\n");
+    for row in &results.sweep {
+        let movers = row.movers();
+        if !movers.is_empty() {
+            let _ = writeln!(
+                s,
+                "- `{}` ({}): {}",
+                row.key,
+                band_words(row.baseline),
+                movers.join(", ")
+            );
+        }
     }
+    let _ = writeln!(s);
+}
+
+/// The paper's objective along the loop gain: Q fixed, R / s.
+fn gain_section(s: &mut String, results: &Results) {
+    let _ = writeln!(s, "## The paper's objective along the loop gain\n");
+    let _ = writeln!(
+        s,
+        "The paper's Q with R divided by s (only Q R⁻¹ enters the gain): the paper's objective (no effort term) against the start-up torque peak. A minimum of the objective inside the search box would be an interior optimum like equations 35–36; a monotone fall means the box's high-gain corner wins.\n"
+    );
+    let _ = writeln!(
+        s,
+        "| s | circle objective | circle peak \\|τ\\| (N m) | figure-eight objective | figure-eight peak \\|τ\\| (N m) |\n|---|---|---|---|---|"
+    );
+    for (factor, keys) in &results.gain_sweep {
+        let cells: Vec<String> = keys
+            .iter()
+            .map(|k| {
+                results.summary(k).map_or("failed | —".to_owned(), |r| {
+                    format!("{} | {}", sci(r.objective), sci(r.peak_torque()))
+                })
+            })
+            .collect();
+        let _ = writeln!(s, "| {factor} | {} |", cells.join(" | "));
+    }
+    let objectives: Vec<f64> = results
+        .gain_sweep
+        .iter()
+        .filter_map(|(_, k)| results.summary(&k[0]).map(|r| r.objective))
+        .collect();
+    let monotone = objectives.windows(2).all(|w| w[1] < w[0]);
+    let _ = writeln!(
+        s,
+        "\nOn the circle the objective {} as the gain grows.\n",
+        if monotone {
+            "falls at every step"
+        } else {
+            "does not fall monotonically"
+        }
+    );
 }
 
 /// What the comparison says about the tuning under the torque bound.
 fn saturated_verdict(results: &Results) -> String {
-    let [paper_agree, ..] = results.verdict_counts(0);
-    let [sat_agree, ..] = results.verdict_counts(2);
-    if sat_agree > paper_agree {
-        format!(
-            "This configuration — the paper's ACO, actuators limited to ±1.5 N m, a start from rest — matches the paper best: {sat_agree} of its numbers agree, against {paper_agree} with the paper's Q/R (the settling after about 2 s, the peak errors, the torque bound); only the levels after settling stay below the paper's, because our feed-forward cancels the dynamics exactly. The weights still differ from equations 35–36, which depend on the parameters the paper does not give."
-        )
-    } else {
-        format!(
-            "With it {sat_agree} of the paper's numbers agree, against {paper_agree} with the paper's Q/R; the weights differ from equations 35–36, which depend on the parameters the paper does not give."
-        )
-    }
+    let [paper_agree, ..] = Results::verdict_counts(&results.comparison, 0);
+    let [sat_agree, ..] = Results::verdict_counts(&results.comparison, 3);
+    format!(
+        "Counting only the rows not true by construction, {sat_agree} of the paper's numbers agree with it, against {paper_agree} with the paper's Q/R; the weights differ from equations 35–36, which depend on the parameters the paper does not give."
+    )
 }
 
 /// Whether tuned weights sit at the high-gain corner of the search box (every Q within 10 %
@@ -510,17 +641,23 @@ fn ablation_section(s: &mut String, results: &Results) {
     let _ = writeln!(s, "## Ablations: what each choice is worth\n");
     let _ = writeln!(
         s,
-        "The paper's Q and R throughout; one change per row. Settled: max |e| over [3 s, T]; errors as (e_x m, e_y m, e_θ rad).\n"
+        "The paper's Q and R throughout; one change per row from the paper's method (the first row). Rows marked \"ours\" add our feed-forward, which the paper does not describe. Settled: max |e| over [3 s, T]; errors as (e_x m, e_y m, e_θ rad).\n"
     );
     let _ = writeln!(
         s,
-        "| variant | trajectory | objective | settled max \\|e\\| | max \\|e\\| | torque range (N m) | time \\|τ\\| > 1.5 N m (s) |\n|---|---|---|---|---|---|---|"
+        "| group | variant | trajectory | objective | settled max \\|e\\| | max \\|e\\| | torque range (N m) | time \\|τ\\| > 1.5 N m (s) |\n|---|---|---|---|---|---|---|---|"
     );
     for row in &results.ablations {
         let record = results.run(&row.run);
+        let group = match row.group {
+            AblationGroup::PaperMethod => "paper's method",
+            AblationGroup::OpenChoice => "open choice",
+            AblationGroup::PlantModel => "plant model",
+            AblationGroup::Extension => "ours",
+        };
         ablation_row(
             s,
-            row.description,
+            &format!("{group} | {}", row.description),
             row.trajectory,
             record.and_then(|r| r.summary.as_ref()),
             record.and_then(|r| r.error.as_deref()),
@@ -536,11 +673,11 @@ fn sensitivity_section(s: &mut String, results: &Results) {
     );
     let _ = writeln!(
         s,
-        "a and b scaled together (a : b = 4 : 3); m_w also enters the normal loads. Plant and design model alike; the paper's Q/R.\n"
+        "The paper's method on plants with other a, b and m_w (plant and design model alike). The kinematics see a + b; the nonholonomic model's hub masses see a and b separately (4 m_w (a² + b²)); m_w also enters the normal loads.\n"
     );
     let _ = writeln!(
         s,
-        "| a + b (m) | m_w (kg) | circle objective | circle peak \\|τ\\| (N m) | figure-eight objective | figure-eight peak \\|τ\\| (N m) |\n|---|---|---|---|---|---|"
+        "| a (m) | b (m) | m_w (kg) | circle objective | circle peak \\|τ\\| (N m) | figure-eight objective | figure-eight peak \\|τ\\| (N m) |\n|---|---|---|---|---|---|---|"
     );
     for row in &results.sensitivity {
         let cell = |key: &str| match results.run(key) {
@@ -554,8 +691,8 @@ fn sensitivity_section(s: &mut String, results: &Results) {
         let (io, it) = cell(&row.runs[1]);
         let _ = writeln!(
             s,
-            "| {} | {} | {co} | {ct} | {io} | {it} |",
-            row.half_span, row.wheel_mass
+            "| {} | {} | {} | {co} | {ct} | {io} | {it} |",
+            row.half_length, row.half_width, row.wheel_mass
         );
     }
     let _ = writeln!(s);

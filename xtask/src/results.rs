@@ -8,9 +8,9 @@ use serde::Serialize;
 use crate::analysis::{
     PAPER_TORQUE_BOUND, RunSummary, SETTLING_THRESHOLD, VELOCITY_WINDOW_START, WINDOW_STARTS,
 };
-use crate::paper::{self, Measure};
+use crate::paper::{self, Band, Measure};
 use crate::robustness::RobustnessRecord;
-use crate::runs::{Ablation, FixedRuns, RunOutcome, Scenarios, Track};
+use crate::runs::{Ablation, AblationGroup, FixedRuns, RunOutcome, Scenarios, Track};
 use crate::tuning::{SEED, TUNING_HORIZON, TunedMethod, TunedSet};
 
 /// The choices behind the numbers.
@@ -38,6 +38,10 @@ pub(crate) struct Setup {
     pub(crate) velocity_window: f64,
     /// The paper's torque bound, N m.
     pub(crate) torque_bound: f64,
+    /// The plant (and design) model of the paper's-method runs.
+    pub(crate) model: &'static str,
+    /// Whether the paper's-method runs add our feed-forward (they do not: the paper's law).
+    pub(crate) feedforward: bool,
     /// Simulated time per trajectory of a tuner evaluation, s.
     pub(crate) tuning_horizon: f64,
     /// The tuners' seed.
@@ -70,6 +74,45 @@ impl RunRecord {
     }
 }
 
+/// The columns of the paper-versus-ours table: (key, short label, title).
+pub(crate) const COLUMNS: [(&str, &str, &str); 4] = [
+    (
+        "paper-method",
+        "paper's method",
+        "the paper's method (its Q/R, U = −KX + V Y_d, no feed-forward)",
+    ),
+    (
+        "feedforward",
+        "+ our feed-forward",
+        "ours: the paper's Q/R plus our dynamic feed-forward",
+    ),
+    (
+        "tuned",
+        "ACO-tuned",
+        "the paper's method with the Q/R tuned by the paper's ACO",
+    ),
+    (
+        "tuned-saturated",
+        "ACO-tuned, ±1.5 N m",
+        "the paper's method with the Q/R tuned by the paper's ACO, torques saturated at ±1.5 N m (tuning and run)",
+    ),
+];
+
+/// One of our numbers beside the paper's.
+#[derive(Debug, Clone, Serialize)]
+pub(crate) struct ComparisonCell {
+    /// Column key, one of [`COLUMNS`].
+    pub(crate) column: &'static str,
+    /// Our value (for the weights: the weights used).
+    pub(crate) ours: Option<f64>,
+    /// ours / paper.
+    pub(crate) ratio: Option<f64>,
+    /// The verdict, with its reason.
+    pub(crate) verdict: String,
+    /// Its band; `by-construction` and `not-applicable` cells are not counted.
+    pub(crate) band: Band,
+}
+
 /// One row of the paper-versus-ours table.
 #[derive(Debug, Clone, Serialize)]
 pub(crate) struct ComparisonRow {
@@ -85,19 +128,52 @@ pub(crate) struct ComparisonRow {
     pub(crate) source: &'static str,
     /// The paper's value.
     pub(crate) paper: f64,
-    /// Ours with the paper's Q/R (for the weights: the paper's value, used as given).
-    pub(crate) ours_paper_weights: Option<f64>,
-    /// Its verdict.
-    pub(crate) verdict_paper_weights: String,
-    /// Ours with the Q/R tuned by the paper's ACO.
-    pub(crate) ours_tuned_weights: Option<f64>,
-    /// Its verdict.
-    pub(crate) verdict_tuned_weights: String,
-    /// Ours with the Q/R tuned by the paper's ACO with the torques saturated at ±1.5 N m
-    /// (tuning and run alike).
-    pub(crate) ours_tuned_saturated: Option<f64>,
-    /// Its verdict.
-    pub(crate) verdict_tuned_saturated: String,
+    /// Ours, one cell per column of [`COLUMNS`], in that order.
+    pub(crate) cells: Vec<ComparisonCell>,
+}
+
+impl ComparisonRow {
+    /// The cell of column `index` of [`COLUMNS`].
+    pub(crate) fn cell(&self, index: usize) -> Option<&ComparisonCell> {
+        self.cells.get(index)
+    }
+}
+
+/// One paper number under one ablation (the paper's Q/R).
+#[derive(Debug, Clone, Serialize)]
+pub(crate) struct SweepCell {
+    /// Ablation key.
+    pub(crate) ablation: &'static str,
+    /// Our value.
+    pub(crate) ours: Option<f64>,
+    /// ours / paper.
+    pub(crate) ratio: Option<f64>,
+    /// Its band.
+    pub(crate) band: Band,
+}
+
+/// One paper number across the open choices, plant models and extensions: which of them
+/// move its verdict across a band.
+#[derive(Debug, Clone, Serialize)]
+pub(crate) struct SweepRow {
+    /// The comparison row's key.
+    pub(crate) key: &'static str,
+    /// The baseline's (the paper's method's) band.
+    pub(crate) baseline: Band,
+    /// One cell per ablation that applies to the row's trajectory, in [`Ablation::ALL`] order
+    /// (the baseline left out).
+    pub(crate) cells: Vec<SweepCell>,
+}
+
+impl SweepRow {
+    /// The ablations whose band differs from the baseline's (counted bands only).
+    pub(crate) fn movers(&self) -> Vec<&'static str> {
+        self.cells
+            .iter()
+            .filter(|c| c.band != self.baseline && c.band.counted() && self.baseline.counted())
+            .map(|c| c.ablation)
+            .collect()
+    }
 }
 
 /// One tuner.
@@ -134,6 +210,8 @@ pub(crate) struct TuningRecord {
 pub(crate) struct AblationRow {
     /// Ablation key.
     pub(crate) variant: &'static str,
+    /// Which part of the report it belongs to.
+    pub(crate) group: AblationGroup,
     /// What it changes.
     pub(crate) description: &'static str,
     /// Trajectory.
@@ -145,8 +223,10 @@ pub(crate) struct AblationRow {
 /// One row of the sensitivity table.
 #[derive(Debug, Clone, Serialize)]
 pub(crate) struct SensitivityRow {
-    /// a + b, m.
-    pub(crate) half_span: f64,
+    /// a, m.
+    pub(crate) half_length: f64,
+    /// b, m.
+    pub(crate) half_width: f64,
     /// m_w, kg.
     pub(crate) wheel_mass: f64,
     /// Run keys of the circle and the figure-eight.
@@ -166,6 +246,10 @@ pub(crate) struct Results {
     pub(crate) ablations: Vec<AblationRow>,
     /// The sensitivity table.
     pub(crate) sensitivity: Vec<SensitivityRow>,
+    /// Every comparable paper number across the ablations.
+    pub(crate) sweep: Vec<SweepRow>,
+    /// The loop-gain sweep: (factor s, run keys of the circle and the figure-eight), R / s.
+    pub(crate) gain_sweep: Vec<(f64, [String; 2])>,
     /// Every run.
     pub(crate) runs: Vec<RunRecord>,
     /// The robustness study and the sampled-data comparison on the circle.
@@ -208,6 +292,8 @@ impl Results {
             error_windows: WINDOW_STARTS,
             velocity_window: VELOCITY_WINDOW_START,
             torque_bound: PAPER_TORQUE_BOUND,
+            model: circle.robot.variant.as_str(),
+            feedforward: hybrid.feedforward,
             tuning_horizon: TUNING_HORIZON,
             seed: SEED,
         };
@@ -222,6 +308,12 @@ impl Results {
         runs.extend(
             fixed
                 .sensitivity
+                .iter()
+                .map(|(_, o)| RunRecord::from_outcome(o)),
+        );
+        runs.extend(
+            fixed
+                .gain_sweep
                 .iter()
                 .map(|(_, o)| RunRecord::from_outcome(o)),
         );
@@ -245,10 +337,15 @@ impl Results {
                 .and_then(|(_, o)| o.summary.as_ref().ok())
         };
 
-        let mut comparison = Vec::new();
+        let with_ff = |track: Track| {
+            fixed
+                .ablation(Ablation::WithFeedforward, track)
+                .and_then(|o| o.summary.as_ref().ok())
+        };
         let saturated_aco = tuned.methods.iter().find(|m| m.name == "graph-saturated");
+        let mut comparison = Vec::new();
         for number in paper::numbers() {
-            let (ours_paper, ours_tuned, ours_saturated) = match (number.measure, number.track) {
+            let cells = match (number.measure, number.track) {
                 (Measure::Weight { index }, _) => {
                     let weight = |m: &TunedMethod| {
                         if index < 4 {
@@ -257,26 +354,58 @@ impl Results {
                             m.r[index - 4]
                         }
                     };
-                    (
-                        Some(number.value),
+                    let given = || Some(number.value);
+                    [
+                        given(),
+                        given(),
                         paper_aco.map(weight),
                         saturated_aco.map(weight),
-                    )
+                    ]
+                    .into_iter()
+                    .zip(COLUMNS)
+                    .enumerate()
+                    .map(|(i, (ours, (column, _, _)))| ComparisonCell {
+                        column,
+                        ours,
+                        ratio: None,
+                        verdict: if i < 2 {
+                            "— (used as given)".to_owned()
+                        } else {
+                            "n/a".to_owned()
+                        },
+                        band: Band::NotApplicable,
+                    })
+                    .collect()
                 }
                 (measure, Some(track)) => {
-                    let ours_paper = paper::ours(measure, baseline(track)?);
                     let ours_of = |m: Option<&TunedMethod>| {
                         m.and_then(|m| tuned_run(m.name, track))
                             .and_then(|run| paper::ours(measure, run))
                     };
-                    (ours_paper, ours_of(paper_aco), ours_of(saturated_aco))
+                    let values = [
+                        paper::ours(measure, baseline(track)?),
+                        with_ff(track).and_then(|r| paper::ours(measure, r)),
+                        ours_of(paper_aco),
+                        ours_of(saturated_aco),
+                    ];
+                    values
+                        .into_iter()
+                        .zip(COLUMNS)
+                        .map(|(ours, (column, _, _))| {
+                            let saturated = column == "tuned-saturated";
+                            let verdict = paper::verdict(&number, ours);
+                            let clipped = paper::by_construction(&number, saturated);
+                            ComparisonCell {
+                                column,
+                                ours,
+                                ratio: paper::ratio(&number, ours),
+                                band: Band::of(&verdict, clipped),
+                                verdict,
+                            }
+                        })
+                        .collect()
                 }
-                (_, None) => (None, None, None),
-            };
-            let verdict_paper = if matches!(number.measure, Measure::Weight { .. }) {
-                "— (used as given)".to_owned()
-            } else {
-                paper::verdict(&number, ours_paper)
+                (_, None) => Vec::new(),
             };
             comparison.push(ComparisonRow {
                 key: number.key,
@@ -285,12 +414,40 @@ impl Results {
                 unit: number.unit,
                 source: number.source,
                 paper: number.value,
-                ours_paper_weights: ours_paper,
-                verdict_paper_weights: verdict_paper,
-                ours_tuned_weights: ours_tuned,
-                verdict_tuned_weights: paper::verdict(&number, ours_tuned),
-                ours_tuned_saturated: ours_saturated,
-                verdict_tuned_saturated: paper::verdict(&number, ours_saturated),
+                cells,
+            });
+        }
+
+        let mut sweep = Vec::new();
+        for number in paper::numbers() {
+            let Some(track) = number.track else {
+                continue;
+            };
+            let band_of = |ablation: Ablation| {
+                let run = fixed
+                    .ablation(ablation, track)
+                    .and_then(|o| o.summary.as_ref().ok());
+                let ours = run.and_then(|r| paper::ours(number.measure, r));
+                let saturated = ablation == Ablation::Saturated;
+                let band = Band::of(
+                    &paper::verdict(&number, ours),
+                    paper::by_construction(&number, saturated),
+                );
+                SweepCell {
+                    ablation: ablation.key(),
+                    ours,
+                    ratio: paper::ratio(&number, ours),
+                    band,
+                }
+            };
+            sweep.push(SweepRow {
+                key: number.key,
+                baseline: band_of(Ablation::Baseline).band,
+                cells: Ablation::ALL
+                    .into_iter()
+                    .filter(|a| *a != Ablation::Baseline && a.applies_to(track))
+                    .map(band_of)
+                    .collect(),
             });
         }
 
@@ -322,6 +479,7 @@ impl Results {
             .iter()
             .map(|(a, o)| AblationRow {
                 variant: a.key(),
+                group: a.group(),
                 description: a.description(),
                 trajectory: o.track.key(),
                 run: o.key.clone(),
@@ -332,10 +490,19 @@ impl Results {
             .chunks(2)
             .filter_map(|pair| match pair {
                 [(p, c), (_, i)] => Some(SensitivityRow {
-                    half_span: p.half_span,
+                    half_length: p.half_length,
+                    half_width: p.half_width,
                     wheel_mass: p.wheel_mass,
                     runs: [c.key.clone(), i.key.clone()],
                 }),
+                _ => None,
+            })
+            .collect();
+        let gain_sweep = fixed
+            .gain_sweep
+            .chunks(2)
+            .filter_map(|pair| match pair {
+                [(f, c), (_, i)] => Some((*f, [c.key.clone(), i.key.clone()])),
                 _ => None,
             })
             .collect();
@@ -345,6 +512,8 @@ impl Results {
             tuning,
             ablations,
             sensitivity,
+            sweep,
+            gain_sweep,
             runs,
             robustness,
         })
@@ -360,51 +529,64 @@ impl Results {
         self.run(key).and_then(|r| r.summary.as_ref())
     }
 
-    /// How many comparison rows got each verdict (by its first word: agrees, same order,
-    /// differs) in `column`: 0 = the paper's Q/R, 1 = ACO-tuned, 2 = ACO-tuned under ±1.5 N m;
-    /// n/a rows are left out.
-    pub(crate) fn verdict_counts(&self, column: usize) -> [usize; 3] {
+    /// How many of `rows` got each counted band (agrees, same order, differs) in column
+    /// `index` of [`COLUMNS`]; by-construction and n/a cells are left out.
+    pub(crate) fn verdict_counts<'a>(
+        rows: impl IntoIterator<Item = &'a ComparisonRow>,
+        index: usize,
+    ) -> [usize; 3] {
         let mut counts = [0; 3];
-        for row in &self.comparison {
-            let verdict = match column {
-                0 => &row.verdict_paper_weights,
-                1 => &row.verdict_tuned_weights,
-                _ => &row.verdict_tuned_saturated,
-            };
-            if verdict.starts_with("agrees") {
-                counts[0] += 1;
-            } else if verdict.starts_with("same order") {
-                counts[1] += 1;
-            } else if verdict.starts_with("differs") {
-                counts[2] += 1;
+        for cell in rows.into_iter().filter_map(|r| r.cell(index)) {
+            match cell.band {
+                Band::Agrees => counts[0] += 1,
+                Band::SameOrder => counts[1] += 1,
+                Band::Differs => counts[2] += 1,
+                Band::ByConstruction | Band::NotApplicable => {}
             }
         }
         counts
     }
 
-    /// One sentence: the verdict counts of every column.
+    /// Rows true by construction in column `index`.
+    pub(crate) fn by_construction_count(&self, index: usize) -> usize {
+        self.comparison
+            .iter()
+            .filter_map(|r| r.cell(index))
+            .filter(|c| c.band == Band::ByConstruction)
+            .count()
+    }
+
+    /// One sentence: the verdict counts of every column over all comparison rows (the ones the
+    /// README and the report both show).
     pub(crate) fn verdict_summary(&self) -> String {
-        let [a, s, d] = self.verdict_counts(0);
-        let [ta, ts, td] = self.verdict_counts(1);
-        let [sa, ss, sd] = self.verdict_counts(2);
-        let part = |agree: usize, same: usize, differ: usize| {
+        let part = |index: usize| {
+            let [agree, same, differ] = Results::verdict_counts(&self.comparison, index);
             let verb = |n: usize, one: &str, many: &str| {
                 format!("{n} {}", if n == 1 { one } else { many })
             };
             format!(
-                "{}, {} of the same order and {}",
+                "{} {}: {}, {} of the same order, {}",
+                COLUMNS[index].1,
+                agree + same + differ,
                 verb(agree, "agrees", "agree"),
                 verb(same, "is", "are"),
                 verb(differ, "differs", "differ")
             )
         };
+        let (comparable, constructed) = (
+            self.comparison
+                .iter()
+                .filter(|r| r.trajectory != "weights")
+                .count(),
+            self.by_construction_count(0),
+        );
         format!(
-            "Of the paper's {} comparable numbers, with the paper's Q/R {}; with the ACO-tuned \
-             Q/R {}; with the Q/R tuned under the paper's ±1.5 N m torque bound {}.",
-            a + s + d,
-            part(a, s, d),
-            part(ta, ts, td),
-            part(sa, ss, sd)
+            "Of the paper's {comparable} comparable numbers, {constructed} hold by construction (the reference's own speeds) and are not counted; under ±1.5 N m saturation {} more (a clipped peak torque) are not counted either. Counted, of the rows left: {}; {}; {}; {}.",
+            self.by_construction_count(3) - constructed,
+            part(0),
+            part(1),
+            part(2),
+            part(3)
         )
     }
 

@@ -6,9 +6,10 @@ use std::path::Path;
 use std::time::Instant;
 
 use anyhow::{Context, Result};
-use mecanum::scenario::{ControllerSpec, Scenario};
+use mecanum::scenario::{ControllerSpec, Scenario, TrajectorySpec};
 use mecanum_model::{ModelVariant, Robot, RobotParams};
 use mecanum_sim::{HybridLqr, LogRow, LqrDesign, Recording, SimulationOutput, simulate};
+use mecanum_trajectories::{Heading, Trajectory};
 use rayon::prelude::*;
 
 use crate::analysis::{PAPER_TORQUE_BOUND, RunSummary};
@@ -83,54 +84,131 @@ impl Scenarios {
     }
 }
 
-/// One ablation: a named change of the baseline scenario.
+/// Which part of the report an ablation belongs to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub(crate) enum AblationGroup {
+    /// The paper's method, literally.
+    PaperMethod,
+    /// Another plant model (the controller has no feed-forward, so its design sees the plant
+    /// only through the wheel-space inertia, which the three models share when m_w = 0).
+    PlantModel,
+    /// A choice the paper leaves open.
+    OpenChoice,
+    /// Something the paper does not describe: ours.
+    Extension,
+}
+
+/// One ablation: a named change of the baseline scenario (the paper's method).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum Ablation {
-    /// The scenario files as they are: the paper's Q and R, start at rest, feed-forward on.
+    /// The scenario files as they are: the paper's method literally. The paper's Q and R,
+    /// U = −KX + V Y_d (equation 28) without feed-forward, the nonholonomic plant, start at
+    /// rest at the paper's initial pose.
     Baseline,
-    /// Without the dynamic-model feed-forward.
-    NoFeedforward,
+    /// Plant and design model: the paper's Lagrangian with the constraint substituted
+    /// (`paper-lagrangian`).
+    PaperLagrangianPlant,
     /// Plant and design model with equations 13–17 as printed.
-    AsPrinted,
+    AsPrintedPlant,
     /// Start at the desired velocity instead of at rest.
     StartOnSpeed,
     /// Start at the desired velocity, with the RK4 step (and controller sample period)
     /// halved to 0.5 ms: shows which errors are discretization errors.
     StartOnSpeedHalfStep,
-    /// Plant with equations 13–17 as printed, controller designed on the derived model: the
-    /// model mismatch a controller built from the printed equations would meet on a real robot.
-    MismatchAsPrintedPlant,
     /// Controller sampled every 10 ms (zero-order hold) with the discrete LQR design at that
-    /// period, instead of every 1 ms step.
+    /// period, instead of every 1 ms step (Simulink's sample time is not given).
     Sampled10ms,
+    /// Outer-loop gain K_p = 2 /s instead of 5 /s (the paper gives none).
+    KinematicGainLow,
+    /// Outer-loop gain K_p = 10 /s.
+    KinematicGainHigh,
+    /// Figure-eight only: the desired heading fixed at its initial value instead of tangent.
+    HeadingFixed,
+    /// Figure-eight only: start at rest at the origin with heading 0 instead of on the
+    /// reference's initial pose (the paper gives no initial pose for it).
+    StartAtOriginHeadingZero,
     /// Per-wheel torque saturation at the paper's ±1.5 N m.
     Saturated,
+    /// Ours: the dynamic-model feed-forward added to the paper's law.
+    WithFeedforward,
+    /// Ours, with a model mismatch: the feed-forward and design from the nonholonomic model,
+    /// the plant following the printed equations 13–17.
+    FeedforwardAsPrintedPlant,
+    /// Ours, with the paper's model: the feed-forward and design from the paper-lagrangian
+    /// model, the plant nonholonomic (the paper's controller on a physically correct robot).
+    FeedforwardPaperLagrangianDesign,
 }
 
 impl Ablation {
-    /// Every ablation, in table order.
-    pub(crate) const ALL: [Ablation; 8] = [
+    /// Every ablation, in table order: the paper's method, the open choices, the other plant
+    /// models, our extensions.
+    pub(crate) const ALL: [Ablation; 14] = [
         Ablation::Baseline,
-        Ablation::NoFeedforward,
-        Ablation::AsPrinted,
-        Ablation::MismatchAsPrintedPlant,
         Ablation::StartOnSpeed,
         Ablation::StartOnSpeedHalfStep,
         Ablation::Sampled10ms,
+        Ablation::KinematicGainLow,
+        Ablation::KinematicGainHigh,
+        Ablation::HeadingFixed,
+        Ablation::StartAtOriginHeadingZero,
         Ablation::Saturated,
+        Ablation::PaperLagrangianPlant,
+        Ablation::AsPrintedPlant,
+        Ablation::WithFeedforward,
+        Ablation::FeedforwardAsPrintedPlant,
+        Ablation::FeedforwardPaperLagrangianDesign,
     ];
 
     /// Key used in results.json and the golden file.
     pub(crate) fn key(self) -> &'static str {
         match self {
             Ablation::Baseline => "baseline",
-            Ablation::NoFeedforward => "no-feedforward",
-            Ablation::AsPrinted => "as-printed",
+            Ablation::PaperLagrangianPlant => "paper-lagrangian",
+            Ablation::AsPrintedPlant => "as-printed",
             Ablation::StartOnSpeed => "start-on-speed",
             Ablation::StartOnSpeedHalfStep => "start-on-speed-half-step",
-            Ablation::MismatchAsPrintedPlant => "mismatch-as-printed-plant",
             Ablation::Sampled10ms => "sampled-10ms",
+            Ablation::KinematicGainLow => "kp-2",
+            Ablation::KinematicGainHigh => "kp-10",
+            Ablation::HeadingFixed => "heading-fixed",
+            Ablation::StartAtOriginHeadingZero => "start-at-origin",
             Ablation::Saturated => "saturated",
+            Ablation::WithFeedforward => "feedforward",
+            Ablation::FeedforwardAsPrintedPlant => "feedforward-as-printed-plant",
+            Ablation::FeedforwardPaperLagrangianDesign => "feedforward-paper-lagrangian-design",
+        }
+    }
+
+    /// A short label for table headers.
+    pub(crate) fn label(self) -> &'static str {
+        match self {
+            Ablation::Baseline => "paper's method",
+            Ablation::PaperLagrangianPlant => "paper-lagrangian plant",
+            Ablation::AsPrintedPlant => "as-printed plant",
+            Ablation::StartOnSpeed => "on speed",
+            Ablation::StartOnSpeedHalfStep => "on speed, h/2",
+            Ablation::Sampled10ms => "10 ms sampling",
+            Ablation::KinematicGainLow => "K_p = 2",
+            Ablation::KinematicGainHigh => "K_p = 10",
+            Ablation::HeadingFixed => "fixed heading",
+            Ablation::StartAtOriginHeadingZero => "start (0, 0, 0)",
+            Ablation::Saturated => "±1.5 N m",
+            Ablation::WithFeedforward => "+ feed-forward (ours)",
+            Ablation::FeedforwardAsPrintedPlant => "+ FF, as-printed plant",
+            Ablation::FeedforwardPaperLagrangianDesign => "+ FF from paper-lagrangian",
+        }
+    }
+
+    /// Which part of the report it belongs to.
+    pub(crate) fn group(self) -> AblationGroup {
+        match self {
+            Ablation::Baseline => AblationGroup::PaperMethod,
+            Ablation::PaperLagrangianPlant | Ablation::AsPrintedPlant => AblationGroup::PlantModel,
+            Ablation::WithFeedforward
+            | Ablation::FeedforwardAsPrintedPlant
+            | Ablation::FeedforwardPaperLagrangianDesign => AblationGroup::Extension,
+            _ => AblationGroup::OpenChoice,
         }
     }
 
@@ -138,24 +216,50 @@ impl Ablation {
     pub(crate) fn description(self) -> &'static str {
         match self {
             Ablation::Baseline => {
-                "baseline: paper's Q/R, derived model, feed-forward, start at rest"
+                "the paper's method: paper's Q/R, U = −KX + V Y_d (no feed-forward), nonholonomic plant, start at rest"
             }
-            Ablation::NoFeedforward => "without the dynamic feed-forward",
-            Ablation::AsPrinted => {
+            Ablation::PaperLagrangianPlant => {
+                "`paper-lagrangian` model (constraint substituted, eq. 9) as plant and design model"
+            }
+            Ablation::AsPrintedPlant => {
                 "`as-printed` model (eqs. 13–17 verbatim) as plant and design model"
             }
             Ablation::StartOnSpeed => "start at the desired velocity instead of at rest",
             Ablation::StartOnSpeedHalfStep => {
                 "start at the desired velocity, RK4 step and control period 0.5 ms"
             }
-            Ablation::MismatchAsPrintedPlant => {
-                "model mismatch: `as-printed` plant, controller designed on the derived model"
-            }
             Ablation::Sampled10ms => {
                 "controller sampled every 10 ms (zero-order hold, discrete LQR design)"
             }
+            Ablation::KinematicGainLow => "outer-loop gain K_p = 2 /s (instead of 5 /s)",
+            Ablation::KinematicGainHigh => "outer-loop gain K_p = 10 /s (instead of 5 /s)",
+            Ablation::HeadingFixed => {
+                "figure-eight: desired heading fixed at its initial value instead of tangent"
+            }
+            Ablation::StartAtOriginHeadingZero => {
+                "figure-eight: start at rest at (0, 0, 0) instead of the reference's initial pose"
+            }
             Ablation::Saturated => "torque saturation at ±1.5 N m",
+            Ablation::WithFeedforward => "ours: dynamic-model feed-forward added",
+            Ablation::FeedforwardAsPrintedPlant => {
+                "ours, mismatched: feed-forward and design from the nonholonomic model, `as-printed` plant"
+            }
+            Ablation::FeedforwardPaperLagrangianDesign => {
+                "ours, mismatched: feed-forward and design from the `paper-lagrangian` model, nonholonomic plant"
+            }
         }
+    }
+
+    /// Whether the ablation changes anything on `track` (the figure-eight's heading and
+    /// initial pose are open; the circle's are the paper's).
+    pub(crate) fn applies_to(self, track: Track) -> bool {
+        !matches!(
+            (self, track),
+            (
+                Ablation::HeadingFixed | Ablation::StartAtOriginHeadingZero,
+                Track::Circle
+            )
+        )
     }
 
     /// Puts the initial state on the reference at t = 0, at the reference velocity.
@@ -165,32 +269,55 @@ impl Ablation {
         s.initial.q_dot = start.velocity;
     }
 
+    /// Edits the hybrid controller's settings (the paper's scenarios all use it).
+    fn hybrid(s: &mut Scenario, edit: impl FnOnce(&mut mecanum_sim::HybridLqrSettings)) {
+        if let ControllerSpec::HybridLqr(settings) = &mut s.controller {
+            edit(settings);
+        }
+    }
+
     /// The baseline scenario changed by this ablation.
     pub(crate) fn apply(self, base: &Scenario) -> Scenario {
         let mut s = base.clone();
         match self {
             Ablation::Baseline => {}
-            Ablation::NoFeedforward => {
-                if let ControllerSpec::HybridLqr(settings) = &mut s.controller {
-                    settings.feedforward = false;
-                }
-            }
-            Ablation::AsPrinted => s.robot.variant = ModelVariant::AsPrinted,
+            Ablation::PaperLagrangianPlant => s.robot.variant = ModelVariant::PaperLagrangian,
+            Ablation::AsPrintedPlant => s.robot.variant = ModelVariant::AsPrinted,
             Ablation::StartOnSpeed => Ablation::start_on_speed(&mut s),
             Ablation::StartOnSpeedHalfStep => {
                 Ablation::start_on_speed(&mut s);
                 s.simulation.step /= 2.0;
             }
-            Ablation::MismatchAsPrintedPlant => s.robot.variant = ModelVariant::AsPrinted,
             Ablation::Sampled10ms => {
                 s.simulation.control_period = Some(SAMPLED_PERIOD);
-                if let ControllerSpec::HybridLqr(settings) = &mut s.controller {
-                    settings.design = LqrDesign::Discrete {
+                Ablation::hybrid(&mut s, |h| {
+                    h.design = LqrDesign::Discrete {
                         period: SAMPLED_PERIOD,
                     };
+                });
+            }
+            Ablation::KinematicGainLow => Ablation::hybrid(&mut s, |h| h.kinematic_gain = [2.0; 3]),
+            Ablation::KinematicGainHigh => {
+                Ablation::hybrid(&mut s, |h| h.kinematic_gain = [10.0; 3]);
+            }
+            Ablation::HeadingFixed => {
+                if let TrajectorySpec::Infinity(curve) = &mut s.trajectory {
+                    let initial = curve.reference(0.0).pose[2];
+                    curve.heading = Heading::Fixed(initial);
                 }
             }
+            Ablation::StartAtOriginHeadingZero => {
+                s.initial.q = nalgebra::Vector3::zeros();
+                s.initial.q_dot = nalgebra::Vector3::zeros();
+            }
             Ablation::Saturated => s.simulation.torque_limit = Some(PAPER_TORQUE_BOUND),
+            Ablation::WithFeedforward | Ablation::FeedforwardPaperLagrangianDesign => {
+                Ablation::hybrid(&mut s, |h| h.feedforward = true);
+            }
+            Ablation::FeedforwardAsPrintedPlant => {
+                Ablation::hybrid(&mut s, |h| h.feedforward = true);
+                s.robot.variant = ModelVariant::AsPrinted;
+            }
         }
         s
     }
@@ -198,7 +325,11 @@ impl Ablation {
     /// The model the controller is designed on when it is not the plant (`None`: the plant's).
     pub(crate) fn design_model(self, base: &Scenario) -> Option<RobotParams> {
         match self {
-            Ablation::MismatchAsPrintedPlant => Some(base.robot),
+            Ablation::FeedforwardAsPrintedPlant => Some(base.robot),
+            Ablation::FeedforwardPaperLagrangianDesign => Some(RobotParams {
+                variant: ModelVariant::PaperLagrangian,
+                ..base.robot
+            }),
             _ => None,
         }
     }
@@ -207,50 +338,71 @@ impl Ablation {
 /// Controller sample period of the [`Ablation::Sampled10ms`] run, s.
 pub(crate) const SAMPLED_PERIOD: f64 = 0.01;
 
-/// a + b values of the sensitivity grid, m (the scenarios' default is 0.35: a = 0.2, b = 0.15).
-pub(crate) const HALF_SPANS: [f64; 3] = [0.25, 0.35, 0.45];
+/// a (half wheelbase) values of the sensitivity grid, m (the scenarios' default is 0.2).
+pub(crate) const HALF_LENGTHS: [f64; 3] = [0.15, 0.2, 0.25];
+/// b (half track) values of the sensitivity grid, m (the scenarios' default is 0.15).
+pub(crate) const HALF_WIDTHS: [f64; 3] = [0.1, 0.15, 0.2];
 /// Wheel masses of the sensitivity grid, kg (the scenarios' default is 0).
-pub(crate) const WHEEL_MASSES: [f64; 3] = [0.0, 0.25, 0.5];
+pub(crate) const WHEEL_MASSES: [f64; 2] = [0.0, 0.5];
 
 /// One point of the sensitivity grid.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct SensitivityPoint {
-    /// a + b, m (a and b scaled together from the scenario's a = 0.2, b = 0.15).
-    pub(crate) half_span: f64,
+    /// a, m.
+    pub(crate) half_length: f64,
+    /// b, m.
+    pub(crate) half_width: f64,
     /// m_w, kg.
     pub(crate) wheel_mass: f64,
 }
 
 impl SensitivityPoint {
-    /// Every grid point, a + b outer, m_w inner.
+    /// Every grid point, a outer, b middle, m_w inner. a and b vary separately: the
+    /// nonholonomic model's hub masses enter as 4 m_w (a² + b²), the kinematics as a + b.
     pub(crate) fn grid() -> Vec<SensitivityPoint> {
-        HALF_SPANS
-            .iter()
-            .flat_map(|&half_span| {
-                WHEEL_MASSES
-                    .iter()
-                    .map(move |&wheel_mass| SensitivityPoint {
-                        half_span,
+        let mut points = Vec::new();
+        for &half_length in &HALF_LENGTHS {
+            for &half_width in &HALF_WIDTHS {
+                for &wheel_mass in &WHEEL_MASSES {
+                    points.push(SensitivityPoint {
+                        half_length,
+                        half_width,
                         wheel_mass,
-                    })
-            })
-            .collect()
+                    });
+                }
+            }
+        }
+        points
     }
 
     /// The baseline scenario with these parameters (plant and design model alike).
     pub(crate) fn apply(self, base: &Scenario) -> Scenario {
         let mut s = base.clone();
-        let scale = self.half_span / (s.robot.half_length + s.robot.half_width);
-        s.robot.half_length *= scale;
-        s.robot.half_width *= scale;
+        s.robot.half_length = self.half_length;
+        s.robot.half_width = self.half_width;
         s.robot.wheel_mass = self.wheel_mass;
         s
     }
 
-    /// Key used in results.json and the golden file, e.g. `L0.35-mw0.25`.
+    /// Key used in results.json and the golden file, e.g. `a0.2-b0.15-mw0.5`.
     pub(crate) fn key(self) -> String {
-        format!("L{}-mw{}", self.half_span, self.wheel_mass)
+        format!(
+            "a{}-b{}-mw{}",
+            self.half_length, self.half_width, self.wheel_mass
+        )
     }
+}
+
+/// Factors s of the loop-gain sweep: the paper's Q with R / s. Only Q R⁻¹ enters the gain,
+/// so this walks the paper's weights along the one direction that matters for the objective.
+pub(crate) const GAIN_FACTORS: [f64; 7] = [0.01, 0.1, 1.0, 10.0, 100.0, 1000.0, 10000.0];
+
+/// The baseline scenario with R divided by `factor`.
+fn with_gain_factor(base: &Scenario, factor: f64) -> Option<Scenario> {
+    let ControllerSpec::HybridLqr(h) = &base.controller else {
+        return None;
+    };
+    base.with_weights(h.q, h.r.map(|r| r / factor)).ok()
 }
 
 /// A closed-loop run, finished: its summary (or why it failed) and, if kept, its log.
@@ -330,13 +482,16 @@ fn run_all(specs: Vec<RunSpec>) -> Vec<RunOutcome> {
         .collect()
 }
 
-/// The runs with fixed weights: ablations (baseline first) and the sensitivity grid.
+/// The runs with fixed weights: ablations (baseline first), the sensitivity grid and the
+/// loop-gain sweep.
 #[derive(Debug, Clone)]
 pub(crate) struct FixedRuns {
-    /// `ablation.track` for every ablation and track.
+    /// `ablation.track` for every ablation and the tracks it applies to.
     pub(crate) ablations: Vec<(Ablation, RunOutcome)>,
     /// Grid point and outcome for every sensitivity point and track.
     pub(crate) sensitivity: Vec<(SensitivityPoint, RunOutcome)>,
+    /// Gain factor and outcome for every factor of [`GAIN_FACTORS`] and track.
+    pub(crate) gain_sweep: Vec<(f64, RunOutcome)>,
 }
 
 impl FixedRuns {
@@ -349,21 +504,28 @@ impl FixedRuns {
     }
 }
 
-/// Runs the ablations and the sensitivity grid, all in one parallel batch.
+/// Which table a fixed run belongs to.
+enum Tag {
+    Ablation(Ablation),
+    Sensitivity(SensitivityPoint),
+    Gain(f64),
+}
+
+/// Runs the ablations, the sensitivity grid and the gain sweep, all in one parallel batch.
 pub(crate) fn run_fixed(base: &Scenarios) -> FixedRuns {
     let mut specs = Vec::new();
     let mut tags = Vec::new();
     for ablation in Ablation::ALL {
         for track in Track::BOTH {
+            if !ablation.applies_to(track) {
+                continue;
+            }
             specs.push(RunSpec {
                 key: format!("{}.{}", ablation.key(), track.key()),
                 track,
                 scenario: ablation.apply(base.get(track)),
                 design: ablation.design_model(base.get(track)),
-                keep_log: matches!(
-                    ablation,
-                    Ablation::Baseline | Ablation::MismatchAsPrintedPlant
-                ),
+                keep_log: matches!(ablation, Ablation::Baseline | Ablation::WithFeedforward),
             });
             tags.push(Tag::Ablation(ablation));
         }
@@ -380,23 +542,39 @@ pub(crate) fn run_fixed(base: &Scenarios) -> FixedRuns {
             tags.push(Tag::Sensitivity(point));
         }
     }
+    for factor in GAIN_FACTORS {
+        for track in Track::BOTH {
+            let key = format!("gain.x{factor}.{}", track.key());
+            match with_gain_factor(base.get(track), factor) {
+                Some(scenario) => {
+                    specs.push(RunSpec {
+                        key,
+                        track,
+                        scenario,
+                        design: None,
+                        keep_log: false,
+                    });
+                    tags.push(Tag::Gain(factor));
+                }
+                // R / factor stays finite and positive for these factors, so this cannot
+                // happen; reported, not hidden, should it anyway.
+                None => eprintln!("warning: {key}: the scenario's weights cannot be scaled"),
+            }
+        }
+    }
     let mut runs = FixedRuns {
         ablations: Vec::new(),
         sensitivity: Vec::new(),
+        gain_sweep: Vec::new(),
     };
     for (tag, outcome) in tags.into_iter().zip(run_all(specs)) {
         match tag {
             Tag::Ablation(a) => runs.ablations.push((a, outcome)),
             Tag::Sensitivity(p) => runs.sensitivity.push((p, outcome)),
+            Tag::Gain(f) => runs.gain_sweep.push((f, outcome)),
         }
     }
     runs
-}
-
-/// Which table a fixed run belongs to.
-enum Tag {
-    Ablation(Ablation),
-    Sensitivity(SensitivityPoint),
 }
 
 /// Each tuner's best weights on the full trajectories, `tuned-<method>.<track>`, in the
@@ -456,7 +634,7 @@ mod tests {
     }
 
     /// A separate design model equal to the plant is the scenario's own run, bit for bit; a
-    /// different one (the mismatch ablation) changes the run.
+    /// different one (the mismatch ablations) changes the run.
     #[test]
     fn design_override_is_the_plant_when_equal() {
         let base = short_circle();
@@ -465,16 +643,19 @@ mod tests {
         assert_eq!(own.metrics, same.metrics);
         assert_eq!(own.log, same.log);
 
-        let mismatch = Ablation::MismatchAsPrintedPlant;
-        let run = spec(mismatch.apply(&base), mismatch.design_model(&base))
-            .run()
-            .unwrap();
-        let matched = Ablation::AsPrinted
+        let with_ff = Ablation::WithFeedforward
             .apply(&base)
             .run(Recording::MetricsOnly)
             .unwrap();
-        assert_ne!(run.metrics.objective, own.metrics.objective);
-        assert_ne!(run.metrics.objective, matched.metrics.objective);
+        for mismatch in [
+            Ablation::FeedforwardAsPrintedPlant,
+            Ablation::FeedforwardPaperLagrangianDesign,
+        ] {
+            let run = spec(mismatch.apply(&base), mismatch.design_model(&base))
+                .run()
+                .unwrap();
+            assert_ne!(run.metrics.objective, with_ff.metrics.objective);
+        }
     }
 
     /// Every ablation changes exactly what it says on the scenario.
@@ -485,9 +666,15 @@ mod tests {
             ControllerSpec::HybridLqr(h) => h,
             ControllerSpec::OpenLoop(_) => panic!("not hybrid"),
         };
-        assert!(!hybrid(&Ablation::NoFeedforward.apply(&base)).feedforward);
+        // The paper's method: no feed-forward in the scenario files' defaults here either.
+        assert!(!hybrid(&base).feedforward);
+        assert!(hybrid(&Ablation::WithFeedforward.apply(&base)).feedforward);
         assert_eq!(
-            Ablation::AsPrinted.apply(&base).robot.variant,
+            Ablation::PaperLagrangianPlant.apply(&base).robot.variant,
+            ModelVariant::PaperLagrangian
+        );
+        assert_eq!(
+            Ablation::AsPrintedPlant.apply(&base).robot.variant,
             ModelVariant::AsPrinted
         );
         let on_speed = Ablation::StartOnSpeed.apply(&base);
@@ -508,28 +695,80 @@ mod tests {
             }
         );
         assert_eq!(
+            hybrid(&Ablation::KinematicGainLow.apply(&base)).kinematic_gain,
+            [2.0; 3]
+        );
+        assert_eq!(
+            hybrid(&Ablation::KinematicGainHigh.apply(&base)).kinematic_gain,
+            [10.0; 3]
+        );
+        assert_eq!(
             Ablation::Saturated.apply(&base).simulation.torque_limit,
             Some(PAPER_TORQUE_BOUND)
         );
+        let mismatch = Ablation::FeedforwardPaperLagrangianDesign;
+        assert_eq!(
+            mismatch.design_model(&base).map(|p| p.variant),
+            Some(ModelVariant::PaperLagrangian)
+        );
+        assert_eq!(
+            mismatch.apply(&base).robot.variant,
+            ModelVariant::Nonholonomic
+        );
         assert_eq!(Ablation::Baseline.apply(&base).robot, base.robot);
         assert!(Ablation::Baseline.design_model(&base).is_none());
+        assert!(!Ablation::HeadingFixed.applies_to(Track::Circle));
+        assert!(Ablation::HeadingFixed.applies_to(Track::Infinity));
     }
 
-    /// The sensitivity points keep a : b and set a + b and m_w exactly (up to one rounding).
+    /// The figure-eight's open choices edit its trajectory and initial state.
     #[test]
-    fn sensitivity_points_scale_a_and_b_together() {
+    fn figure_eight_choices_edit_heading_and_start() {
+        let text = "[trajectory]\nkind = \"infinity\"\n[controller]\nfeedforward = false\n\
+                    [simulation]\nduration = 1.0\nsettling_time = 0.5\n";
+        let base = Scenario::from_toml_str(text, "eight.toml", Path::new(".")).unwrap();
+        let fixed = Ablation::HeadingFixed.apply(&base);
+        let start = base.trajectory.trajectory().reference(0.0).pose[2];
+        for t in [0.0, 1.0, 7.0] {
+            assert_eq!(fixed.trajectory.trajectory().reference(t).pose[2], start);
+        }
+        let origin = Ablation::StartAtOriginHeadingZero.apply(&base);
+        assert_eq!(origin.initial.q, nalgebra::Vector3::zeros());
+    }
+
+    /// The sensitivity points set a, b and m_w exactly, independently.
+    #[test]
+    fn sensitivity_points_set_a_and_b_separately() {
         let base = short_circle();
-        let ratio = base.robot.half_length / base.robot.half_width;
-        for point in SensitivityPoint::grid() {
+        let grid = SensitivityPoint::grid();
+        assert_eq!(grid.len(), 18);
+        for point in &grid {
             let s = point.apply(&base);
-            let sum = s.robot.half_length + s.robot.half_width;
-            assert!((sum - point.half_span).abs() <= 4.0 * f64::EPSILON * point.half_span);
-            assert!(
-                (s.robot.half_length / s.robot.half_width - ratio).abs()
-                    <= 4.0 * f64::EPSILON * ratio
-            );
+            assert_eq!(s.robot.half_length, point.half_length);
+            assert_eq!(s.robot.half_width, point.half_width);
             assert_eq!(s.robot.wheel_mass, point.wheel_mass);
         }
-        assert_eq!(SensitivityPoint::grid().len(), 9);
+        // Two points with the same a + b but different a: only the hub masses tell them apart.
+        let same_sum: Vec<_> = grid
+            .iter()
+            .filter(|p| (p.half_length + p.half_width - 0.35).abs() < 1e-12 && p.wheel_mass > 0.0)
+            .collect();
+        assert!(same_sum.len() >= 2);
+    }
+
+    /// The gain sweep divides R only.
+    #[test]
+    fn gain_factor_divides_r() {
+        let base = short_circle();
+        let scaled = with_gain_factor(&base, 10.0).unwrap();
+        let (ControllerSpec::HybridLqr(a), ControllerSpec::HybridLqr(b)) =
+            (base.controller, scaled.controller)
+        else {
+            panic!("not hybrid");
+        };
+        assert_eq!(a.q, b.q);
+        for i in 0..4 {
+            assert_eq!(b.r[i], a.r[i] / 10.0);
+        }
     }
 }
