@@ -8,7 +8,7 @@ use crate::dense::Dense;
 use crate::solution::RiccatiSolution;
 use crate::stabilizable::explain;
 use crate::subspace::{Stability, Subspace};
-use crate::tolerance::residual_bound;
+use crate::tolerance::{residual_bound_measured, solution_symmetry_tolerance};
 use crate::validate::Validated;
 
 /// How the solve went, reported with the answer.
@@ -20,10 +20,15 @@ pub(crate) struct Diagnostics {
     u11_reciprocal_condition: f64,
     /// QR sweeps of the Schur iteration.
     sweeps: usize,
-    /// The power-of-two balance of the off-diagonal blocks.
+    /// The power-of-two balance of the off-diagonal blocks (relative to the caller's weights).
     beta: f64,
+    /// Relative asymmetry of U₂₁U₁₁⁻¹ before symmetrization.
+    asymmetry: f64,
     /// Newton refinement steps taken after the Schur solution.
     pub(crate) newton_steps: usize,
+    /// Measured rounding amplification of the residual (1 when not measured: the residual
+    /// was already at the plain refinement target).
+    pub(crate) amplification: f64,
 }
 
 impl Diagnostics {
@@ -34,21 +39,27 @@ impl Diagnostics {
             u11_reciprocal_condition: subspace.u11_reciprocal_condition,
             sweeps: subspace.sweeps,
             beta,
+            asymmetry: subspace.asymmetry,
             newton_steps: 0,
+            amplification: 1.0,
         }
     }
 }
 
 /// Checks the candidate (P, K) of the equation whose stable region is `region`
 /// ([`Stability::LeftHalfPlane`] for the CARE, [`Stability::UnitDisc`] for the DARE) and
-/// returns it as a [`RiccatiSolution`].
+/// returns it as a [`RiccatiSolution`]. `v` is the caller's data (P, K and the residual
+/// refer to it), `balanced` the scaled copy the solver worked on, used to explain a failure
+/// (the stabilizability test is better posed in balanced coordinates).
 ///
 /// # Errors
 /// [`LqrError::ClosedLoopUnstable`] (or the stabilizability explanation of it) when A − BK is
 /// not stable, [`LqrError::SchurDidNotConverge`] when its eigenvalues cannot be computed,
-/// [`LqrError::ResidualTooLarge`] when the residual exceeds [`residual_bound`].
+/// [`LqrError::SolutionNotSymmetric`] or [`LqrError::ResidualTooLarge`] when the residual
+/// exceeds [`residual_bound_measured`] (the former when U₂₁U₁₁⁻¹ was more asymmetric than the
+/// conditioning of U₁₁ explains, see [`solution_symmetry_tolerance`]).
 pub(crate) fn accept(
-    v: &Validated,
+    (v, balanced): (&Validated, &Validated),
     region: Stability,
     p: Dense,
     k: Dense,
@@ -56,7 +67,7 @@ pub(crate) fn accept(
     diagnostics: Diagnostics,
 ) -> Result<RiccatiSolution, LqrError> {
     let closed_loop = v.a.add_scaled(-1.0, &v.b.mul(&k));
-    let eigenvalues = eigenvalues_of(&closed_loop).map_err(|e| explain(v, region, e))?;
+    let eigenvalues = eigenvalues_of(&closed_loop).map_err(|e| explain(balanced, region, e))?;
     // The largest real part (continuous) or modulus (discrete); the comparisons are written
     // `!(x < bound)` so that NaN is refused too.
     let (worst, stable) = match region {
@@ -73,10 +84,22 @@ pub(crate) fn accept(
         }
     };
     if !stable {
-        return Err(explain(v, region, LqrError::ClosedLoopUnstable { worst }));
+        return Err(explain(
+            balanced,
+            region,
+            LqrError::ClosedLoopUnstable { worst },
+        ));
     }
-    let bound = residual_bound(v.a.rows());
+    let n = v.a.rows();
+    let bound = residual_bound_measured(n, diagnostics.amplification);
     if !(residual <= bound) {
+        let tolerance = solution_symmetry_tolerance(n, diagnostics.u11_reciprocal_condition);
+        if !(diagnostics.asymmetry <= tolerance) {
+            return Err(LqrError::SolutionNotSymmetric {
+                asymmetry: diagnostics.asymmetry,
+                tolerance,
+            });
+        }
         return Err(LqrError::ResidualTooLarge { residual, bound });
     }
     Ok(RiccatiSolution {

@@ -9,9 +9,18 @@
 //! solutions are related by P = E⁻¹P_bE⁻¹ (the same for the discrete equation).
 
 use crate::dense::Dense;
+use crate::validate::Validated;
 
 /// Most balancing sweeps; Parlett–Reinsch converges in a handful.
 const MAX_SWEEPS: usize = 100;
+
+/// Largest |t_i| of a balancing factor e_i = 2^{t_i}: 2^510 ≈ 3·10¹⁵³ undoes state scalings of
+/// 10^±150 (and a little more), while e_i² stays inside the floating-point range.
+const MAX_EXPONENT: i32 = 510;
+
+/// Largest |k| of the weight scaling σ = 4^k: σ up to 2^500 ≈ 10¹⁵⁰ brings Q = 10⁻³⁰⁰·I and
+/// R = I to the same size.
+const MAX_WEIGHT_EXPONENT: i32 = 250;
 
 /// The exponents t_i of the symplectic balancing factors e_i = 2^{t_i}.
 pub(crate) fn symplectic_balance(a: &Dense, g: &Dense, q: &Dense) -> Vec<i32> {
@@ -47,13 +56,13 @@ pub(crate) fn symplectic_balance(a: &Dense, g: &Dense, q: &Dense) -> Vec<i32> {
             let s = c + r;
             let (mut f, mut t) = (1.0_f64, 0i32);
             let (mut c2, mut r2) = (c, r);
-            while c2 < r2 / 2.0 && t < 500 {
+            while c2 < r2 / 2.0 && t < 2 * MAX_EXPONENT {
                 f *= 2.0;
                 t += 1;
                 c2 *= 2.0;
                 r2 /= 2.0;
             }
-            while c2 / 2.0 >= r2 && t > -500 {
+            while c2 / 2.0 >= r2 && t > -2 * MAX_EXPONENT {
                 f /= 2.0;
                 t -= 1;
                 c2 /= 2.0;
@@ -77,7 +86,8 @@ pub(crate) fn symplectic_balance(a: &Dense, g: &Dense, q: &Dense) -> Vec<i32> {
     (0..n)
         .map(|i| {
             let half = f64::from(log_d[i] - log_d[n + i]) / 2.0;
-            half.round().clamp(-300.0, 300.0) as i32
+            half.round()
+                .clamp(f64::from(-MAX_EXPONENT), f64::from(MAX_EXPONENT)) as i32
         })
         .collect()
 }
@@ -111,13 +121,81 @@ pub(crate) fn scale_data(
     (ab, bb, qb, gb)
 }
 
-/// P = E⁻¹·P_b·E⁻¹ in place.
-pub(crate) fn unscale_solution(t: &[i32], p: &mut Dense) {
-    let n = p.rows();
-    for j in 0..n {
-        for i in 0..n {
-            let s = 2.0_f64.powi(-t[i] - t[j]);
-            *p.at(i, j) *= s;
+/// p_ij·2^{e_ij}, in two exact halves so that 2^{e} itself need not be representable.
+fn times_power_of_two(x: f64, e: i32) -> f64 {
+    let h = e / 2;
+    x * 2.0_f64.powi(h) * 2.0_f64.powi(e - h)
+}
+
+/// The data of a Riccati equation as the solver works on them: in balanced state coordinates
+/// (A_b = E⁻¹AE, B_b = E⁻¹B, Q_b = EQE, see the module doc) and with the weights scaled by a
+/// power of four σ, (Q, R) → (σQ_b, σR), chosen so that ‖σQ_b‖_F ≈ ‖G_b‖_F/σ
+/// (G = BR⁻¹Bᵀ → G/σ). Both scalings are exact in binary floating point, and the solution of
+/// the scaled equation is σ·P_b, so nothing is lost in scaling back; what they buy is that
+/// weights of any size (10⁻³⁰⁰ or 10¹⁸⁰) meet the Schur method, the refinement and the
+/// intermediate products at size one, neither underflowing nor overflowing. The gain K is
+/// invariant under σ: K = K_s·E⁻¹.
+pub(crate) struct Scaled {
+    /// The scaled data (A_b, B_b, σQ_b, σR and its Cholesky factor).
+    pub(crate) v: Validated,
+    /// G of the scaled data, G_b/σ.
+    pub(crate) g: Dense,
+    /// Exponents of the state scaling e_i = 2^{t_i}.
+    t: Vec<i32>,
+    /// σ = 2^{sigma_exponent} (even).
+    sigma_exponent: i32,
+}
+
+impl Scaled {
+    /// Balances the state of `v` (whose G = BR⁻¹Bᵀ is `g`), then scales the weights.
+    pub(crate) fn new(v: &Validated, g: &Dense) -> Self {
+        let t = symplectic_balance(&v.a, g, &v.q);
+        let (ab, bb, mut qb, mut gb) = scale_data(&t, &v.a, &v.b, &v.q, g);
+        let (q_norm, g_norm) = (qb.norm_fro(), gb.norm_fro());
+        // σ² ≈ ‖G_b‖/‖Q_b‖, σ = 4^k: k = round(log₂(‖G_b‖/‖Q_b‖)/4).
+        let k = if q_norm > 0.0 && g_norm > 0.0 && q_norm.is_finite() && g_norm.is_finite() {
+            let ratio = g_norm.log2() - q_norm.log2();
+            (ratio / 4.0).round().clamp(
+                f64::from(-MAX_WEIGHT_EXPONENT),
+                f64::from(MAX_WEIGHT_EXPONENT),
+            ) as i32
+        } else {
+            0
+        };
+        let sigma = 2.0_f64.powi(2 * k);
+        qb.scale(sigma);
+        gb.scale(1.0 / sigma);
+        let mut r = v.r.clone();
+        r.scale(sigma);
+        let r_chol = v.r_chol.scaled(2.0_f64.powi(k));
+        Self {
+            v: Validated {
+                a: ab,
+                b: bb,
+                q: qb,
+                r,
+                r_chol,
+            },
+            g: gb,
+            t,
+            sigma_exponent: 2 * k,
+        }
+    }
+
+    /// σ.
+    pub(crate) fn sigma(&self) -> f64 {
+        2.0_f64.powi(self.sigma_exponent)
+    }
+
+    /// P = E⁻¹·P_s·E⁻¹/σ in place (exact, barring underflow of the result).
+    pub(crate) fn unscale_solution(&self, p: &mut Dense) {
+        let n = p.rows();
+        for j in 0..n {
+            for i in 0..n {
+                let e = -self.t[i] - self.t[j] - self.sigma_exponent;
+                let x = p.get(i, j);
+                p.set(i, j, times_power_of_two(x, e));
+            }
         }
     }
 }

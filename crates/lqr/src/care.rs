@@ -6,11 +6,13 @@ use num_complex::Complex64;
 
 use crate::LqrError;
 use crate::accept::{Diagnostics, accept};
-use crate::balance::{scale_data, symplectic_balance, unscale_solution};
+use crate::balance::Scaled;
 use crate::dense::Dense;
-use crate::refine::refine_care;
+use crate::refine::{refine_care, refine_target};
 use crate::schur::{real_schur, schur_eigenvalues};
-use crate::solution::{RiccatiSolution, care_residual_dense, sort_eigenvalues};
+use crate::solution::{
+    RiccatiSolution, care_residual_dense, care_rounding_amplification, sort_eigenvalues,
+};
 use crate::stabilizable::explain;
 use crate::subspace::{Stability, off_diagonal_balance, stable_subspace};
 use crate::validate::{Validated, validate};
@@ -34,15 +36,22 @@ pub(crate) fn gain_matrix(v: &Validated) -> Dense {
 ///
 /// Method: the Schur method (Laub 1979). The data are first balanced by an exact power-of-two
 /// change of state coordinates that balances the Hamiltonian's rows and columns while keeping
-/// its structure (Benner 1997, as scipy's `balanced=True`). The Hamiltonian of the balanced
+/// its structure (Benner 1997, as scipy's `balanced=True`), and Q and R are both multiplied
+/// by an exact power of four σ that makes ‖σQ‖ and ‖BR⁻¹Bᵀ‖/σ equal (the solution is then
+/// σP, scaled back exactly), so that weights of any magnitude lose no relative accuracy to
+/// underflow or overflow. The Hamiltonian of the scaled
 /// data, with its off-diagonal blocks balanced
 /// by an exact power of two β ≈ √(‖Q‖/‖G‖) (a similarity diag(I, βI) that leaves the
 /// eigenvalues alone and gives P = β·U₂₁U₁₁⁻¹),
 /// H = `[[A, −βG], [−Q/β, −Aᵀ]]`, G = BR⁻¹Bᵀ,
 /// is brought to real Schur form UᵀHU = T (Householder Hessenberg reduction and Francis
 /// double-shift QR), reordered so that the n eigenvalues with Re λ < 0 come first, and
-/// P = β·U₂₁U₁₁⁻¹ is symmetrized. When its relative residual is above 100·n·ε (and n ≤ 16),
-/// up to four Newton (Kleinman) steps refine it, each kept only if it halves the residual.
+/// P = β·U₂₁U₁₁⁻¹ is symmetrized. When its scale-free relative residual (see
+/// [`crate::care_residual`]) is above 10·n·ε (and n ≤ 32), up to six Newton (Kleinman) steps
+/// refine it, each kept only if it halves the residual: first on the scaled data, then, if
+/// the residual of the caller's data still asks for it, on those. This is what makes a P far
+/// below the size of the Hamiltonian (Q tiny against A and BR⁻¹Bᵀ) accurate to relative
+/// precision, not merely to ε·‖H‖. The answer is then checked on the caller's data.
 ///
 /// Shapes: A is n×n, B n×m, Q n×n symmetric positive semidefinite, R m×m symmetric positive
 /// definite, with n, m ≥ 1.
@@ -82,10 +91,11 @@ pub fn solve_care(
     let n = v.a.rows();
     let g = gain_matrix(&v);
 
-    // Symplectic balancing (an exact power-of-two change of state coordinates), then the
-    // power-of-two balance β of the off-diagonal blocks.
-    let t = symplectic_balance(&v.a, &g, &v.q);
-    let (ab, _, qb, gb) = scale_data(&t, &v.a, &v.b, &v.q, &g);
+    // Symplectic balancing (an exact power-of-two change of state coordinates) and the
+    // power-of-four scaling σ of (Q, R), then the power-of-two balance β of the off-diagonal
+    // blocks (≈ 1 after σ; it stays for the case of a zero block).
+    let s = Scaled::new(&v, &g);
+    let (ab, qb, gb) = (&s.v.a, &s.v.q, &s.g);
     let beta = off_diagonal_balance(gb.norm_fro(), qb.norm_fro());
     let mut h = Dense::zeros(2 * n, 2 * n);
     for j in 0..n {
@@ -97,21 +107,44 @@ pub fn solve_care(
         }
     }
     let subspace = match stable_subspace(&mut h, n, Stability::LeftHalfPlane) {
-        Ok(s) => s,
-        Err(e) => return Err(explain(&v, Stability::LeftHalfPlane, e)),
+        Ok(sub) => sub,
+        Err(e) => return Err(explain(&s.v, Stability::LeftHalfPlane, e)),
     };
-    let mut diagnostics = Diagnostics::of(&subspace, beta);
+    let mut diagnostics = Diagnostics::of(&subspace, beta / s.sigma());
     let mut p = subspace.p;
     p.scale(beta);
-    unscale_solution(&t, &mut p);
+    // Newton refinement on the scaled data (all of size one), then the check, and if need be
+    // more refinement, on the caller's data.
+    // The rounding amplification (see `tolerance::residual_bound_measured`) is measured only
+    // when the residual is above the plain target, i.e. when it matters.
+    let base = refine_target(n, 1.0);
+    let mut scaled_residual = care_residual_dense(ab, gb, qb, &p);
+    let mut steps = 0;
+    if scaled_residual > base {
+        let target = refine_target(n, care_rounding_amplification(ab, gb, qb, &p));
+        steps += refine_care(ab, gb, qb, &mut p, &mut scaled_residual, target);
+    }
+    s.unscale_solution(&mut p);
     let mut residual = care_residual_dense(&v.a, &g, &v.q, &p);
-    diagnostics.newton_steps = refine_care(&v.a, &g, &v.q, &mut p, &mut residual);
+    if residual > base {
+        let target = refine_target(n, care_rounding_amplification(&v.a, &g, &v.q, &p));
+        steps += refine_care(&v.a, &g, &v.q, &mut p, &mut residual, target);
+        diagnostics.amplification = care_rounding_amplification(&v.a, &g, &v.q, &p);
+    }
+    diagnostics.newton_steps = steps;
 
     // K = R⁻¹BᵀP (equation 26).
     let mut k = v.b.tr_mul(&p);
     v.r_chol.solve_in_place(&mut k);
 
-    accept(&v, Stability::LeftHalfPlane, p, k, residual, diagnostics)
+    accept(
+        (&v, &s.v),
+        Stability::LeftHalfPlane,
+        p,
+        k,
+        residual,
+        diagnostics,
+    )
 }
 
 /// Eigenvalues of a small matrix through the real Schur form, sorted by (re, im).

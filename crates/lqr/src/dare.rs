@@ -5,11 +5,11 @@ use faer::MatRef;
 
 use crate::LqrError;
 use crate::accept::{Diagnostics, accept};
-use crate::balance::{scale_data, symplectic_balance, unscale_solution};
+use crate::balance::Scaled;
 use crate::care::gain_matrix;
 use crate::dense::{Cholesky, Dense, Lu};
-use crate::refine::refine_dare;
-use crate::solution::{RiccatiSolution, dare_residual_dense};
+use crate::refine::{refine_dare, refine_target};
+use crate::solution::{RiccatiSolution, dare_residual_dense, dare_rounding_amplification};
 use crate::stabilizable::explain;
 use crate::subspace::{Stability, Subspace, off_diagonal_balance, stable_subspace};
 use crate::tolerance::{MIN_RECIPROCAL_CONDITION, boundary_tolerance};
@@ -104,8 +104,11 @@ fn cayley_route(
 /// Z = `[[A + GA⁻ᵀQ, −GA⁻ᵀ], [−A⁻ᵀQ, A⁻ᵀ]]`, G = BR⁻¹Bᵀ, whose n eigenvalues inside the unit
 /// circle span `[I; P]`; the same real Schur decomposition and block-swap reordering as
 /// [`crate::solve_care`] (selecting |λ| < 1), and the same power-of-two balancing of the
-/// off-diagonal blocks, after the same symplectic balancing of the data. Working with A⁻¹ costs accuracy when A is ill-conditioned, so a
-/// residual above 100·n·ε is refined by up to four Newton (Hewer) steps (n ≤ 16).
+/// off-diagonal blocks, after the same symplectic balancing of the data and the same
+/// power-of-four scaling of (Q, R). Working with A⁻¹ costs accuracy when A is
+/// ill-conditioned, and tiny weights cost relative accuracy, so a scale-free residual (see
+/// [`crate::dare_residual`]) above 10·n·ε is refined by up to six Newton (Hewer) steps
+/// (n ≤ 32), on the scaled data and then, if needed, on the caller's.
 ///
 /// When A is singular or its reciprocal condition number is below 10⁻⁶, Z is not formed:
 /// the stable deflating subspace of the symplectic pencil `[[A, 0], [−Q, I]]` − λ`[[I, G], [0, Aᵀ]]`
@@ -143,31 +146,48 @@ pub fn solve_dare(
     let v = validate(a, b, q, r)?;
     let g = gain_matrix(&v);
 
-    // Symplectic balancing: an exact power-of-two change of state coordinates.
-    let t = symplectic_balance(&v.a, &g, &v.q);
-    let (ab, _, qb, gb) = scale_data(&t, &v.a, &v.b, &v.q, &g);
-    let a_rcond = Lu::new(&ab).map(|lu| {
+    // Symplectic balancing (an exact power-of-two change of state coordinates) and the
+    // power-of-four scaling σ of (Q, R), as in the continuous solver.
+    let s = Scaled::new(&v, &g);
+    let (ab, qb, gb) = (&s.v.a, &s.v.q, &s.g);
+    let a_rcond = Lu::new(ab).map(|lu| {
         let rcond = lu.reciprocal_condition(ab.norm_one());
         (rcond, lu)
     });
     let (subspace, beta) = match a_rcond {
         Some((rcond, lu)) if rcond >= SYMPLECTIC_MIN_RECIPROCAL_CONDITION => {
-            symplectic_route(&v, (&ab, &qb, &gb), &lu)?
+            symplectic_route(&s.v, (ab, qb, gb), &lu)?
         }
-        _ => cayley_route(&v, (&ab, &qb, &gb))?,
+        _ => cayley_route(&s.v, (ab, qb, gb))?,
     };
-    let mut diagnostics = Diagnostics::of(&subspace, beta);
+    let mut diagnostics = Diagnostics::of(&subspace, beta / s.sigma());
     let mut p = subspace.p;
     p.scale(beta);
-    unscale_solution(&t, &mut p);
+    let (bb, rb) = (&s.v.b, &s.v.r);
+    let n = ab.rows();
+    let base = refine_target(n, 1.0);
+    let amplification =
+        |a, b, q, r, p: &Dense| dare_rounding_amplification(a, b, q, r, p).unwrap_or(f64::NAN);
+    let mut scaled_residual = dare_residual_dense(ab, bb, qb, rb, &p).unwrap_or(f64::INFINITY);
+    let mut steps = 0;
+    if scaled_residual > base {
+        let target = refine_target(n, amplification(ab, bb, qb, rb, &p));
+        steps += refine_dare(ab, bb, qb, rb, &mut p, &mut scaled_residual, target);
+    }
+    s.unscale_solution(&mut p);
     let mut residual = dare_residual_dense(&v.a, &v.b, &v.q, &v.r, &p).unwrap_or(f64::INFINITY);
-    diagnostics.newton_steps = refine_dare(&v.a, &v.b, &v.q, &v.r, &mut p, &mut residual);
+    if residual > base {
+        let target = refine_target(n, amplification(&v.a, &v.b, &v.q, &v.r, &p));
+        steps += refine_dare(&v.a, &v.b, &v.q, &v.r, &mut p, &mut residual, target);
+        diagnostics.amplification = amplification(&v.a, &v.b, &v.q, &v.r, &p);
+    }
+    diagnostics.newton_steps = steps;
 
     // K = (R + BᵀPB)⁻¹BᵀPA.
     let bt_p = v.b.tr_mul(&p);
-    let mut s = v.r.add_scaled(1.0, &bt_p.mul(&v.b));
-    s.symmetrize();
-    let Some(s_chol) = Cholesky::new(&s, 0.0) else {
+    let mut rs = v.r.add_scaled(1.0, &bt_p.mul(&v.b));
+    rs.symmetrize();
+    let Some(s_chol) = Cholesky::new(&rs, 0.0) else {
         return Err(LqrError::NotPositiveDefinite {
             matrix: "r + bᵀpb",
             min_eigenvalue: f64::NAN,
@@ -176,5 +196,5 @@ pub fn solve_dare(
     let mut k = bt_p.mul(&v.a);
     s_chol.solve_in_place(&mut k);
 
-    accept(&v, Stability::UnitDisc, p, k, residual, diagnostics)
+    accept((&v, &s.v), Stability::UnitDisc, p, k, residual, diagnostics)
 }

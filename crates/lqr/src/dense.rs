@@ -124,10 +124,29 @@ impl Dense {
     }
 
     /// Frobenius norm.
+    ///
+    /// Overflow- and underflow-safe: the plain sum of squares is used when it lies well inside
+    /// the floating-point range (the common case, no division); otherwise the entries are
+    /// scaled by the largest |entry| first, so that data of size 10^±180 (squares out of range)
+    /// still get an accurate norm.
     pub(crate) fn norm_fro(&self) -> f64 {
-        // Scaled sum of squares would guard against overflow; entries here are validated
-        // finite and of moderate size, and the norm is only used for scaling and tolerances.
-        self.data.iter().map(|x| x * x).sum::<f64>().sqrt()
+        let plain = self.data.iter().map(|x| x * x).sum::<f64>();
+        if plain.is_finite() && plain > 1e-280 && plain < 1e280 {
+            return plain.sqrt();
+        }
+        let scale = self.norm_max();
+        if scale == 0.0 || !scale.is_finite() {
+            return scale;
+        }
+        let inv = 1.0 / scale;
+        if !inv.is_finite() {
+            // |entries| below 1/f64::MAX: scale up by an exact power of two first.
+            let big = 2.0_f64.powi(600);
+            let s = self.data.iter().map(|x| (x * big) * (x * big)).sum::<f64>();
+            return s.sqrt() / big;
+        }
+        let s = self.data.iter().map(|x| (x * inv) * (x * inv)).sum::<f64>();
+        s.sqrt() * scale
     }
 
     /// Largest absolute entry.
@@ -195,6 +214,15 @@ impl Dense {
         let mut out = self.clone();
         for (x, y) in out.data.iter_mut().zip(&other.data) {
             *x += alpha * y;
+        }
+        out
+    }
+
+    /// The matrix of absolute values |a_ij|.
+    pub(crate) fn abs(&self) -> Self {
+        let mut out = self.clone();
+        for x in &mut out.data {
+            *x = x.abs();
         }
         out
     }
@@ -363,6 +391,13 @@ impl Cholesky {
             }
         }
         Some(Self { l })
+    }
+
+    /// The factor of f²·A, i.e. f·L (exact when f is a power of two).
+    pub(crate) fn scaled(&self, f: f64) -> Self {
+        let mut l = self.l.clone();
+        l.scale(f);
+        Self { l }
     }
 
     /// Solves L·X = B in place.

@@ -148,14 +148,18 @@ pub enum LqrError {
         /// Largest real part (continuous) or largest modulus (discrete) of λ(A − BK).
         worst: f64,
     },
-    /// The computed P is not symmetric to working accuracy before symmetrization.
+    /// The computed P = U₂₁U₁₁⁻¹ was more asymmetric, before symmetrization, than the
+    /// conditioning of U₁₁ explains, and Newton refinement of its symmetric part could not
+    /// bring the residual within the acceptance bound (an asymmetry alone is never refused).
     #[error(
-        "the computed P is not symmetric: relative asymmetry {asymmetry:e} above {tolerance:e}"
+        "the computed P is not symmetric: relative asymmetry {asymmetry:e} above {tolerance:e}, \
+         and refinement did not bring its residual within the bound"
     )]
     SolutionNotSymmetric {
         /// max |p_ij − p_ji| / max |p_ij|.
         asymmetry: f64,
-        /// Largest accepted asymmetry.
+        /// The asymmetry explained by round-off,
+        /// [`crate::tolerance::solution_symmetry_tolerance`].
         tolerance: f64,
     },
     /// The relative residual of the computed P is above the acceptance bound.

@@ -18,7 +18,10 @@ pub struct RiccatiSolution {
     /// The eigenvalues of the closed loop A − BK, sorted by increasing real part, then by
     /// increasing imaginary part (a conjugate pair therefore lists −im before +im).
     pub closed_loop_eigenvalues: Vec<Complex64>,
-    /// The relative residual of P, see [`crate::care_residual`] and [`crate::dare_residual`].
+    /// The scale-free relative residual of P: the residual matrix relative to the terms of the
+    /// equation, ‖AᵀP + PA + Q − PGP‖_F / (‖AᵀP‖_F + ‖PA‖_F + ‖Q‖_F + ‖PGP‖_F) for the
+    /// continuous equation, see [`crate::care_residual`] and [`crate::dare_residual`]; computed
+    /// on the caller's data (not the internally scaled copy).
     pub residual: f64,
     /// How close the spectrum of the Hamiltonian came to the imaginary axis,
     /// min |Re λ(H)| / ‖H‖_F (continuous; H of the balanced data, whose eigenvalues are those
@@ -34,7 +37,10 @@ pub struct RiccatiSolution {
     /// Number of QR sweeps the Schur iteration took.
     pub schur_sweeps: usize,
     /// The exact power-of-two scaling β applied to the off-diagonal blocks of the 2n×2n
-    /// matrix before the Schur decomposition (balancing the weights of Q and BR⁻¹Bᵀ).
+    /// matrix before the Schur decomposition (balancing the weights of Q and BR⁻¹Bᵀ), so that
+    /// P = β·U₂₁U₁₁⁻¹ in the balanced state coordinates. It combines the scaling of (Q, R) by
+    /// a power of four σ (the solver works with σQ, σR, whose solution is σP) and the balance
+    /// β′ of the blocks of the σ-scaled matrix: β = β′/σ.
     pub scaling: f64,
     /// Newton refinement steps applied after the Schur method (0 when its residual was
     /// already at the backward-stable level).
@@ -46,8 +52,19 @@ pub(crate) fn sort_eigenvalues(values: &mut [Complex64]) {
     values.sort_by(|x, y| x.re.total_cmp(&y.re).then(x.im.total_cmp(&y.im)));
 }
 
-/// The residual matrix AᵀP + PA + Q − PGP of the continuous equation and its relative size
-/// ‖·‖_F / max(1, ‖Q‖_F + 2‖A‖_F‖P‖_F + ‖P‖_F²‖G‖_F) (interfaces.md), G = BR⁻¹Bᵀ.
+/// `numerator / denominator`, with 0/0 = 0: a residual that is exactly zero because every term
+/// of the equation is zero (P = 0 for Q = 0 and a stable A) is a perfect answer, not a NaN.
+fn scale_free(numerator: f64, denominator: f64) -> f64 {
+    if numerator == 0.0 {
+        0.0
+    } else {
+        numerator / denominator
+    }
+}
+
+/// The residual matrix AᵀP + PA + Q − PGP of the continuous equation and its scale-free
+/// relative size ‖AᵀP + PA + Q − PGP‖_F / (‖AᵀP‖_F + ‖PA‖_F + ‖Q‖_F + ‖PGP‖_F), G = BR⁻¹Bᵀ:
+/// the residual relative to the terms of the equation (see [`crate::care_residual`]).
 pub(crate) fn care_residual_matrix(a: &Dense, g: &Dense, q: &Dense, p: &Dense) -> (Dense, f64) {
     let ap = a.tr_mul(p);
     let pa = p.mul(a);
@@ -56,10 +73,47 @@ pub(crate) fn care_residual_matrix(a: &Dense, g: &Dense, q: &Dense, p: &Dense) -
         .add_scaled(1.0, &pa)
         .add_scaled(1.0, q)
         .add_scaled(-1.0, &pgp);
-    let pn = p.norm_fro();
-    let denom = (q.norm_fro() + 2.0 * a.norm_fro() * pn + pn * pn * g.norm_fro()).max(1.0);
-    let relative = res.norm_fro() / denom;
+    let denom = ap.norm_fro() + pa.norm_fro() + q.norm_fro() + pgp.norm_fro();
+    let relative = scale_free(res.norm_fro(), denom);
     (res, relative)
+}
+
+/// How much rounding P to working precision alone raises the relative residual of the
+/// continuous equation, in units of ε: ‖|A_cl|ᵀ|P| + |P||A_cl|‖_F divided by the same terms as
+/// the residual, A_cl = A − GP. A perturbation |δP| ≤ ε|P| (entrywise, as storing P in
+/// floating point makes) changes the residual matrix by A_clᵀδP + δPA_cl to first order, which
+/// is bounded entrywise by ε(|A_cl|ᵀ|P| + |P||A_cl|). It is of order one for well-conditioned
+/// problems and large when P has a large component that the terms do not see (a nearly
+/// unstabilizable mode), where no P in floating point reaches a residual of a few ε.
+pub(crate) fn care_rounding_amplification(a: &Dense, g: &Dense, q: &Dense, p: &Dense) -> f64 {
+    let acl = a.add_scaled(-1.0, &g.mul(p)).abs();
+    let pa = p.abs();
+    let floor = acl.tr_mul(&pa).add_scaled(1.0, &pa.mul(&acl));
+    let denom =
+        a.tr_mul(p).norm_fro() + p.mul(a).norm_fro() + q.norm_fro() + p.mul(&g.mul(p)).norm_fro();
+    scale_free(floor.norm_fro(), denom)
+}
+
+/// The discrete counterpart of [`care_rounding_amplification`]: ‖|A_cl|ᵀ|P||A_cl| + |P|‖_F
+/// over the terms of the discrete residual, A_cl = A − BK. None when R + BᵀPB is not positive
+/// definite.
+pub(crate) fn dare_rounding_amplification(
+    a: &Dense,
+    b: &Dense,
+    q: &Dense,
+    r: &Dense,
+    p: &Dense,
+) -> Option<f64> {
+    let (res, _, k) = dare_residual_matrix(a, b, q, r, p)?;
+    let _ = res;
+    let acl = a.add_scaled(-1.0, &b.mul(&k)).abs();
+    let pa = p.abs();
+    let floor = acl.tr_mul(&pa.mul(&acl)).add_scaled(1.0, &pa);
+    let atpa = a.tr_mul(&p.mul(a));
+    let bt_pa = b.tr_mul(&p.mul(a));
+    let f = bt_pa.tr_mul(&k);
+    let denom = atpa.norm_fro() + p.norm_fro() + f.norm_fro() + q.norm_fro();
+    Some(scale_free(floor.norm_fro(), denom))
 }
 
 /// The relative residual of the continuous equation, see [`care_residual_matrix`].
@@ -68,7 +122,7 @@ pub(crate) fn care_residual_dense(a: &Dense, g: &Dense, q: &Dense, p: &Dense) ->
 }
 
 /// The residual matrix AᵀPA − P − F + Q of the discrete equation, F = AᵀPB(R + BᵀPB)⁻¹BᵀPA,
-/// its relative size ‖·‖_F / max(1, ‖Q‖_F + ‖P‖_F + ‖A‖_F²‖P‖_F + ‖F‖_F), and the gain
+/// its scale-free relative size ‖·‖_F / (‖AᵀPA‖_F + ‖P‖_F + ‖F‖_F + ‖Q‖_F), and the gain
 /// K = (R + BᵀPB)⁻¹BᵀPA. None when R + BᵀPB is not positive definite.
 pub(crate) fn dare_residual_matrix(
     a: &Dense,
@@ -91,10 +145,8 @@ pub(crate) fn dare_residual_matrix(
         .add_scaled(-1.0, p)
         .add_scaled(-1.0, &f)
         .add_scaled(1.0, q);
-    let an = a.norm_fro();
-    let pn = p.norm_fro();
-    let denom = (q.norm_fro() + pn + an * an * pn + f.norm_fro()).max(1.0);
-    let relative = res.norm_fro() / denom;
+    let denom = atpa.norm_fro() + p.norm_fro() + f.norm_fro() + q.norm_fro();
+    let relative = scale_free(res.norm_fro(), denom);
     Some((res, relative, k))
 }
 
@@ -110,8 +162,18 @@ pub(crate) fn dare_residual_dense(
 }
 
 /// The relative residual of a candidate solution `p` of the continuous algebraic Riccati
-/// equation AᵀP + PA + Q − PBR⁻¹BᵀP = 0 (equation 27), as defined in interfaces.md:
-/// ‖AᵀP + PA + Q − PBR⁻¹BᵀP‖_F / max(1, ‖Q‖_F + 2‖A‖_F‖P‖_F + ‖P‖_F²‖BR⁻¹Bᵀ‖_F).
+/// equation AᵀP + PA + Q − PBR⁻¹BᵀP = 0 (equation 27): the residual relative to the terms of
+/// the equation (the normalization of the SLICOT / Benner–Byers literature),
+///
+/// ‖AᵀP + PA + Q − PGP‖_F / (‖AᵀP‖_F + ‖PA‖_F + ‖Q‖_F + ‖PGP‖_F),  G = BR⁻¹Bᵀ,
+///
+/// taken as 0 when the residual matrix is exactly zero. It is scale-free: scaling Q and R by
+/// α (so that P scales by α) or changing state coordinates leaves it at the same size, so a
+/// value near ε means P is as good as the data allow whatever the units; there is no absolute
+/// floor (no max(1, …)), and a tiny P is judged against its own terms. The Frobenius norms are
+/// computed overflow-safely (entries of size 10^±180 are fine). Values of a few n·ε are what a
+/// backward-stable computation reaches; the solvers accept up to
+/// [`crate::tolerance::residual_bound`].
 ///
 /// # Errors
 /// The validation errors of [`crate::solve_care`] (shapes, non-finite entries, Q, R), and a
@@ -132,9 +194,12 @@ pub fn care_residual(
 }
 
 /// The relative residual of a candidate solution `p` of the discrete algebraic Riccati
-/// equation AᵀPA − P − AᵀPB(R + BᵀPB)⁻¹BᵀPA + Q = 0:
-/// ‖AᵀPA − P − F + Q‖_F / max(1, ‖Q‖_F + ‖P‖_F + ‖A‖_F²‖P‖_F + ‖F‖_F),
-/// F = AᵀPB(R + BᵀPB)⁻¹BᵀPA.
+/// equation AᵀPA − P − AᵀPB(R + BᵀPB)⁻¹BᵀPA + Q = 0, relative to the terms of the equation:
+///
+/// ‖AᵀPA − P − F + Q‖_F / (‖AᵀPA‖_F + ‖P‖_F + ‖F‖_F + ‖Q‖_F),  F = AᵀPB(R + BᵀPB)⁻¹BᵀPA,
+///
+/// 0 when the residual matrix is exactly zero; scale-free and overflow-safe like
+/// [`crate::care_residual`].
 ///
 /// # Errors
 /// The validation errors of [`crate::solve_dare`], a shape error for `p`, and

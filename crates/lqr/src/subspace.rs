@@ -6,7 +6,7 @@ use crate::LqrError;
 use crate::dense::{Dense, Lu};
 use crate::reorder::reorder_schur;
 use crate::schur::{real_schur, schur_eigenvalues};
-use crate::tolerance::{MIN_RECIPROCAL_CONDITION, SOLUTION_SYMMETRY, boundary_tolerance};
+use crate::tolerance::{MIN_RECIPROCAL_CONDITION, boundary_tolerance};
 
 /// Which side of which boundary counts as stable.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -43,6 +43,8 @@ pub(crate) struct Subspace {
     /// Distance of the spectrum from the boundary (relative to ‖H‖_F for the imaginary axis,
     /// absolute for the unit circle).
     pub(crate) boundary_distance: f64,
+    /// Relative asymmetry of U₂₁U₁₁⁻¹ before it was symmetrized.
+    pub(crate) asymmetry: f64,
 }
 
 /// A refusal of the subspace step, before it is turned into an [`LqrError`] (the caller first
@@ -140,19 +142,15 @@ pub(crate) fn stable_subspace(h: &mut Dense, n: usize, stability: Stability) -> 
         });
     }
     let mut p = pt.transpose();
+    // Judged only after refinement (see `tolerance::solution_symmetry_tolerance`).
     let asymmetry = p.relative_asymmetry();
-    if !(asymmetry <= SOLUTION_SYMMETRY) {
-        return Err(LqrError::SolutionNotSymmetric {
-            asymmetry,
-            tolerance: SOLUTION_SYMMETRY,
-        });
-    }
     p.symmetrize();
     Ok(Subspace {
         p,
         u11_reciprocal_condition,
         sweeps,
         boundary_distance,
+        asymmetry,
     })
 }
 

@@ -67,6 +67,18 @@ fn common_checks(sol: &RiccatiSolution, a: &Mat<f64>, b: &Mat<f64>, discrete: bo
     assert_eq!(sol.closed_loop_eigenvalues.len(), n);
 }
 
+/// The residual a backward-stable solver with Newton refinement reaches: 1000·n·ε times the
+/// rounding amplification γ ≥ 1 that the solver measured (the factor by which storing even the
+/// exact P in double raises the scale-free residual; see
+/// `mecanum_lqr::tolerance::residual_bound_measured`). The solver's own bound is 100 times
+/// this, `residual_bound = 10⁵·n·ε·γ`, so the test asks for the refined level, not mere
+/// acceptance. (With the old normalization, max(1, ‖Q‖ + 2‖A‖‖P‖ + ‖G‖‖P‖²), the bound was a
+/// plain 1000·n·ε; the scale-free residual is larger on nearly unstabilizable draws.)
+fn floor_bound(sol: &RiccatiSolution, n: usize) -> f64 {
+    let plain = mecanum_lqr::tolerance::residual_bound(n);
+    1e3 * n as f64 * f64::EPSILON * (sol.residual_bound / plain)
+}
+
 /// 500 cases from a fixed seed keep the test deterministic; `PROPTEST_CASES` and
 /// `PROPTEST_RNG_SEED` override them for a longer local search.
 fn config() -> ProptestConfig {
@@ -115,7 +127,7 @@ proptest! {
         // A random draw can be nearly unstabilizable (‖P‖ of 10⁶ and more); the n·ε bound is
         // a property of well-conditioned problems, so those draws are set aside.
         prop_assume!(sol.u11_reciprocal_condition > 1e-6);
-        prop_assert!(sol.residual < 1e3 * n as f64 * f64::EPSILON, "residual {}", sol.residual);
+        prop_assert!(sol.residual < floor_bound(&sol, n), "residual {}", sol.residual);
         common_checks(&sol, &a, &b, false);
         // K = R⁻¹BᵀP recomputed with faer.
         let k = r.partial_piv_lu().solve(&(b.transpose() * &sol.p));
@@ -143,7 +155,7 @@ proptest! {
         // The symplectic route works with A⁻¹ and loses accuracy with κ(A); the Newton
         // refinement brings the residual back to the same level as the continuous solver.
         prop_assert!(
-            sol.residual < 1e3 * n as f64 * f64::EPSILON,
+            sol.residual < floor_bound(&sol, n),
             "residual {}, newton steps {}, rcond(U11) {:e}, κ(A) {:e}, ‖P‖ {:e}", sol.residual, sol.newton_steps,
             sol.u11_reciprocal_condition, fro(&a) * fro(&a.partial_piv_lu().inverse()), fro(&sol.p)
         );
@@ -168,7 +180,7 @@ proptest! {
             Err(e) => panic!("refused a stabilizable system: {e}"),
         };
         prop_assume!(sol.u11_reciprocal_condition > 1e-6);
-        prop_assert!(sol.residual < 1e3 * n as f64 * f64::EPSILON, "residual {}", sol.residual);
+        prop_assert!(sol.residual < floor_bound(&sol, n), "residual {}", sol.residual);
         common_checks(&sol, &a, &b, true);
     }
 }
