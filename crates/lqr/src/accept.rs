@@ -8,7 +8,9 @@ use crate::dense::Dense;
 use crate::solution::RiccatiSolution;
 use crate::stabilizable::explain;
 use crate::subspace::{Stability, Subspace};
-use crate::tolerance::{residual_bound_measured, solution_symmetry_tolerance};
+use crate::tolerance::{
+    MIN_RECIPROCAL_CONDITION, residual_bound_measured, solution_symmetry_tolerance,
+};
 use crate::validate::Validated;
 
 /// How the solve went, reported with the answer.
@@ -83,15 +85,25 @@ pub(crate) fn accept(
             (worst, worst < 0.0)
         }
     };
+    let ill_conditioned = LqrError::IllConditioned {
+        matrix: "u11",
+        reciprocal_condition: diagnostics.u11_reciprocal_condition,
+        tolerance: MIN_RECIPROCAL_CONDITION,
+    };
+    let well_conditioned = diagnostics.u11_reciprocal_condition >= MIN_RECIPROCAL_CONDITION;
     if !stable {
-        return Err(explain(
-            balanced,
-            region,
-            LqrError::ClosedLoopUnstable { worst },
-        ));
+        let error = if well_conditioned {
+            LqrError::ClosedLoopUnstable { worst }
+        } else {
+            ill_conditioned
+        };
+        return Err(explain(balanced, region, error));
     }
     let n = v.a.rows();
     let bound = residual_bound_measured(n, diagnostics.amplification);
+    if !(residual <= bound) && !well_conditioned {
+        return Err(explain(balanced, region, ill_conditioned));
+    }
     if !(residual <= bound) {
         let tolerance = solution_symmetry_tolerance(n, diagnostics.u11_reciprocal_condition);
         if !(diagnostics.asymmetry <= tolerance) {

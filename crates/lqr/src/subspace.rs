@@ -124,17 +124,20 @@ pub(crate) fn stable_subspace(h: &mut Dense, n: usize, stability: Stability) -> 
             pt.set(j, i, u.get(n + i, j));
         }
     }
+    // An ill-conditioned U₁₁ (rcond below MIN_RECIPROCAL_CONDITION) is not refused here:
+    // its condition depends on the state coordinates as much as on the problem, and Newton
+    // refinement recovers the lost digits when the problem itself is well posed. The caller
+    // refuses with `IllConditioned` only if the refined answer then fails its checks. An
+    // exactly singular (or non-finite) U₁₁ is refused at once.
     let u11_reciprocal_condition = match Lu::new(&u11t) {
         Some(lu) => {
             let rcond = lu.reciprocal_condition(u11t.norm_one());
-            if rcond >= MIN_RECIPROCAL_CONDITION {
-                lu.solve_in_place(&mut pt);
-            }
+            lu.solve_in_place(&mut pt);
             rcond
         }
         None => 0.0,
     };
-    if !(u11_reciprocal_condition >= MIN_RECIPROCAL_CONDITION) {
+    if !(u11_reciprocal_condition > 0.0) {
         return Err(LqrError::IllConditioned {
             matrix: "u11",
             reciprocal_condition: u11_reciprocal_condition,
