@@ -64,11 +64,13 @@ pub(crate) fn accept(
     (v, balanced): (&Validated, &Validated),
     region: Stability,
     p: Dense,
-    k: Dense,
+    (k, k_balanced): (Dense, &Dense),
     residual: f64,
     diagnostics: Diagnostics,
 ) -> Result<RiccatiSolution, LqrError> {
-    let closed_loop = v.a.add_scaled(-1.0, &v.b.mul(&k));
+    // The eigenvalues of A − BK are computed in balanced coordinates, E⁻¹(A − BK)E: the same
+    // spectrum, but a QR iteration on the caller's matrix fails when its entries span 10^±300.
+    let closed_loop = balanced.a.add_scaled(-1.0, &balanced.b.mul(k_balanced));
     let eigenvalues = eigenvalues_of(&closed_loop).map_err(|e| explain(balanced, region, e))?;
     // The largest real part (continuous) or modulus (discrete); the comparisons are written
     // `!(x < bound)` so that NaN is refused too.

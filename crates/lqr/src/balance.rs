@@ -187,6 +187,18 @@ impl Scaled {
         2.0_f64.powi(self.sigma_exponent)
     }
 
+    /// The gain in balanced coordinates, K_b = K·E (K is invariant under σ): A_b − B_bK_b is
+    /// E⁻¹(A − BK)E, with the same eigenvalues, and balanced.
+    pub(crate) fn balanced_gain(&self, k: &Dense) -> Dense {
+        let mut kb = k.clone();
+        for j in 0..k.cols() {
+            for i in 0..k.rows() {
+                kb.set(i, j, times_power_of_two(k.get(i, j), self.t[j]));
+            }
+        }
+        kb
+    }
+
     /// P = E⁻¹·P_s·E⁻¹/σ in place (exact, barring underflow of the result).
     pub(crate) fn unscale_solution(&self, p: &mut Dense) {
         let n = p.rows();

@@ -137,11 +137,12 @@ pub fn solve_care(
     let mut k = v.b.tr_mul(&p);
     v.r_chol.solve_in_place(&mut k);
 
+    let kb = s.balanced_gain(&k);
     accept(
         (&v, &s.v),
         Stability::LeftHalfPlane,
         p,
-        k,
+        (k, &kb),
         residual,
         diagnostics,
     )

@@ -196,5 +196,13 @@ pub fn solve_dare(
     let mut k = bt_p.mul(&v.a);
     s_chol.solve_in_place(&mut k);
 
-    accept((&v, &s.v), Stability::UnitDisc, p, k, residual, diagnostics)
+    let kb = s.balanced_gain(&k);
+    accept(
+        (&v, &s.v),
+        Stability::UnitDisc,
+        p,
+        (k, &kb),
+        residual,
+        diagnostics,
+    )
 }
