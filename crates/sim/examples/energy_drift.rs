@@ -43,6 +43,7 @@ fn drift(variant: ModelVariant, step: f64) -> Result<(f64, f64), Box<dyn Error>>
         control_period: None,
         torque_limit: None,
         settling_time: 0.0,
+        integrator: mecanum_sim::Integrator::Rk4,
     };
     let start = initial();
     let out = simulate(

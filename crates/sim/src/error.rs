@@ -32,4 +32,25 @@ pub enum SimError {
         /// The offending value (may be NaN or infinite).
         value: f64,
     },
+    /// The adaptive integrator ([`crate::Integrator::DormandPrince`]) had to reduce its step
+    /// below the smallest one it can take at `time` (16 ε |t|, as in `ode45`): the tolerances
+    /// cannot be met there (a singularity, or tolerances too tight for f64).
+    #[error(
+        "step size too small at t = {time} s: {step} s (the integration tolerances cannot be met)"
+    )]
+    StepSizeTooSmall {
+        /// Time at which the step failed, s.
+        time: f64,
+        /// The step that was too small, s.
+        step: f64,
+    },
+    /// The adaptive integrator attempted `steps` steps (accepted plus rejected), its
+    /// `max_steps`, before reaching the end of the run.
+    #[error("too many steps: {steps} attempted before t = {time} s (limit `max_steps`)")]
+    TooManySteps {
+        /// Time reached, s.
+        time: f64,
+        /// Number of attempted steps.
+        steps: usize,
+    },
 }

@@ -10,10 +10,14 @@
 //!   controller (kinematic outer loop, LQR inner loop on the wheel speeds designed through
 //!   `mecanum_lqr`, optional dynamic feed-forward; see `docs/controller.md`); [`OpenLoop`]
 //!   applies constant torques.
+//! * [`dopri5_step`] / [`dopri5_integrate`]: adaptive Dormand–Prince RK5(4) (`ode45`),
+//!   generic over the state ([`OdeVector`]).
 //! * [`simulate`]: RK4 integration with a controller sample period (zero-order hold) separate
-//!   from the step, optional per-wheel torque saturation, [`Metrics`] on the fly (the paper's
-//!   objective among them) and an optional full log; a run that diverges stops with
-//!   [`SimError::Diverged`] saying when and what.
+//!   from the step, or ([`Integrator::DormandPrince`]) adaptive integration with a
+//!   continuous-time controller evaluated at every stage; optional per-wheel torque saturation,
+//!   [`Metrics`] on the fly (the paper's objective and the control effort among them) and an
+//!   optional full log; a run that diverges stops with [`SimError::Diverged`] saying when and
+//!   what.
 //!
 //! # Example
 //!
@@ -41,6 +45,7 @@
 mod angle;
 mod controller;
 pub mod divergence;
+mod dopri;
 mod error;
 mod metrics;
 mod rk4;
@@ -53,9 +58,13 @@ pub use angle::wrap_angle;
 pub use controller::{
     Controller, HybridLqr, HybridLqrSettings, LqrDesign, OpenLoop, wheel_space_design_model,
 };
+pub use dopri::{Dopri5Step, IntegrationStats, OdeVector, dopri5_integrate, dopri5_step};
 pub use error::SimError;
 pub use metrics::{Metrics, MetricsAccumulator};
 pub use rk4::{OdeState, rk4_integrate, rk4_step};
-pub use settings::{MAX_STEPS, MULTIPLE_TOLERANCE, SimulationSettings};
+pub use settings::{
+    DEFAULT_MAX_DP_STEPS, DormandPrinceSettings, Integrator, MAX_STEPS, MULTIPLE_TOLERANCE,
+    SimulationSettings,
+};
 pub use simulate::{LogRow, Recording, SimulationOutput, pose_error, simulate};
 pub use state::PlantState;

@@ -8,6 +8,12 @@ pub struct Metrics {
     /// The paper's objective (section 3.2): √(1/N Σ (e_x² + e_y² + e_θ²)) over all N logged rows
     /// (t = 0 included), with e from equation 34 and e_θ wrapped to (−π, π]. Mixed units (m and
     /// rad), exactly as in the paper.
+    ///
+    /// With the fixed-step integrator (RK4) every row has the same weight, as above. With the
+    /// adaptive one (Dormand–Prince, [`MetricsAccumulator::time_weighted`]) the rows are not
+    /// equally spaced, and the mean is weighted by time: row k by the length t_{k+1} − t_k of
+    /// the step that follows it, the last row by the length of the last step,
+    /// √(Σ w_k ‖e_k‖² / Σ w_k). On an equally spaced grid both are the same mean.
     pub objective: f64,
     /// max |e| per axis (x m, y m, θ rad) over the whole run.
     pub max_abs_error: [f64; 3],
@@ -25,6 +31,22 @@ pub struct Metrics {
     pub wheel_speed_max: f64,
     /// Number of integration steps (the log has `steps + 1` rows).
     pub steps: usize,
+    /// Control effort ∫₀ᵀ ‖τ‖² dt over the run, N² m² s, with τ the applied torques (after
+    /// saturation): the left-rectangle rule over the rows, Σ_{k<N} (t_{k+1} − t_k) ‖τ_k‖² (the
+    /// same per-row step weights as the time-weighted objective; the last row's torques are
+    /// applied over no interval). With RK4 the torques are held constant over each step, so
+    /// this is the exact integral of the applied torques; with Dormand–Prince (continuous-time
+    /// control) it is a first-order quadrature on the accepted steps. Zero with fewer than two
+    /// rows.
+    pub effort: f64,
+}
+
+impl Metrics {
+    /// The peak applied wheel torque magnitude max |τᵢ| over all wheels and rows, N m:
+    /// max(−`torque_min`, `torque_max`).
+    pub fn peak_abs_torque(&self) -> f64 {
+        (-self.torque_min).max(self.torque_max)
+    }
 }
 
 /// Accumulates [`Metrics`] one row at a time, in row order (deterministic summation order).
@@ -40,12 +62,28 @@ pub struct Metrics {
 /// assert_eq!(m.settled_max_abs_error, [0.0; 3]);
 /// assert_eq!((m.torque_min, m.torque_max), (-1.0, 1.0));
 /// assert_eq!(m.steps, 1);
+/// // Effort: the first row's torques (‖τ‖² = 4) held for the 1 s until the second row.
+/// assert_eq!(m.effort, 4.0);
+/// assert_eq!(m.peak_abs_torque(), 1.0);
 /// ```
 #[derive(Debug, Clone)]
 pub struct MetricsAccumulator {
     settling_time: f64,
+    time_weighted: bool,
     rows: usize,
     sum_squared_error: f64,
+    /// Σ (t_{k+1} − t_k) ‖e_k‖² over the rows before the last (time-weighted objective).
+    weighted_squared_error: f64,
+    /// Σ (t_{k+1} − t_k) over the rows before the last (time-weighted objective).
+    weight: f64,
+    /// Length of the last step, t_N − t_{N−1}.
+    last_step: f64,
+    /// Σ (t_{k+1} − t_k) ‖τ_k‖².
+    effort: f64,
+    /// t, ‖e‖² and ‖τ‖² of the last row pushed.
+    last_t: f64,
+    last_squared_error: f64,
+    last_squared_torque: f64,
     max_abs_error: [f64; 3],
     final_abs_error: [f64; 3],
     settled_max_abs_error: [f64; 3],
@@ -56,12 +94,21 @@ pub struct MetricsAccumulator {
 }
 
 impl MetricsAccumulator {
-    /// An empty accumulator whose "settled" window starts at `settling_time` (s).
+    /// An empty accumulator whose "settled" window starts at `settling_time` (s); the objective
+    /// weighs every row the same (fixed-step integration, the paper's formula).
     pub fn new(settling_time: f64) -> Self {
         Self {
             settling_time,
+            time_weighted: false,
             rows: 0,
             sum_squared_error: 0.0,
+            weighted_squared_error: 0.0,
+            weight: 0.0,
+            last_step: 0.0,
+            effort: 0.0,
+            last_t: 0.0,
+            last_squared_error: 0.0,
+            last_squared_torque: 0.0,
             max_abs_error: [0.0; 3],
             final_abs_error: [0.0; 3],
             settled_max_abs_error: [0.0; 3],
@@ -72,8 +119,31 @@ impl MetricsAccumulator {
         }
     }
 
-    /// Adds one log row: time t (s), pose error e (eq. 34, θ wrapped), applied torques (N m) and
-    /// wheel speeds (rad/s).
+    /// An empty accumulator like [`MetricsAccumulator::new`] whose objective weighs each row by
+    /// time (the step that follows it; the last row by the last step), for rows that are not
+    /// equally spaced (adaptive integration). See [`Metrics::objective`].
+    ///
+    /// ```
+    /// use mecanum_sim::MetricsAccumulator;
+    /// use nalgebra::{Vector3, Vector4};
+    /// let mut acc = MetricsAccumulator::time_weighted(0.0);
+    /// let tau = Vector4::zeros();
+    /// let w = Vector4::zeros();
+    /// acc.push(0.0, &Vector3::new(1.0, 0.0, 0.0), &tau, &w); // weight 3 (step to t = 3)
+    /// acc.push(3.0, &Vector3::zeros(), &tau, &w); // weight 1 (step to t = 4)
+    /// acc.push(4.0, &Vector3::zeros(), &tau, &w); // weight 1 (the last step)
+    /// assert!((acc.finish().objective - (3.0f64 / 5.0).sqrt()).abs() < 1e-15);
+    /// ```
+    pub fn time_weighted(settling_time: f64) -> Self {
+        Self {
+            time_weighted: true,
+            ..Self::new(settling_time)
+        }
+    }
+
+    /// Adds one log row: time t (s, not before the previous row's), pose error e (eq. 34,
+    /// θ wrapped), applied torques (N m) and wheel speeds (rad/s). The previous row's torques
+    /// count in the effort over [t_prev, t].
     #[inline]
     pub fn push(
         &mut self,
@@ -82,8 +152,21 @@ impl MetricsAccumulator {
         torques: &Vector4<f64>,
         wheel_speeds: &Vector4<f64>,
     ) {
+        let squared_error = error.norm_squared();
+        if self.rows > 0 {
+            let dt = t - self.last_t;
+            self.effort += dt * self.last_squared_torque;
+            if self.time_weighted {
+                self.weighted_squared_error += dt * self.last_squared_error;
+                self.weight += dt;
+                self.last_step = dt;
+            }
+        }
+        self.last_t = t;
+        self.last_squared_error = squared_error;
+        self.last_squared_torque = torques.norm_squared();
         self.rows += 1;
-        self.sum_squared_error += error.norm_squared();
+        self.sum_squared_error += squared_error;
         let settled = t >= self.settling_time;
         for axis in 0..3 {
             let e = error[axis].abs();
@@ -115,10 +198,19 @@ impl MetricsAccumulator {
                 wheel_speed_min: 0.0,
                 wheel_speed_max: 0.0,
                 steps: 0,
+                effort: 0.0,
             };
         }
+        let total_weight = self.weight + self.last_step;
+        let objective = if self.time_weighted && total_weight > 0.0 {
+            ((self.weighted_squared_error + self.last_step * self.last_squared_error)
+                / total_weight)
+                .sqrt()
+        } else {
+            (self.sum_squared_error / self.rows as f64).sqrt()
+        };
         Metrics {
-            objective: (self.sum_squared_error / self.rows as f64).sqrt(),
+            objective,
             max_abs_error: self.max_abs_error,
             final_abs_error: self.final_abs_error,
             settled_max_abs_error: self.settled_max_abs_error,
@@ -127,6 +219,7 @@ impl MetricsAccumulator {
             wheel_speed_min: self.wheel_speed_min,
             wheel_speed_max: self.wheel_speed_max,
             steps: self.rows - 1,
+            effort: self.effort,
         }
     }
 }

@@ -1,5 +1,6 @@
 //! The simulation loop: plant (equation 11) integrated by RK4, controller sampled with a
-//! zero-order hold, optional saturation, metrics on the fly, optional full log.
+//! zero-order hold — or integrated by adaptive Dormand–Prince with a continuous-time
+//! controller —, optional saturation, metrics on the fly, optional full log.
 
 use mecanum_model::Robot;
 use mecanum_trajectories::{Reference, Trajectory};
@@ -8,10 +9,11 @@ use nalgebra::{Vector3, Vector4};
 use crate::angle::wrap_angle;
 use crate::controller::Controller;
 use crate::divergence::{At, check_error, check_reference, check_state, check_torques};
+use crate::dopri::{Adaptive, IntegrationStats};
 use crate::error::SimError;
 use crate::metrics::{Metrics, MetricsAccumulator};
 use crate::rk4::rk4_step;
-use crate::settings::SimulationSettings;
+use crate::settings::{DormandPrinceSettings, Integrator, SimulationSettings};
 use crate::state::PlantState;
 use crate::time_grid::TimeGrid;
 
@@ -28,6 +30,10 @@ pub enum Recording {
 /// One row of the log. Row k is at t_k = k·h (t = 0 included): the state at t_k, and the torques
 /// applied during the step that starts at t_k (for the last row: the torques the controller
 /// would apply next).
+///
+/// With [`Integrator::DormandPrince`] there is one row per accepted step (t_k the end of the
+/// k-th accepted step, not equally spaced; no dense output) and the torques are those applied at
+/// t_k: the controller is continuous-time, so they vary within a step.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LogRow {
     /// Time t_k, s.
@@ -52,6 +58,9 @@ pub struct SimulationOutput {
     /// One row per integration step (N + 1 rows) with [`Recording::FullLog`]; empty with
     /// [`Recording::MetricsOnly`].
     pub log: Vec<LogRow>,
+    /// Steps and right-hand-side evaluations (RK4: N accepted steps, none rejected, 4N
+    /// evaluations).
+    pub stats: IntegrationStats,
 }
 
 /// The pose error e = q_d − q of equation 34, heading error wrapped to (−π, π].
@@ -72,10 +81,21 @@ pub fn pose_error(desired: &Vector3<f64>, actual: &Vector3<f64>) -> Vector3<f64>
 /// the plant to t_{k+1}. The controller is [`Controller::reset`] first, so repeated runs are
 /// identical.
 ///
+/// With [`Integrator::DormandPrince`] the plant is integrated adaptively and the controller is
+/// continuous-time: at every stage (t, y) of every step the reference at t and the wheel speeds
+/// of y are evaluated, the controller is asked for torques, which are saturated and enter the
+/// forward dynamics. The reference and the torques are checked for divergence at every stage;
+/// a stage whose state or derivative is not finite makes its step rejected (and smaller). The
+/// log and the metrics have one row per accepted step, with time-weighted metrics
+/// ([`MetricsAccumulator::time_weighted`]).
+///
 /// # Errors
-/// - [`SimError::InvalidSetting`] for invalid `settings` or a non-finite initial state;
+/// - [`SimError::InvalidSetting`] for invalid `settings` or a non-finite initial state; with
+///   Dormand–Prince also for a controller with a discrete-time design (named `design.period`,
+///   see [`Controller::design_sample_period`]);
 /// - [`SimError::Diverged`] at the first non-finite or out-of-bounds value
-///   (see [`crate::divergence`]): the run stops there, so no output ever contains NaN.
+///   (see [`crate::divergence`]): the run stops there, so no output ever contains NaN;
+/// - with Dormand–Prince, [`SimError::TooManySteps`] and [`SimError::StepSizeTooSmall`].
 ///
 /// ```
 /// use mecanum_model::Robot;
@@ -103,6 +123,36 @@ pub fn simulate(
 ) -> Result<SimulationOutput, SimError> {
     settings.validate()?;
     validate_initial(&initial)?;
+    match settings.integrator {
+        Integrator::Rk4 => {
+            simulate_rk4(plant, controller, trajectory, initial, settings, recording)
+        }
+        Integrator::DormandPrince(dp) => {
+            if let Some(period) = controller.design_sample_period() {
+                return Err(SimError::InvalidSetting {
+                    name: "design.period",
+                    value: period,
+                    expected: "a continuous-time controller design: the Dormand-Prince \
+                               integrator evaluates the controller at every stage, without the \
+                               zero-order hold a discrete design assumes",
+                });
+            }
+            simulate_dormand_prince(
+                plant, controller, trajectory, initial, settings, &dp, recording,
+            )
+        }
+    }
+}
+
+/// The fixed-step RK4 loop with a zero-order hold (validated settings and initial state).
+fn simulate_rk4(
+    plant: &Robot,
+    controller: &mut dyn Controller,
+    trajectory: &dyn Trajectory,
+    initial: PlantState,
+    settings: &SimulationSettings,
+    recording: Recording,
+) -> Result<SimulationOutput, SimError> {
     let grid = TimeGrid::new(settings);
     let steps = grid.steps();
     let steps_per_sample = settings.steps_per_sample();
@@ -172,6 +222,139 @@ pub fn simulate(
     Ok(SimulationOutput {
         metrics: metrics.finish(),
         log,
+        stats: IntegrationStats {
+            accepted_steps: steps,
+            rejected_steps: 0,
+            evaluations: 4 * steps,
+        },
+    })
+}
+
+/// The closed loop as the right-hand side of the adaptive integrator: every evaluation asks the
+/// controller, and remembers what it computed (after an accepted step, the last evaluation is
+/// at the new point: FSAL).
+struct ClosedLoop<'a> {
+    plant: &'a Robot,
+    controller: &'a mut dyn Controller,
+    trajectory: &'a dyn Trajectory,
+    limit: Option<f64>,
+    /// Index of the row the current step starts from (for divergence reports).
+    row: usize,
+    reference: Reference,
+    wheel_speeds: Vector4<f64>,
+    torques: Vector4<f64>,
+}
+
+impl ClosedLoop<'_> {
+    /// ẏ = (q̇, q̈) at stage (t, y) under the continuous-time controller.
+    #[inline]
+    fn rate(&mut self, t: f64, y: &PlantState) -> Result<PlantState, SimError> {
+        if y.first_non_finite().is_some() {
+            // A trial stage left the domain: a non-finite derivative makes the step rejected.
+            return Ok(PlantState {
+                q: Vector3::repeat(f64::NAN),
+                q_dot: Vector3::repeat(f64::NAN),
+            });
+        }
+        let at = At {
+            time: t,
+            step: self.row,
+        };
+        let reference = self.trajectory.reference(t);
+        check_reference(
+            &reference.pose,
+            &reference.velocity,
+            &reference.acceleration,
+            at,
+        )?;
+        let wheel_speeds = self.plant.wheel_speeds_from_global(y.q.z, &y.q_dot);
+        let commanded = self.controller.torques(t, y, &wheel_speeds, &reference);
+        check_torques(&commanded, at)?;
+        let torques = match self.limit {
+            Some(l) => commanded.map(|tau| tau.clamp(-l, l)),
+            None => commanded,
+        };
+        self.reference = reference;
+        self.wheel_speeds = wheel_speeds;
+        self.torques = torques;
+        Ok(PlantState {
+            q: y.q_dot,
+            q_dot: self.plant.forward_dynamics(&y.q, &y.q_dot, &torques),
+        })
+    }
+}
+
+/// The adaptive Dormand–Prince loop with continuous-time control (validated settings and
+/// initial state, continuous-time controller).
+fn simulate_dormand_prince(
+    plant: &Robot,
+    controller: &mut dyn Controller,
+    trajectory: &dyn Trajectory,
+    initial: PlantState,
+    settings: &SimulationSettings,
+    dp: &DormandPrinceSettings,
+    recording: Recording,
+) -> Result<SimulationOutput, SimError> {
+    controller.reset();
+    let mut metrics = MetricsAccumulator::time_weighted(settings.settling_time);
+    let mut log = Vec::new();
+    let mut closed = ClosedLoop {
+        plant,
+        controller,
+        trajectory,
+        limit: settings.torque_limit,
+        row: 0,
+        reference: trajectory.reference(0.0),
+        wheel_speeds: Vector4::zeros(),
+        torques: Vector4::zeros(),
+    };
+    let mut record = |closed: &ClosedLoop<'_>, t: f64, state: PlantState, row: usize| {
+        let error = pose_error(&closed.reference.pose, &state.q);
+        check_error(&error, At { time: t, step: row })?;
+        metrics.push(t, &error, &closed.torques, &closed.wheel_speeds);
+        if recording == Recording::FullLog {
+            log.push(LogRow {
+                t,
+                state,
+                reference: closed.reference,
+                error,
+                wheel_speeds: closed.wheel_speeds,
+                torques: closed.torques,
+            });
+        }
+        Ok::<(), SimError>(())
+    };
+    let f0 = closed.rate(0.0, &initial)?;
+    record(&closed, 0.0, initial, 0)?;
+    let mut driver = Adaptive::start(
+        &mut |t, y: &PlantState| closed.rate(t, y),
+        0.0,
+        initial,
+        f0,
+        settings.duration,
+        dp,
+    )?;
+    while !driver.finished() {
+        let row = driver.stats().accepted_steps;
+        closed.row = row;
+        driver.advance(&mut |t, y: &PlantState| closed.rate(t, y))?;
+        let (t, state) = (driver.t(), *driver.y());
+        check_state(
+            &state,
+            At {
+                time: t,
+                step: row + 1,
+            },
+        )?;
+        // The last evaluation was f(t, state) (FSAL): `closed` holds its reference, wheel
+        // speeds and torques.
+        record(&closed, t, state, row + 1)?;
+    }
+    drop(record);
+    Ok(SimulationOutput {
+        metrics: metrics.finish(),
+        log,
+        stats: driver.stats(),
     })
 }
 

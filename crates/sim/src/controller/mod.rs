@@ -32,4 +32,16 @@ pub trait Controller: Send {
     /// with the same controller are identical. The controllers of this crate have no internal
     /// state; delay lines or integrators would be cleared here.
     fn reset(&mut self) {}
+
+    /// The sample period (s) the controller was designed for, if it assumes a zero-order hold
+    /// at that period (a discrete-time design); `None` (the default) for a continuous-time
+    /// controller. The simulator refuses to run a controller that returns `Some` under the
+    /// continuous-time [`crate::Integrator::DormandPrince`].
+    ///
+    /// Under Dormand–Prince the controller is called at every stage of every step, rejected
+    /// steps included, so times are not monotone: it should be a function of its inputs (as the
+    /// controllers of this crate are).
+    fn design_sample_period(&self) -> Option<f64> {
+        None
+    }
 }

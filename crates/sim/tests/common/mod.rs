@@ -68,5 +68,6 @@ pub(crate) fn settings(duration: f64, step: f64) -> SimulationSettings {
         control_period: None,
         torque_limit: None,
         settling_time: 0.0,
+        integrator: mecanum_sim::Integrator::Rk4,
     }
 }

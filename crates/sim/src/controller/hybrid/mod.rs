@@ -144,4 +144,12 @@ impl Controller for HybridLqr {
         }
         tau
     }
+
+    /// The period of a [`LqrDesign::Discrete`] design, `None` for the continuous one.
+    fn design_sample_period(&self) -> Option<f64> {
+        match self.settings.design {
+            LqrDesign::Continuous => None,
+            LqrDesign::Discrete { period } => Some(period),
+        }
+    }
 }
