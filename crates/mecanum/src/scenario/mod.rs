@@ -55,7 +55,7 @@ use nalgebra::{Vector3, Vector4};
 pub use controller::{CONTROLLER_KINDS, ControllerSpec, DESIGN_KINDS};
 pub use error::{ScenarioError, ScenarioRunError};
 pub use robot::MODEL_VARIANTS;
-pub use simulation::DEFAULT_SETTLING_TIME;
+pub use simulation::{DEFAULT_SETTLING_TIME, INTEGRATORS};
 pub use trajectory::{TRAJECTORY_KINDS, TrajectorySpec};
 
 use check::{Checker, Range};
@@ -158,6 +158,24 @@ impl Scenario {
         let unlimited = simulation::build(&raw.simulation, None, check)?;
         let sample_period = unlimited.control_period.unwrap_or(unlimited.step);
         let (controller, torque_limit) = controller::build(&raw.controller, sample_period, check)?;
+        // A discrete design assumes the zero-order hold that the continuous-time control of the
+        // Dormand–Prince integrator does not have.
+        if let (
+            mecanum_sim::Integrator::DormandPrince(_),
+            ControllerSpec::HybridLqr(mecanum_sim::HybridLqrSettings {
+                design: mecanum_sim::LqrDesign::Discrete { .. },
+                ..
+            }),
+        ) = (unlimited.integrator, controller)
+        {
+            return Err(check.invalid(
+                "controller.design",
+                "\"discrete\"",
+                "\"continuous\" with simulation.integrator = \"dormand-prince\" (its controller \
+                 is evaluated in continuous time, without the zero-order hold a discrete design \
+                 assumes)",
+            ));
+        }
         let simulation = SimulationSettings {
             torque_limit,
             ..unlimited

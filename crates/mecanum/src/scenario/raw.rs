@@ -133,4 +133,12 @@ pub(crate) struct RawSimulation {
     pub(crate) control_period: Option<f64>,
     /// Start of the "settled" window of the metrics, s.
     pub(crate) settling_time: Option<f64>,
+    /// "rk4" | "dormand-prince"; default "rk4".
+    pub(crate) integrator: Option<String>,
+    /// dormand-prince only: relative tolerance.
+    pub(crate) rel_tol: Option<f64>,
+    /// dormand-prince only: absolute tolerance.
+    pub(crate) abs_tol: Option<f64>,
+    /// dormand-prince only: largest step, s.
+    pub(crate) max_step: Option<f64>,
 }

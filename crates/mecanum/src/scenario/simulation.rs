@@ -1,10 +1,12 @@
-//! `[simulation]`: duration, RK4 step, controller sampling and the settled-metrics window.
+//! `[simulation]`: duration, integrator (RK4 step and controller sampling, or Dormand–Prince
+//! tolerances) and the settled-metrics window.
 
-use mecanum_sim::{SimError, SimulationSettings};
+use mecanum_sim::{DormandPrinceSettings, Integrator, SimError, SimulationSettings};
 
 use super::ScenarioError;
 use super::check::{Checker, Range, toml_number};
 use super::raw::RawSimulation;
+use super::trajectory::quoted_list;
 
 /// Default `simulation.settling_time`, s: the paper quotes its errors "after two seconds"
 /// (circle) and "after three seconds" (figure-eight); the settled metrics start at 3 s.
@@ -14,12 +16,83 @@ pub const DEFAULT_SETTLING_TIME: f64 = 3.0;
 /// 0.003 / 0.001 = 2.9999999999999996); the same rule as the simulator's.
 const MULTIPLE_TOLERANCE: f64 = mecanum_sim::MULTIPLE_TOLERANCE;
 
+/// The accepted values of `simulation.integrator`.
+pub const INTEGRATORS: [&str; 2] = ["rk4", "dormand-prince"];
+
+/// `simulation.integrator` and the keys that only the Dormand–Prince integrator takes
+/// (`rel_tol`, `abs_tol`, `max_step`); `step` and `control_period` are RK4's only.
+fn integrator(raw: &RawSimulation, check: Checker<'_>) -> Result<Integrator, ScenarioError> {
+    let kind = raw.integrator.as_deref().unwrap_or("rk4");
+    match kind {
+        "rk4" => {
+            let dp_only = [
+                ("simulation.rel_tol", raw.rel_tol),
+                ("simulation.abs_tol", raw.abs_tol),
+                ("simulation.max_step", raw.max_step),
+            ];
+            if let Some((key, Some(value))) = dp_only.iter().find(|(_, v)| v.is_some()) {
+                return Err(check.invalid(
+                    key,
+                    toml_number(*value),
+                    "no value with simulation.integrator = \"rk4\" (the default): this key \
+                     is only accepted with integrator = \"dormand-prince\"",
+                ));
+            }
+            Ok(Integrator::Rk4)
+        }
+        "dormand-prince" => {
+            let rk4_only = [
+                ("simulation.step", raw.step),
+                ("simulation.control_period", raw.control_period),
+            ];
+            if let Some((key, Some(value))) = rk4_only.iter().find(|(_, v)| v.is_some()) {
+                return Err(check.invalid(
+                    key,
+                    toml_number(*value),
+                    "no value with simulation.integrator = \"dormand-prince\": its step is \
+                     adaptive (see max_step) and its controller is evaluated in continuous \
+                     time, at every stage, without a sample period",
+                ));
+            }
+            let ode45 = DormandPrinceSettings::ode45();
+            let rel_tol = check.number_or(
+                "simulation.rel_tol",
+                raw.rel_tol,
+                ode45.rel_tol,
+                Range::Positive,
+            )?;
+            let abs_tol = check.number_or(
+                "simulation.abs_tol",
+                raw.abs_tol,
+                ode45.abs_tol,
+                Range::Positive,
+            )?;
+            let max_step = match raw.max_step {
+                None => None,
+                Some(m) => Some(check.number("simulation.max_step", m, Range::Positive)?),
+            };
+            Ok(Integrator::DormandPrince(DormandPrinceSettings {
+                rel_tol,
+                abs_tol,
+                max_step,
+                ..ode45
+            }))
+        }
+        other => Err(check.invalid(
+            "simulation.integrator",
+            format!("{other:?}"),
+            format!("one of {}", quoted_list(&INTEGRATORS)),
+        )),
+    }
+}
+
 /// Validates `[simulation]`; `torque_limit` comes from `[controller]`.
 pub(crate) fn build(
     raw: &RawSimulation,
     torque_limit: Option<f64>,
     check: Checker<'_>,
 ) -> Result<SimulationSettings, ScenarioError> {
+    let integrator = integrator(raw, check)?;
     let paper = SimulationSettings::paper_circle();
     let duration = check.number_or(
         "simulation.duration",
@@ -81,6 +154,7 @@ pub(crate) fn build(
         control_period,
         torque_limit,
         settling_time,
+        integrator,
     };
     // The simulator's own rules (for example its cap on the number of steps) have the last word.
     settings

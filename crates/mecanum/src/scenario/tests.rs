@@ -738,3 +738,105 @@ fn a_robot_too_light_for_the_design_model_is_blamed_on_the_robot_table() {
     );
     assert!(!error.is_divergence());
 }
+
+#[test]
+fn the_integrator_defaults_to_rk4_and_dormand_prince_takes_ode45_tolerances() {
+    assert_eq!(
+        parse("").expect("valid").simulation.integrator,
+        mecanum_sim::Integrator::Rk4
+    );
+    assert_eq!(
+        parse("[simulation]\nintegrator = \"rk4\"\nstep = 0.002\n")
+            .expect("valid")
+            .simulation,
+        mecanum_sim::SimulationSettings {
+            step: 0.002,
+            ..parse("").expect("valid").simulation
+        }
+    );
+    let dp = parse("[simulation]\nintegrator = \"dormand-prince\"\n").expect("valid");
+    assert_eq!(
+        dp.simulation.integrator,
+        mecanum_sim::Integrator::DormandPrince(mecanum_sim::DormandPrinceSettings::ode45())
+    );
+    assert_eq!(dp.simulation.control_period, None);
+    let tight = parse(
+        "[simulation]\nintegrator = \"dormand-prince\"\nrel_tol = 1e-8\nabs_tol = 1e-10\nmax_step = 0.05\n",
+    )
+    .expect("valid");
+    assert_eq!(
+        tight.simulation.integrator,
+        mecanum_sim::Integrator::DormandPrince(mecanum_sim::DormandPrinceSettings {
+            rel_tol: 1e-8,
+            abs_tol: 1e-10,
+            max_step: Some(0.05),
+            ..mecanum_sim::DormandPrinceSettings::ode45()
+        })
+    );
+    // And it runs: a second of the paper's circle from rest.
+    let short = parse(
+        "[simulation]\nintegrator = \"dormand-prince\"\nduration = 1.0\nsettling_time = 0.5\n",
+    )
+    .expect("valid");
+    let out = short.run(Recording::FullLog).expect("runs");
+    assert_eq!(out.log.len(), out.metrics.steps + 1);
+    assert_eq!(out.log.last().map(|r| r.t), Some(1.0));
+}
+
+#[test]
+fn integrator_keys_are_checked_and_named() {
+    assert_eq!(
+        message("[simulation]\nintegrator = \"ode45\"\n"),
+        "x.toml: key `simulation.integrator` = \"ode45\": expected one of \"rk4\", \"dormand-prince\""
+    );
+    // Tolerances only with dormand-prince (rk4 is the default).
+    for key in ["rel_tol", "abs_tol", "max_step"] {
+        let text = message(&format!("[simulation]\n{key} = 0.001\n"));
+        assert!(
+            text.starts_with(&format!("x.toml: key `simulation.{key}` = 0.001: expected no value with simulation.integrator = \"rk4\"")),
+            "{text}"
+        );
+    }
+    assert!(
+        message("[simulation]\nintegrator = \"rk4\"\nrel_tol = 1e-6\n")
+            .contains("key `simulation.rel_tol`")
+    );
+    // The RK4 step and the sample period are not accepted with dormand-prince.
+    for (key, value) in [("step", "0.001"), ("control_period", "0.002")] {
+        let text = message(&format!(
+            "[simulation]\nintegrator = \"dormand-prince\"\n{key} = {value}\n"
+        ));
+        assert!(
+            text.starts_with(&format!("x.toml: key `simulation.{key}` = {value}: expected no value with simulation.integrator = \"dormand-prince\"")),
+            "{text}"
+        );
+    }
+    // Ranges: the scenario's own check, then the simulator's (named as the key).
+    let dp = "[simulation]\nintegrator = \"dormand-prince\"\n";
+    assert_eq!(
+        message(&format!("{dp}abs_tol = -1e-6\n")),
+        "x.toml: key `simulation.abs_tol` = -1e-6: expected a finite number > 0"
+    );
+    assert_eq!(
+        message(&format!("{dp}max_step = 0.0\n")),
+        "x.toml: key `simulation.max_step` = 0.0: expected a finite number > 0"
+    );
+    assert_eq!(
+        message(&format!("{dp}rel_tol = nan\n")),
+        "x.toml: key `simulation.rel_tol` = nan: expected a finite number > 0"
+    );
+    let text = message(&format!("{dp}rel_tol = 1e-20\n"));
+    assert!(
+        text.starts_with(
+            "x.toml: key `simulation.rel_tol` = 1e-20: expected a relative tolerance in [100 eps"
+        ),
+        "{text}"
+    );
+    // A discrete LQR design needs the zero-order hold that continuous-time control lacks.
+    let text = message(&format!("{dp}[controller]\ndesign = \"discrete\"\n"));
+    assert!(
+        text.starts_with("x.toml: key `controller.design` = \"discrete\": expected \"continuous\" with simulation.integrator = \"dormand-prince\""),
+        "{text}"
+    );
+    assert!(parse(&format!("{dp}[controller]\ndesign = \"continuous\"\n")).is_ok());
+}
