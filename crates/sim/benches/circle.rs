@@ -3,6 +3,10 @@
 //! evaluation of the tuning objective. Target: ≥ 2 million RK4 steps per second on one core,
 //! i.e. a lap in under 8 ms.
 //!
+//! The same lap with the adaptive Dormand–Prince integrator and continuous-time control, at
+//! `ode45`'s default tolerances (rel 1e-3, abs 1e-6, max step T/10) and at tight ones
+//! (rel 1e-10, abs 1e-12): `paper_circle_lap_dormand_prince`.
+//!
 //! `cargo bench -p mecanum-sim --bench circle`
 
 use std::hint::black_box;
@@ -10,8 +14,8 @@ use std::hint::black_box;
 use criterion::{Criterion, Throughput, criterion_main};
 use mecanum_model::Robot;
 use mecanum_sim::{
-    Controller, HybridLqr, HybridLqrSettings, PlantState, Recording, SimulationSettings, rk4_step,
-    simulate,
+    Controller, DormandPrinceSettings, HybridLqr, HybridLqrSettings, Integrator, PlantState,
+    Recording, SimulationSettings, rk4_step, simulate,
 };
 use mecanum_trajectories::{Circle, Trajectory};
 use nalgebra::Vector4;
@@ -50,6 +54,35 @@ fn circle_lap(c: &mut Criterion) {
         });
     }
     group.finish();
+
+    // The same lap with Dormand–Prince (metrics only; the step count depends on the tolerance).
+    let mut dp_group = c.benchmark_group("paper_circle_lap_dormand_prince");
+    for (name, dp) in [
+        ("ode45_defaults", DormandPrinceSettings::ode45()),
+        ("tight", DormandPrinceSettings::tight()),
+    ] {
+        let settings = SimulationSettings {
+            integrator: Integrator::DormandPrince(dp),
+            ..SimulationSettings::paper_circle()
+        };
+        dp_group.bench_function(name, |b| {
+            b.iter(|| {
+                let out = simulate(
+                    &robot,
+                    &mut controller,
+                    &circle,
+                    black_box(initial),
+                    &settings,
+                    Recording::MetricsOnly,
+                );
+                match out {
+                    Ok(out) => out.metrics.objective,
+                    Err(e) => panic!("{e}"),
+                }
+            })
+        });
+    }
+    dp_group.finish();
 
     // The pieces of one step, for profiling.
     let mut pieces = c.benchmark_group("step_pieces");

@@ -350,7 +350,6 @@ fn simulate_dormand_prince(
         // speeds and torques.
         record(&closed, t, state, row + 1)?;
     }
-    drop(record);
     Ok(SimulationOutput {
         metrics: metrics.finish(),
         log,
