@@ -8,7 +8,10 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use mecanum::scenario::{ControllerSpec, Scenario, TrajectorySpec};
 use mecanum_model::{ModelVariant, Robot, RobotParams};
-use mecanum_sim::{HybridLqr, LogRow, LqrDesign, Recording, SimulationOutput, simulate};
+use mecanum_sim::{
+    DormandPrinceSettings, HybridLqr, Integrator, LogRow, LqrDesign, Recording, SimulationOutput,
+    simulate,
+};
 use mecanum_trajectories::{Heading, Trajectory};
 use rayon::prelude::*;
 
@@ -130,6 +133,13 @@ pub(crate) enum Ablation {
     StartAtOriginHeadingZero,
     /// Per-wheel torque saturation at the paper's ±1.5 N m.
     Saturated,
+    /// Simulink's default solver as a stand-in for the paper's simulation: adaptive
+    /// Dormand–Prince (ode45) at its default tolerances (rel 1e-3, abs 1e-6) and Simulink's
+    /// automatic largest step (duration / 50), the controller evaluated in continuous time.
+    DormandPrinceDefault,
+    /// The same integrator at tight tolerances (rel 1e-10, abs 1e-12): the continuous-time
+    /// limit of the paper's method, free of integration error.
+    DormandPrinceTight,
     /// Ours: the dynamic-model feed-forward added to the paper's law.
     WithFeedforward,
     /// Ours, with a model mismatch: the feed-forward and design from the nonholonomic model,
@@ -143,7 +153,7 @@ pub(crate) enum Ablation {
 impl Ablation {
     /// Every ablation, in table order: the paper's method, the open choices, the other plant
     /// models, our extensions.
-    pub(crate) const ALL: [Ablation; 14] = [
+    pub(crate) const ALL: [Ablation; 16] = [
         Ablation::Baseline,
         Ablation::StartOnSpeed,
         Ablation::StartOnSpeedHalfStep,
@@ -153,6 +163,8 @@ impl Ablation {
         Ablation::HeadingFixed,
         Ablation::StartAtOriginHeadingZero,
         Ablation::Saturated,
+        Ablation::DormandPrinceDefault,
+        Ablation::DormandPrinceTight,
         Ablation::PaperLagrangianPlant,
         Ablation::AsPrintedPlant,
         Ablation::WithFeedforward,
@@ -174,6 +186,8 @@ impl Ablation {
             Ablation::HeadingFixed => "heading-fixed",
             Ablation::StartAtOriginHeadingZero => "start-at-origin",
             Ablation::Saturated => "saturated",
+            Ablation::DormandPrinceDefault => "ode45-default",
+            Ablation::DormandPrinceTight => "ode45-tight",
             Ablation::WithFeedforward => "feedforward",
             Ablation::FeedforwardAsPrintedPlant => "feedforward-as-printed-plant",
             Ablation::FeedforwardPaperLagrangianDesign => "feedforward-paper-lagrangian-design",
@@ -194,6 +208,8 @@ impl Ablation {
             Ablation::HeadingFixed => "fixed heading",
             Ablation::StartAtOriginHeadingZero => "start (0, 0, 0)",
             Ablation::Saturated => "±1.5 N m",
+            Ablation::DormandPrinceDefault => "ode45, default tol.",
+            Ablation::DormandPrinceTight => "ode45, tight tol.",
             Ablation::WithFeedforward => "+ feed-forward (ours)",
             Ablation::FeedforwardAsPrintedPlant => "+ FF, as-printed plant",
             Ablation::FeedforwardPaperLagrangianDesign => "+ FF from paper-lagrangian",
@@ -240,6 +256,12 @@ impl Ablation {
                 "figure-eight: start at rest at (0, 0, 0) instead of the reference's initial pose"
             }
             Ablation::Saturated => "torque saturation at ±1.5 N m",
+            Ablation::DormandPrinceDefault => {
+                "Simulink's default solver: Dormand–Prince (ode45), rel 1e-3, abs 1e-6, max step T/50, continuous-time control"
+            }
+            Ablation::DormandPrinceTight => {
+                "Dormand–Prince at rel 1e-10, abs 1e-12, continuous-time control (the continuous limit)"
+            }
             Ablation::WithFeedforward => "ours: dynamic-model feed-forward added",
             Ablation::FeedforwardAsPrintedPlant => {
                 "ours, mismatched: feed-forward and design from the nonholonomic model, `as-printed` plant"
@@ -311,6 +333,17 @@ impl Ablation {
                 s.initial.q_dot = nalgebra::Vector3::zeros();
             }
             Ablation::Saturated => s.simulation.torque_limit = Some(PAPER_TORQUE_BOUND),
+            Ablation::DormandPrinceDefault => {
+                s.simulation.control_period = None;
+                s.simulation.integrator = Integrator::DormandPrince(DormandPrinceSettings {
+                    max_step: Some(s.simulation.duration / SIMULINK_MAX_STEP_DIVISOR),
+                    ..DormandPrinceSettings::ode45()
+                });
+            }
+            Ablation::DormandPrinceTight => {
+                s.simulation.control_period = None;
+                s.simulation.integrator = Integrator::DormandPrince(DormandPrinceSettings::tight());
+            }
             Ablation::WithFeedforward | Ablation::FeedforwardPaperLagrangianDesign => {
                 Ablation::hybrid(&mut s, |h| h.feedforward = true);
             }
@@ -334,6 +367,9 @@ impl Ablation {
         }
     }
 }
+
+/// Simulink's automatic largest step is (stop time − start time) / 50.
+const SIMULINK_MAX_STEP_DIVISOR: f64 = 50.0;
 
 /// Controller sample period of the [`Ablation::Sampled10ms`] run, s.
 pub(crate) const SAMPLED_PERIOD: f64 = 0.01;
@@ -706,6 +742,17 @@ mod tests {
             Ablation::Saturated.apply(&base).simulation.torque_limit,
             Some(PAPER_TORQUE_BOUND)
         );
+        let Integrator::DormandPrince(ode45) =
+            Ablation::DormandPrinceDefault.apply(&base).simulation.integrator
+        else {
+            panic!("not Dormand–Prince");
+        };
+        assert_eq!(ode45.rel_tol, 1e-3);
+        assert_eq!(ode45.max_step, Some(base.simulation.duration / 50.0));
+        assert!(matches!(
+            Ablation::DormandPrinceTight.apply(&base).simulation.integrator,
+            Integrator::DormandPrince(DormandPrinceSettings { rel_tol: 1e-10, .. })
+        ));
         let mismatch = Ablation::FeedforwardPaperLagrangianDesign;
         assert_eq!(
             mismatch.design_model(&base).map(|p| p.variant),
