@@ -311,12 +311,14 @@ fn bad_scenarios_exit_2_naming_the_file() {
 #[test]
 fn every_candidate_failing_exits_1_and_writes_nothing() {
     let dir = tempfile::tempdir().expect("temporary directory");
-    // 20 km from the reference: the simulator's position-error bound trips at t = 0.
+    // A reference running away at 1e5 m/s: the simulator's position-error bound (1e4 m)
+    // trips at t ≈ 0.1 s for any weights. (A start 20 km away is refused when the file is
+    // read, exit 2.)
     let far = write_scenario(
         dir.path(),
         "far.toml",
-        "[initial]\npose = [20000.0, 0.0, 0.0]\n[simulation]\nduration = 1.0\nstep = 0.002\n\
-         settling_time = 0.5\n",
+        "[trajectory]\nkind = \"line\"\nvelocity = [1e5, 0.0]\n\
+         [simulation]\nduration = 1.0\nstep = 0.002\nsettling_time = 0.5\n",
     );
     let out = dir.path().join("out");
     assert_fails(

@@ -142,3 +142,44 @@ pub(crate) fn checked_settings(
         .map_err(|e| super::simulation::sim_setting_error(check, e))?;
     Ok(settings)
 }
+
+/// Designs the controller once at load time, so that a robot whose derived quantities the
+/// design cannot use (an overflowing inertia, a wheel-space model singular to working
+/// precision) is refused here, naming the `[robot]` key the file gave that causes it, instead
+/// of failing later with a message about the weights. When no single robot key explains the
+/// failure, the weights are named (as the run would).
+pub(crate) fn check_design(
+    check: Checker<'_>,
+    raw_robot: &super::raw::RawRobot,
+    robot: &mecanum_model::RobotParams,
+    settings: &HybridLqrSettings,
+) -> Result<(), ScenarioError> {
+    let design = |params: &mecanum_model::RobotParams| {
+        mecanum_model::Robot::new(*params)
+            .map_err(mecanum_sim::SimError::from)
+            .and_then(|plant| mecanum_sim::HybridLqr::design(&plant, settings))
+            .map(|_| ())
+    };
+    let Err(error) = design(robot) else {
+        return Ok(());
+    };
+    match super::blame::robot_key_at_fault(raw_robot, robot, |p| design(p).is_err()) {
+        Some((key, value)) => Err(check.invalid(
+            &key,
+            value,
+            format!(
+                "a value the controller design can work with (with {key} at its default the \
+                 LQR design succeeds): {error}"
+            ),
+        )),
+        None => Err(check.invalid(
+            "controller.q",
+            super::check::toml_array(&settings.q),
+            format!(
+                "weights (with controller.r = {}) for which the LQR design succeeds on this \
+                 robot: {error}",
+                super::check::toml_array(&settings.r)
+            ),
+        )),
+    }
+}

@@ -34,6 +34,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+mod blame;
 mod check;
 mod controller;
 mod error;
@@ -152,6 +153,7 @@ impl Scenario {
             q: Vector3::from(pose),
             q_dot: Vector3::from(velocity),
         };
+        check_initial_state(check, &initial, &desired.pose)?;
         // The controller needs the sample period (for a discrete design) and gives the torque
         // limit to the simulation settings: check the simulation table without the limit
         // first, then attach it and check again.
@@ -183,6 +185,9 @@ impl Scenario {
         simulation
             .validate()
             .map_err(|e| simulation::sim_setting_error(check, e))?;
+        if let ControllerSpec::HybridLqr(settings) = &controller {
+            controller::check_design(check, &raw.robot, &robot, settings)?;
+        }
         Ok(Scenario {
             name,
             source: source.to_owned(),
@@ -195,6 +200,9 @@ impl Scenario {
     }
 
     /// The same scenario with other diagonals of Q and R (the tuner's decision variables).
+    ///
+    /// The LQR design with the new weights is not tried here (the tuner counts a failed design
+    /// as an infinite cost); [`Scenario::run`] reports it.
     ///
     /// # Errors
     /// [`ScenarioError::InvalidValue`] naming `controller.q[i]` / `controller.r[i]` when an
@@ -270,6 +278,41 @@ fn default_name(source: &str) -> String {
         .map(|stem| stem.to_string_lossy().into_owned())
         .filter(|stem| !stem.is_empty())
         .unwrap_or_else(|| source.to_owned())
+}
+
+/// The initial state must be one the simulator can start from: a pose error or a speed beyond
+/// the divergence bounds (`mecanum_sim::divergence`) would be reported as a divergence at step
+/// 0, but it is the file's value that is out of range.
+fn check_initial_state(
+    check: Checker<'_>,
+    initial: &PlantState,
+    desired_pose: &Vector3<f64>,
+) -> Result<(), ScenarioError> {
+    use mecanum_sim::divergence::{MAX_POSITION_ERROR, MAX_SPEED};
+    let error = (desired_pose.xy() - initial.q.xy()).amax();
+    if error > MAX_POSITION_ERROR {
+        return Err(check.invalid(
+            "initial.pose",
+            check::toml_array(&<[f64; 3]>::from(initial.q)),
+            format!(
+                "a start within {MAX_POSITION_ERROR:e} m of the desired position at t = 0 \
+                 ({}, {}) (the simulator stops a run whose position error exceeds that)",
+                check::toml_number(desired_pose[0]),
+                check::toml_number(desired_pose[1])
+            ),
+        ));
+    }
+    if initial.q_dot.amax() > MAX_SPEED {
+        return Err(check.invalid(
+            "initial.velocity",
+            check::toml_array(&<[f64; 3]>::from(initial.q_dot)),
+            format!(
+                "speeds of at most {MAX_SPEED:e} m/s and rad/s (the simulator stops a run \
+                 beyond that)"
+            ),
+        ));
+    }
+    Ok(())
 }
 
 #[cfg(test)]

@@ -4,6 +4,7 @@
 use mecanum_model::{ModelError, ModelVariant, Robot, RobotParams};
 
 use super::ScenarioError;
+use super::blame;
 use super::check::{Checker, Range, toml_array, toml_number};
 use super::raw::RawRobot;
 use super::trajectory::quoted_list;
@@ -59,12 +60,17 @@ pub(crate) fn build(raw: &RawRobot, check: Checker<'_>) -> Result<RobotParams, S
         friction_smoothing: raw.friction_smoothing.unwrap_or(paper.friction_smoothing),
         variant,
     };
-    Robot::new(params).map_err(|e| model_error(check, &params, e))?;
+    Robot::new(params).map_err(|e| model_error(check, raw, &params, e))?;
     Ok(params)
 }
 
 /// Maps the model's error to the scenario key(s) at fault.
-fn model_error(check: Checker<'_>, params: &RobotParams, error: ModelError) -> ScenarioError {
+fn model_error(
+    check: Checker<'_>,
+    raw: &RawRobot,
+    params: &RobotParams,
+    error: ModelError,
+) -> ScenarioError {
     match error {
         ModelError::InvalidParameter {
             name,
@@ -89,10 +95,21 @@ fn model_error(check: Checker<'_>, params: &RobotParams, error: ModelError) -> S
                 )
             }
         }
-        other => check.invalid(
-            "robot.mass_center_offset",
-            toml_array(&params.mass_center_offset),
-            format!("an offset the platform's inertia can carry: {other}"),
-        ),
+        other => match blame::robot_key_at_fault(raw, params, |p| Robot::new(*p).is_err()) {
+            // A derived inertia overflowed or cancelled: name the input that did it.
+            Some((key, value)) => check.invalid(
+                &key,
+                value,
+                format!(
+                    "a value for which the mass matrix is positive definite to working \
+                     precision (with {key} at its default it is): {other}"
+                ),
+            ),
+            None => check.invalid(
+                "robot.mass_center_offset",
+                toml_array(&params.mass_center_offset),
+                format!("an offset the platform's inertia can carry: {other}"),
+            ),
+        },
     }
 }

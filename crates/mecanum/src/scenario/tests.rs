@@ -576,10 +576,20 @@ fn simulator_settings_errors_map_to_scenario_keys() {
 #[test]
 fn run_errors_say_whether_they_are_bad_input_or_divergence() {
     // Q = 0 with A = 0 (no damping in the wheel-space model) leaves the wheel speeds
-    // undetectable: the Riccati equation has no stabilizing solution.
-    let zero_q =
-        parse("[controller]\nq = [0, 0, 0, 0]\n[simulation]\nduration = 0.01\nsettling_time = 0\n")
-            .expect("Q >= 0 is accepted by the file check");
+    // undetectable: the Riccati equation has no stabilizing solution. The file is refused when
+    // it is read (the design is tried once then), naming the weights ...
+    let text = "[controller]\nq = [0, 0, 0, 0]\n[simulation]\nduration = 0.01\nsettling_time = 0\n";
+    let refused = message(text);
+    assert!(
+        refused.starts_with("x.toml: key `controller.q` = [0.0, 0.0, 0.0, 0.0]: expected weights"),
+        "{refused}"
+    );
+    assert!(refused.contains("LQR design failed"), "{refused}");
+    // ... and the same weights set later (as the tuner does) fail the run as bad input.
+    let zero_q = parse("[simulation]\nduration = 0.01\nsettling_time = 0\n")
+        .expect("valid")
+        .with_weights([0.0; 4], [1.0; 4])
+        .expect("Q >= 0 is accepted by the file check");
     let error = zero_q
         .run(Recording::MetricsOnly)
         .expect_err("no stabilizing LQR");
@@ -734,21 +744,63 @@ fn truncated_and_mutated_fixtures_never_panic() {
 }
 
 #[test]
-fn a_robot_too_light_for_the_design_model_is_blamed_on_the_robot_table() {
+fn a_robot_too_light_for_the_design_model_is_blamed_on_its_key() {
     // I_w = 1e-308 passes the model's checks (> 0) but makes the wheel-space inertia of the
-    // LQR design model numerically indefinite.
-    let scenario = parse(
+    // LQR design model numerically indefinite: refused when the file is read, naming the key.
+    let text = message(
         "[robot]\nwheel_inertia = 1e-308\n[simulation]\nduration = 0.01\nsettling_time = 0\n",
-    )
-    .expect("accepted by the file check");
-    let error = scenario
-        .run(Recording::MetricsOnly)
-        .expect_err("design model rejected");
-    assert!(
-        error.to_string().starts_with("x.toml: table `robot`: "),
-        "{error}"
     );
-    assert!(!error.is_divergence());
+    assert!(
+        text.starts_with("x.toml: key `robot.wheel_inertia` = 1e-308: expected a value the controller design can work with"),
+        "{text}"
+    );
+}
+
+/// Extreme but finite robot values name the key the file gave, not a quantity derived from it
+/// (`wheel_space_inertia`), an untouched key (`robot.mass_center_offset`) or the weights.
+#[test]
+fn overflowing_robot_values_name_the_key_that_was_written() {
+    let cases = [
+        ("wheel_radius = 1e300", "robot.wheel_radius"),
+        ("platform_mass = 1e19", "robot.platform_mass"),
+        ("wheel_radius = 1e-300", "robot.wheel_radius"),
+        ("half_length = 1e300", "robot.half_length"),
+        ("wheel_inertia = 1e300", "robot.wheel_inertia"),
+        ("platform_inertia = 1e300", "robot.platform_inertia"),
+        ("wheel_mass = 1e300", "robot.wheel_mass"),
+    ];
+    for (line, key) in cases {
+        // Another robot key set to a harmless value must not be blamed.
+        let text = message(&format!(
+            "[robot]\nfriction_coefficient = 0.02\n{line}\n[simulation]\nduration = 0.01\nsettling_time = 0\n"
+        ));
+        assert!(
+            text.starts_with(&format!("x.toml: key `{key}` = ")),
+            "{line}: {text}"
+        );
+    }
+}
+
+/// A start so far from the reference, or so fast, that the simulator would stop at step 0 is
+/// bad input naming the `[initial]` key, not a divergence.
+#[test]
+fn an_impossible_initial_state_is_bad_input() {
+    let far = message("[initial]\npose = [1e5, 0, 0]\n");
+    assert!(
+        far.starts_with(
+            "x.toml: key `initial.pose` = [100000.0, 0.0, 0.0]: expected a start within 1e4 m"
+        ),
+        "{far}"
+    );
+    let fast = message("[initial]\nvelocity = [0, 2e3, 0]\n");
+    assert!(
+        fast.starts_with(
+            "x.toml: key `initial.velocity` = [0.0, 2000.0, 0.0]: expected speeds of at most 1e3"
+        ),
+        "{fast}"
+    );
+    // At the bounds themselves the file is accepted.
+    assert!(parse("[initial]\nvelocity = [0, 1e3, 0]\n").is_ok());
 }
 
 #[test]

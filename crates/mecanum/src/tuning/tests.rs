@@ -312,10 +312,12 @@ fn result_reports_per_scenario_objectives_and_the_baseline() {
 
 #[test]
 fn every_candidate_failing_is_reported_not_hidden() {
-    // 20 km from the reference: the position-error bound trips at t = 0 for any weights.
+    // A reference that runs away at 1e5 m/s: the position-error bound (1e4 m) trips at
+    // t ≈ 0.1 s for any weights (no robot covers 1e4 m in 0.1 s without passing the 1e3 m/s
+    // speed bound first). A start far from the reference is refused when the file is read.
     let far = scenario(
-        "[initial]\npose = [20000.0, 0.0, 0.0]\n[simulation]\nduration = 0.2\nstep = 0.002\n\
-         settling_time = 0.1\n",
+        "[trajectory]\nkind = \"line\"\nvelocity = [1e5, 0.0]\n\
+         [simulation]\nduration = 0.2\nstep = 0.002\nsettling_time = 0.1\n",
         "far.toml",
     );
     let e = tune(&[far], &small(Method::Random, 1), None).expect_err("nothing can be simulated");
