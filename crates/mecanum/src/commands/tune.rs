@@ -2,7 +2,10 @@
 //! the scenarios' hybrid LQR controller by ant colony optimization (or ACO_R, or random
 //! search) and writes `DIR/best.json` and `DIR/history.csv` (see `docs/interfaces.md`).
 //!
-//! With several scenarios the cost of a candidate is the mean of their objectives. A progress
+//! With several scenarios the cost of a candidate is the mean of their objectives: the paper's,
+//! or with `--objective effort|torque-bound` one that also charges the torques.
+//! `--tune-kinematic-gain` adds K_p to the search, `--horizon S` simulates only the first S
+//! seconds of each scenario. A progress
 //! bar is drawn on standard error only when it is a terminal; otherwise the command prints
 //! nothing but a one-line result on standard output. The output files depend only on the
 //! scenarios and the options, never on the number of threads (`RAYON_NUM_THREADS`).
@@ -22,7 +25,10 @@ use crate::CliError;
 use crate::output::write_atomically;
 use crate::scenario::Scenario;
 use crate::tuning::report::{best_json, history_csv};
-use crate::tuning::{DEFAULT_SEED, TuningResult, TuningSettings, tune};
+use crate::tuning::{
+    DEFAULT_EFFORT_WEIGHT, DEFAULT_SEED, OBJECTIVE_NAMES, Objective, TuningError, TuningResult,
+    TuningSettings, tune,
+};
 
 /// Arguments of `mecanum tune`.
 #[derive(Debug, clap::Args)]
@@ -47,11 +53,93 @@ pub struct Args {
     /// Seed of every random draw: the same seed gives byte-identical files.
     #[arg(long, value_name = "S", default_value_t = DEFAULT_SEED)]
     pub seed: u64,
+    /// What is minimized, per scenario (then averaged): paper (J, the tracking RMS alone),
+    /// effort (J + W·√(∫‖τ‖²dt / T), see --effort-weight) or torque-bound
+    /// (J·max(1, peak|τ| / B), see --torque-bound).
+    #[arg(long, value_name = "OBJECTIVE", default_value = "paper", value_parser = OBJECTIVE_NAMES)]
+    pub objective: String,
+    /// W of --objective effort, m/(N m), >= 0 [default: 0.002, the ratio of the two terms for
+    /// the paper's weights on the paper's circle]: 1 N m of RMS torque costs as much as W m of
+    /// RMS tracking error.
+    #[arg(long, value_name = "W", value_parser = parse_non_negative)]
+    pub effort_weight: Option<f64>,
+    /// B of --objective torque-bound, N m, > 0: the peak wheel torque above which the cost grows.
+    #[arg(long, value_name = "B", value_parser = parse_positive)]
+    pub torque_bound: Option<f64>,
+    /// Also tune the kinematic gain K_p (one value for x, y and θ) in [0.5, 20] 1/s, a ninth
+    /// parameter; without it each scenario keeps its controller.kinematic_gain.
+    #[arg(long)]
+    pub tune_kinematic_gain: bool,
+    /// Simulate only the first SECONDS of each scenario (> 0, at most each one's
+    /// simulation.duration), for the search and the reported runs.
+    #[arg(long, value_name = "SECONDS", value_parser = parse_positive)]
+    pub horizon: Option<f64>,
 }
 
 /// `--method`: one of the names of [`Method`].
 fn parse_method(name: &str) -> Result<Method, String> {
     name.parse::<Method>().map_err(|e| e.to_string())
+}
+
+/// A finite number > 0.
+fn parse_positive(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(value) if value.is_finite() && value > 0.0 => Ok(value),
+        _ => Err("expected a finite number > 0".to_owned()),
+    }
+}
+
+/// A finite number >= 0.
+fn parse_non_negative(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(value) if value.is_finite() && value >= 0.0 => Ok(value),
+        _ => Err("expected a finite number >= 0".to_owned()),
+    }
+}
+
+/// The objective of `--objective` with its parameter, refusing a parameter of another
+/// objective.
+fn objective(args: &Args) -> Result<Objective, CliError> {
+    let unused = |option: &str, value: f64, wanted: &str| {
+        CliError::input(format!(
+            "{option} {value}: only used with --objective {wanted} (given: --objective {})",
+            args.objective
+        ))
+    };
+    if let Some(weight) = args.effort_weight
+        && args.objective != "effort"
+    {
+        return Err(unused("--effort-weight", weight, "effort"));
+    }
+    if let Some(bound) = args.torque_bound
+        && args.objective != "torque-bound"
+    {
+        return Err(unused("--torque-bound", bound, "torque-bound"));
+    }
+    match args.objective.as_str() {
+        "effort" => Ok(Objective::Effort {
+            weight: args.effort_weight.unwrap_or(DEFAULT_EFFORT_WEIGHT),
+        }),
+        "torque-bound" => match args.torque_bound {
+            Some(bound) => Ok(Objective::TorqueBound { bound }),
+            None => Err(CliError::input(
+                "--objective torque-bound: requires --torque-bound B, the peak wheel torque in                  N m above which the cost grows",
+            )),
+        },
+        _ => Ok(Objective::Paper),
+    }
+}
+
+/// A tuning setting is reported under its command-line option (`--horizon 6: expected …`).
+fn option_error(error: TuningError) -> CliError {
+    match error {
+        TuningError::InvalidSetting {
+            name,
+            value,
+            expected,
+        } => CliError::input(format!("--{name} {value}: expected {expected}")),
+        other => other.into(),
+    }
 }
 
 /// Runs `mecanum tune`.
@@ -72,8 +160,18 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         ants: args.ants,
         iterations: args.iterations,
         seed: args.seed,
+        objective: objective(args)?,
+        tune_kinematic_gain: args.tune_kinematic_gain,
+        horizon: args.horizon,
     };
+    settings.validate().map_err(option_error)?;
     let budget = settings.evaluation_budget()?;
+    // Refuse a horizon that does not fit a scenario before the search, naming --horizon.
+    if let Some(horizon) = settings.horizon {
+        for scenario in &scenarios {
+            crate::tuning::with_horizon(scenario, horizon).map_err(option_error)?;
+        }
+    }
     // Refuse an unusable output directory before a search that may take minutes, not after.
     if args.out.exists() && !args.out.is_dir() {
         return Err(CliError::input(format!(
@@ -89,9 +187,9 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         };
         let result = tune(&scenarios, &settings, Some(&mut update));
         bar.finish_and_clear();
-        result?
+        result.map_err(option_error)?
     } else {
-        tune(&scenarios, &settings, None)?
+        tune(&scenarios, &settings, None).map_err(option_error)?
     };
     let best_path = args.out.join("best.json");
     let history_path = args.out.join("history.csv");
@@ -127,9 +225,16 @@ fn summary(result: &TuningResult) -> String {
     let baseline = result
         .baseline_objective
         .map_or_else(|| "failed".to_owned(), |b| format!("{b:.6e}"));
+    let kinematic_gain = result
+        .kinematic_gain
+        .map_or_else(String::new, |kp| format!(", K_p = {kp:?}"));
+    let objective = match result.settings.objective {
+        Objective::Paper => String::new(),
+        other => format!(" ({})", other.name()),
+    };
     format!(
-        "{} tuning: Q = {:?}, R = {:?}, objective {:.6e} (the files' weights: {baseline}) \
-         after {} evaluations ({} failed)",
+        "{} tuning: Q = {:?}, R = {:?}{kinematic_gain}, objective{objective} {:.6e} (the \
+         files' weights: {baseline}) after {} evaluations ({} failed)",
         result.settings.method,
         result.q,
         result.r,

@@ -25,12 +25,13 @@ pub enum TuningError {
     /// A tuning setting is out of range (for example zero ants).
     #[error("tuning setting `{name}` = {value}: expected {expected}")]
     InvalidSetting {
-        /// The setting, as the command line spells it without `--` (`ants`, `iterations`).
+        /// The setting, as the command line spells it without `--` (`ants`, `iterations`,
+        /// `effort-weight`, `torque-bound`, `horizon`).
         name: &'static str,
         /// The value given.
         value: String,
         /// What is accepted.
-        expected: &'static str,
+        expected: String,
     },
     /// The optimizer rejected its settings or budget.
     #[error("optimizer: {0}")]

@@ -5,9 +5,12 @@
 //! - [`ControllerCost`] turns scenarios into a [`mecanum_aco::CostFunction`] over
 //!   x = (Q₁..Q₄, R₁..R₄): the mean over the scenarios of the paper's objective (the paper
 //!   uses one Q, R for both of its trajectories). A candidate whose LQR design fails or whose
-//!   run diverges costs +∞ and is counted in the history.
+//!   run diverges costs +∞ and is counted in the history. Optionally the per-run cost is an
+//!   effort-aware [`Objective`] instead, and the kinematic gain K_p is a ninth parameter.
 //! - [`paper_bounds`] is the search box, the paper's [0, 30] for every entry except that R
-//!   starts at [`R_LOWER_BOUND`] = 0.01 to stay positive definite.
+//!   starts at [`R_LOWER_BOUND`] = 0.01 to stay positive definite; [`search_bounds`] adds
+//!   K_p ∈ [[`KINEMATIC_GAIN_LOWER_BOUND`], [`KINEMATIC_GAIN_UPPER_BOUND`]] when it is tuned.
+//! - [`with_horizon`] shortens a scenario to its first seconds (`--horizon`).
 //! - [`tune`] runs one of the three methods of `mecanum-aco` ([`TuningSettings`]) and returns
 //!   a [`TuningResult`]; [`report`] formats it as the `best.json` and `history.csv` of
 //!   `mecanum tune`. There is no I/O here: callers read the scenarios and write the files.
@@ -25,7 +28,13 @@
 //! // A 0.2 s circle starting at rest: the weights decide how fast the robot catches up.
 //! let text = "[simulation]\nduration = 0.2\nstep = 0.002\nsettling_time = 0.1\n";
 //! let scenarios = [Scenario::from_toml_str(text, "short.toml", Path::new("."))?];
-//! let settings = TuningSettings { method: Method::Graph, ants: 4, iterations: 3, seed: 7 };
+//! let settings = TuningSettings {
+//!     method: Method::Graph,
+//!     ants: 4,
+//!     iterations: 3,
+//!     seed: 7,
+//!     ..TuningSettings::paper()
+//! };
 //! let result = tune(&scenarios, &settings, None)?;
 //! assert_eq!(result.evaluations, 12);
 //! assert_eq!(result.optimization.history.len(), 3);
@@ -37,6 +46,7 @@
 mod bounds;
 mod cost;
 mod error;
+mod objective;
 pub mod report;
 mod result;
 mod settings;
@@ -45,11 +55,14 @@ use mecanum_aco::IterationRecord;
 use mecanum_sim::Recording;
 
 pub use bounds::{
-    PARAMETER_NAMES, Q_LOWER_BOUND, R_LOWER_BOUND, WEIGHT_UPPER_BOUND, join_parameters,
-    paper_bounds, split_parameters,
+    Candidate, KINEMATIC_GAIN_LOWER_BOUND, KINEMATIC_GAIN_NAME, KINEMATIC_GAIN_UPPER_BOUND,
+    PARAMETER_NAMES, PARAMETER_NAMES_WITH_KINEMATIC_GAIN, Q_LOWER_BOUND, R_LOWER_BOUND,
+    WEIGHT_UPPER_BOUND, join_parameters, paper_bounds, parameter_names, search_bounds,
+    split_parameters,
 };
 pub use cost::ControllerCost;
 pub use error::TuningError;
+pub use objective::{DEFAULT_EFFORT_WEIGHT, OBJECTIVE_NAMES, Objective, RunMeasures};
 pub use result::{ScenarioObjective, TuningResult};
 pub use settings::{DEFAULT_SEED, TuningSettings};
 
@@ -58,13 +71,19 @@ use crate::scenario::Scenario;
 /// Tunes the diagonals of Q and R over [`paper_bounds`] for the mean objective of
 /// `scenarios` ([`ControllerCost`]), with the method, colony and seed of `settings`.
 ///
+/// The other settings: `objective` is the per-run cost averaged ([`Objective`]);
+/// `tune_kinematic_gain` adds K_p to the search ([`search_bounds`]); `horizon` shortens every
+/// scenario first ([`with_horizon`]), for the search and for the runs after it.
+/// [`TuningSettings::paper`] is the paper's objective over (Q, R) on the full scenarios.
+///
 /// The candidates of an iteration are simulated in parallel on the current rayon pool (choose
 /// one with `ThreadPool::install`); the result is bit-identical for any number of threads.
 /// `progress`, if given, is called on the calling thread after every iteration.
 ///
 /// After the search, each scenario is run once more with the best weights and once with its
-/// own file's weights, for [`TuningResult::scenarios`] and
-/// [`TuningResult::baseline_objective`]; these runs are not counted in `evaluations`.
+/// own file's weights (and K_p), for [`TuningResult::scenarios`] and
+/// [`TuningResult::baseline_objective`], both under `settings.objective`; these runs are not
+/// counted in `evaluations`.
 ///
 /// # Errors
 /// [`TuningError::NoScenarios`], [`TuningError::NotHybridLqr`], [`TuningError::InvalidSetting`]
@@ -76,10 +95,23 @@ pub fn tune(
     settings: &TuningSettings,
     progress: Option<&mut dyn FnMut(&IterationRecord)>,
 ) -> Result<TuningResult, TuningError> {
-    let cost = ControllerCost::new(scenarios)?;
+    settings.validate()?;
+    let shortened;
+    let scenarios = match settings.horizon {
+        None => scenarios,
+        Some(horizon) => {
+            shortened = scenarios
+                .iter()
+                .map(|s| with_horizon(s, horizon))
+                .collect::<Result<Vec<_>, _>>()?;
+            &shortened
+        }
+    };
+    let cost =
+        ControllerCost::with_options(scenarios, settings.objective, settings.tune_kinematic_gain)?;
     let (optimizer, budget) = settings.optimizer()?;
     let optimization =
-        optimizer.minimize(&cost, &paper_bounds(), &budget, settings.seed, progress)?;
+        optimizer.minimize(&cost, &cost.bounds(), &budget, settings.seed, progress)?;
     let all_failed = || TuningError::AllCandidatesFailed {
         evaluations: optimization.evaluations,
         first_failure: optimization
@@ -90,25 +122,28 @@ pub fn tune(
     if !optimization.best_cost.is_finite() {
         return Err(all_failed());
     }
-    let (q, r) = split_parameters(&optimization.best_x).ok_or_else(all_failed)?;
+    let best = cost
+        .candidate(&optimization.best_x)
+        .map_err(|_| all_failed())?;
     // The best candidate was simulated successfully and the simulation is deterministic, so
     // running it again cannot fail; should it anyway, that is reported, not hidden.
     let tuned = cost
-        .objectives(q, r)
+        .measures(&best)
         .map_err(|e| TuningError::NotReproducible {
             reason: e.to_string(),
         })?;
-    let baselines: Vec<Option<f64>> = scenarios
+    let objective = settings.objective;
+    let baselines: Vec<Option<RunMeasures>> = scenarios
         .iter()
         .map(|s| {
             s.run(Recording::MetricsOnly)
                 .ok()
-                .map(|o| o.metrics.objective)
+                .map(|o| RunMeasures::from_metrics(&o.metrics, s.simulation.duration))
         })
         .collect();
     let baseline_objective = baselines
         .iter()
-        .copied()
+        .map(|b| b.map(|m| objective.cost(&m)))
         .sum::<Option<f64>>()
         .map(|sum| sum / scenarios.len() as f64);
     let per_scenario = scenarios
@@ -118,13 +153,16 @@ pub fn tune(
         .map(|((s, tuned), baseline)| ScenarioObjective {
             name: s.name.clone(),
             source: s.source.clone(),
-            tuned,
-            baseline,
+            tuned: objective.cost(&tuned),
+            baseline: baseline.map(|m| objective.cost(&m)),
+            tuned_measures: tuned,
+            baseline_measures: baseline,
         })
         .collect();
     Ok(TuningResult {
-        q,
-        r,
+        q: best.q,
+        r: best.r,
+        kinematic_gain: best.kinematic_gain,
         objective: optimization.best_cost,
         baseline_objective,
         scenarios: per_scenario,
@@ -133,6 +171,51 @@ pub fn tune(
         failed_evaluations: optimization.failed_evaluations,
         optimization,
     })
+}
+
+/// `scenario` simulated over its first `horizon` seconds only (`mecanum tune --horizon`):
+/// `simulation.duration` becomes `horizon`, everything else is unchanged, except that
+/// `simulation.settling_time`, if not below the horizon, becomes `horizon / 2` (a scenario's
+/// settling time must be below its duration; the settled metrics are not part of any
+/// [`Objective`], so this changes no cost). This is what `cargo xtask reproduce` does to tune
+/// on a 5 s horizon (it sets the duration only; the paper's 3 s settling time is below 5 s).
+///
+/// # Errors
+/// [`TuningError::InvalidSetting`] naming `horizon` when it is not a finite number > 0, is
+/// longer than the scenario's `simulation.duration`, shorter than its `simulation.step`, or
+/// the shortened settings are otherwise invalid; the message names the scenario file.
+pub fn with_horizon(scenario: &Scenario, horizon: f64) -> Result<Scenario, TuningError> {
+    let sim = &scenario.simulation;
+    let invalid = |expected: String| TuningError::InvalidSetting {
+        name: "horizon",
+        value: horizon.to_string(),
+        expected,
+    };
+    if !(horizon.is_finite() && horizon > 0.0) {
+        return Err(invalid("a finite time > 0, in s".to_owned()));
+    }
+    if horizon > sim.duration {
+        return Err(invalid(format!(
+            "a time no longer than simulation.duration = {} s of {}",
+            sim.duration, scenario.source
+        )));
+    }
+    if horizon < sim.step {
+        return Err(invalid(format!(
+            "a time at least simulation.step = {} s of {}",
+            sim.step, scenario.source
+        )));
+    }
+    let mut shortened = scenario.clone();
+    shortened.simulation.duration = horizon;
+    if shortened.simulation.settling_time >= horizon {
+        shortened.simulation.settling_time = 0.5 * horizon;
+    }
+    shortened
+        .simulation
+        .validate()
+        .map_err(|e| invalid(format!("a horizon valid for {}: {e}", scenario.source)))?;
+    Ok(shortened)
 }
 
 #[cfg(test)]

@@ -9,7 +9,7 @@ use std::fmt::Write as _;
 use mecanum_aco::{IterationRecord, StopReason};
 use serde::Serialize;
 
-use super::{PARAMETER_NAMES, TuningResult, split_parameters};
+use super::{Candidate, Objective, RunMeasures, TuningResult, parameter_names, search_bounds};
 
 /// The header row of `history.csv`, the column order of every row.
 pub const HISTORY_HEADER: &str =
@@ -53,6 +53,54 @@ struct ScenarioEntry<'a> {
     source: &'a str,
     objective: f64,
     baseline_objective: Option<f64>,
+    duration: f64,
+    tuned: Measures,
+    baseline: Option<Measures>,
+}
+
+/// What a run measured, as listed in `best.json`.
+#[derive(Debug, Serialize)]
+struct Measures {
+    tracking_objective: f64,
+    effort: f64,
+    rms_torque: f64,
+    peak_abs_torque: f64,
+}
+
+impl From<&RunMeasures> for Measures {
+    fn from(m: &RunMeasures) -> Self {
+        Self {
+            tracking_objective: m.tracking,
+            effort: m.effort,
+            rms_torque: m.rms_torque(),
+            peak_abs_torque: m.peak_abs_torque,
+        }
+    }
+}
+
+/// The objective's definition, as written in `best.json`.
+#[derive(Debug, Serialize)]
+struct ObjectiveEntry {
+    kind: &'static str,
+    formula: &'static str,
+    effort_weight: Option<f64>,
+    torque_bound: Option<f64>,
+}
+
+impl From<Objective> for ObjectiveEntry {
+    fn from(objective: Objective) -> Self {
+        let (effort_weight, torque_bound) = match objective {
+            Objective::Paper => (None, None),
+            Objective::Effort { weight } => (Some(weight), None),
+            Objective::TorqueBound { bound } => (None, Some(bound)),
+        };
+        Self {
+            kind: objective.name(),
+            formula: objective.formula(),
+            effort_weight,
+            torque_bound,
+        }
+    }
 }
 
 /// A failed candidate as listed in `best.json`.
@@ -62,6 +110,7 @@ struct FailureEntry<'a> {
     ant: usize,
     q: Option<[f64; 4]>,
     r: Option<[f64; 4]>,
+    kinematic_gain: Option<f64>,
     reason: &'a str,
 }
 
@@ -70,8 +119,11 @@ struct FailureEntry<'a> {
 struct Best<'a> {
     q: [f64; 4],
     r: [f64; 4],
+    kinematic_gain: Option<f64>,
     objective: f64,
     baseline_objective: Option<f64>,
+    objective_definition: ObjectiveEntry,
+    horizon: Option<f64>,
     evaluations: usize,
     failed_evaluations: usize,
     method: &'static str,
@@ -80,7 +132,7 @@ struct Best<'a> {
     iterations: usize,
     iterations_run: usize,
     stop_reason: &'static str,
-    parameters: [&'static str; 8],
+    parameters: &'static [&'static str],
     bounds: Bounds,
     scenarios: Vec<ScenarioEntry<'a>>,
     failures: Vec<FailureEntry<'a>>,
@@ -96,17 +148,25 @@ struct Bounds {
 /// `best.json`, pretty-printed with a fixed key order and a final newline:
 ///
 /// - `q`, `r`: the tuned diagonals (equations 35–36 are the paper's);
-/// - `objective`: their cost, the mean over the scenarios of the paper's objective;
+/// - `kinematic_gain`: the tuned K_p (1/s, on the three axes), `null` when it was not tuned;
+/// - `objective`: their cost, the mean over the scenarios of the objective (the paper's by
+///   default);
 /// - `baseline_objective`: the same mean with each scenario's own weights (`null` if one of
 ///   those runs fails);
+/// - `objective_definition`: `kind` (`paper`, `effort`, `torque-bound`), `formula` (the
+///   per-scenario cost), `effort_weight` and `torque_bound` (`null` unless used);
+/// - `horizon`: the `--horizon` in s, `null` when the scenarios ran their full duration;
 /// - `evaluations`, `failed_evaluations`: cost evaluations spent and failed (counted as +∞);
 /// - `method`, `seed`, `ants`, `iterations`: the settings; `iterations_run`: rows of the
 ///   history; `stop_reason`: `"iterations"` or `"evaluation-budget"`;
-/// - `parameters`, `bounds`: the names and box of the eight decision variables;
+/// - `parameters`, `bounds`: the names and box of the eight (nine with K_p) decision
+///   variables;
 /// - `scenarios`: per scenario `name`, `source`, `objective` (tuned weights) and
-///   `baseline_objective` (its own weights);
+///   `baseline_objective` (its own weights), `duration` (simulated, s), and `tuned` and
+///   `baseline` (`null` if that run failed): `tracking_objective` (the paper's J), `effort`
+///   (∫‖τ‖² dt, N² m² s), `rms_torque` (√(effort/duration), N m), `peak_abs_torque` (N m);
 /// - `failures`: the first failed candidates (at most [`mecanum_aco::MAX_FAILURE_RECORDS`])
-///   with `iteration`, `ant`, `q`, `r` and `reason`.
+///   with `iteration`, `ant`, `q`, `r`, `kinematic_gain` (`null` unless tuned) and `reason`.
 ///
 /// Numbers round-trip (serde_json writes the shortest representation that parses back
 /// exactly).
@@ -116,12 +176,16 @@ struct Bounds {
 /// would become `null`); the error is returned rather than assumed away.
 pub fn best_json(result: &TuningResult) -> Result<String, serde_json::Error> {
     let opt = &result.optimization;
-    let bounds = super::paper_bounds();
+    let tune_kinematic_gain = result.settings.tune_kinematic_gain;
+    let bounds = search_bounds(tune_kinematic_gain);
     let best = Best {
         q: result.q,
         r: result.r,
+        kinematic_gain: result.kinematic_gain,
         objective: result.objective,
         baseline_objective: result.baseline_objective,
+        objective_definition: result.settings.objective.into(),
+        horizon: result.settings.horizon,
         evaluations: result.evaluations,
         failed_evaluations: result.failed_evaluations,
         method: result.settings.method.name(),
@@ -134,7 +198,7 @@ pub fn best_json(result: &TuningResult) -> Result<String, serde_json::Error> {
             StopReason::EvaluationBudget => "evaluation-budget",
             StopReason::TimeBudget => "time-budget",
         },
-        parameters: PARAMETER_NAMES,
+        parameters: parameter_names(tune_kinematic_gain),
         bounds: Bounds {
             lower: bounds.lower().to_vec(),
             upper: bounds.upper().to_vec(),
@@ -147,18 +211,22 @@ pub fn best_json(result: &TuningResult) -> Result<String, serde_json::Error> {
                 source: &s.source,
                 objective: s.tuned,
                 baseline_objective: s.baseline,
+                duration: s.tuned_measures.duration,
+                tuned: (&s.tuned_measures).into(),
+                baseline: s.baseline_measures.as_ref().map(Measures::from),
             })
             .collect(),
         failures: opt
             .failures
             .iter()
             .map(|f| {
-                let split = split_parameters(&f.x);
+                let candidate = Candidate::from_parameters(&f.x, tune_kinematic_gain);
                 FailureEntry {
                     iteration: f.iteration,
                     ant: f.ant,
-                    q: split.map(|(q, _)| q),
-                    r: split.map(|(_, r)| r),
+                    q: candidate.map(|c| c.q),
+                    r: candidate.map(|c| c.r),
+                    kinematic_gain: candidate.and_then(|c| c.kinematic_gain),
                     reason: &f.reason,
                 }
             })

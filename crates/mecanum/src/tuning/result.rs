@@ -2,7 +2,7 @@
 
 use mecanum_aco::OptimizationResult;
 
-use super::TuningSettings;
+use super::{RunMeasures, TuningSettings};
 
 /// One scenario's objective with the tuned weights and with the weights of its own file.
 #[derive(Debug, Clone, PartialEq)]
@@ -11,11 +11,18 @@ pub struct ScenarioObjective {
     pub name: String,
     /// The file it was read from.
     pub source: String,
-    /// Its objective with the tuned Q and R.
+    /// Its cost with the tuned Q and R (and K_p), under the run's
+    /// [`crate::tuning::Objective`] (the paper's objective by default).
     pub tuned: f64,
-    /// Its objective with the Q and R written in the file (the paper's equations 35–36 unless
-    /// the file says otherwise); `None` if that run fails (design failure or divergence).
+    /// Its cost with the Q and R (and K_p) written in the file (the paper's equations 35–36
+    /// unless the file says otherwise); `None` if that run fails (design failure or
+    /// divergence).
     pub baseline: Option<f64>,
+    /// What the run with the tuned parameters measured (tracking objective, effort, peak
+    /// torque, duration): `tuned` is computed from it.
+    pub tuned_measures: RunMeasures,
+    /// What the run with the file's parameters measured; `None` if it fails.
+    pub baseline_measures: Option<RunMeasures>,
 }
 
 /// The outcome of [`crate::tuning::tune`].
@@ -25,7 +32,11 @@ pub struct TuningResult {
     pub q: [f64; 4],
     /// The best diagonal of R found (equation 25; the paper's result is equation 36).
     pub r: [f64; 4],
-    /// Its cost: the mean over the scenarios of the paper's objective (finite).
+    /// The best kinematic gain K_p found, 1/s, set on the three axes, when it was tuned
+    /// ([`TuningSettings::tune_kinematic_gain`]); `None` otherwise (each scenario keeps its own).
+    pub kinematic_gain: Option<f64>,
+    /// Its cost: the mean over the scenarios of the objective of the settings (the paper's by
+    /// default); finite.
     pub objective: f64,
     /// The mean over the scenarios of their own weights' objectives, `None` if any of those
     /// runs fails. The tuned `objective` can be compared with it.

@@ -1,19 +1,21 @@
 //! How a tuning run is configured: the method, the colony size, the iterations and the seed,
-//! and how each method of `mecanum-aco` is built from them.
+//! what is minimized, which parameters are searched and over what horizon, and how each method
+//! of `mecanum-aco` is built from them.
 
 use mecanum_aco::{
     AcoR, AcoRSettings, Budget, GraphAco, GraphAcoSettings, Method, Optimizer, RandomSearch,
     RandomSearchSettings,
 };
 
-use super::TuningError;
+use super::{Objective, TuningError};
 
 /// The seed used when none is given (`mecanum tune` without `--seed`). Any fixed value would
 /// do; a fixed default makes a run without options reproducible.
 pub const DEFAULT_SEED: u64 = 2024;
 
 /// The settings of a tuning run. [`TuningSettings::paper`] is the paper's colony: graph ACO,
-/// 30 ants × 100 iterations (section 4).
+/// 30 ants × 100 iterations (section 4), on the paper's objective, over Q and R only, on the
+/// scenarios' full duration.
 ///
 /// Every method spends at most `ants × iterations` evaluations of the cost (an exact budget;
 /// one evaluation is one closed-loop run per scenario), so methods compared at the same
@@ -26,7 +28,7 @@ pub const DEFAULT_SEED: u64 = 2024;
 ///   iteration 0 in the history) and counts towards the budget, so ACO_R runs
 ///   ⌈(ants × iterations − 50) / ants⌉ iterations after it, the last one possibly partial;
 ///   it needs a budget of at least 50.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TuningSettings {
     /// The optimizer (`--method`).
     pub method: Method,
@@ -36,6 +38,17 @@ pub struct TuningSettings {
     pub iterations: usize,
     /// Seed of every random draw (`--seed`): same seed, same result, whatever the thread count.
     pub seed: u64,
+    /// What is minimized (`--objective`, `--effort-weight`, `--torque-bound`): the mean over
+    /// the scenarios of [`Objective::cost`]; [`Objective::Paper`] by default.
+    pub objective: Objective,
+    /// Whether the kinematic gain K_p (one value for x, y and θ) is searched as a ninth
+    /// parameter in [`crate::tuning::KINEMATIC_GAIN_LOWER_BOUND`,
+    /// `KINEMATIC_GAIN_UPPER_BOUND`] (`--tune-kinematic-gain`); `false` keeps each scenario's
+    /// own `controller.kinematic_gain` and searches the eight weights only.
+    pub tune_kinematic_gain: bool,
+    /// Simulate only the first `horizon` seconds of each scenario (`--horizon`), see
+    /// [`crate::tuning::with_horizon`]; `None` runs each scenario's full `simulation.duration`.
+    pub horizon: Option<f64>,
 }
 
 impl TuningSettings {
@@ -46,7 +59,32 @@ impl TuningSettings {
             ants: 30,
             iterations: 100,
             seed: DEFAULT_SEED,
+            objective: Objective::Paper,
+            tune_kinematic_gain: false,
+            horizon: None,
         }
+    }
+
+    /// Checks every setting that does not depend on the scenarios: the budget
+    /// ([`TuningSettings::evaluation_budget`]), the objective's parameter
+    /// ([`Objective::validate`]) and that a horizon is a finite number > 0 (whether it fits
+    /// each scenario is checked by [`crate::tuning::with_horizon`]).
+    ///
+    /// # Errors
+    /// [`TuningError::InvalidSetting`] naming the setting.
+    pub fn validate(&self) -> Result<(), TuningError> {
+        self.evaluation_budget()?;
+        self.objective.validate()?;
+        if let Some(horizon) = self.horizon
+            && !(horizon.is_finite() && horizon > 0.0)
+        {
+            return Err(TuningError::InvalidSetting {
+                name: "horizon",
+                value: horizon.to_string(),
+                expected: "a finite time > 0, in s".to_owned(),
+            });
+        }
+        Ok(())
     }
 
     /// The evaluation budget, `ants × iterations` cost evaluations.
@@ -60,7 +98,7 @@ impl TuningSettings {
                 return Err(TuningError::InvalidSetting {
                     name,
                     value: value.to_string(),
-                    expected: "an integer >= 1",
+                    expected: "an integer >= 1".to_owned(),
                 });
             }
         }
@@ -69,7 +107,7 @@ impl TuningSettings {
             .ok_or_else(|| TuningError::InvalidSetting {
                 name: "iterations",
                 value: self.iterations.to_string(),
-                expected: "a number such that ants × iterations fits in a machine word",
+                expected: "a number such that ants × iterations fits in a machine word".to_owned(),
             })
     }
 

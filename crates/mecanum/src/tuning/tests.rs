@@ -44,6 +44,7 @@ fn small(method: Method, seed: u64) -> TuningSettings {
         ants: 6,
         iterations: 3,
         seed,
+        ..TuningSettings::paper()
     }
 }
 
@@ -241,6 +242,7 @@ fn every_method_spends_exactly_the_budget() {
             ants: 7,
             iterations: 9, // 63 evaluations: enough for ACO_R's archive of 50
             seed: 3,
+            ..TuningSettings::paper()
         };
         let result = tune(&scenarios, &settings, None).expect("tunes");
         assert_eq!(result.evaluations, 63, "{method}");
@@ -355,6 +357,7 @@ fn tuned_weights_beat_the_papers_from_rest_without_feed_forward() {
         ants: 20,
         iterations: 15,
         seed: DEFAULT_SEED,
+        ..TuningSettings::paper()
     };
     let result = tune(&scenarios, &settings, None).expect("tunes");
     let random = tune(
