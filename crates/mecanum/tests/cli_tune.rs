@@ -334,3 +334,296 @@ fn every_candidate_failing_exits_1_and_writes_nothing() {
         &["all 6 candidate", "far.toml", "diverged"],
     );
 }
+
+fn read_best(out: &Path) -> serde_json::Value {
+    serde_json::from_str(&fs::read_to_string(out.join("best.json")).expect("best.json"))
+        .expect("valid JSON")
+}
+
+/// Runs a tune that must succeed and returns its best.json.
+fn tune_ok(args: &[&str], out: &Path) -> serde_json::Value {
+    let mut all = args.to_vec();
+    all.extend(["--out", path_str(out)]);
+    let output = tune(&all, 2);
+    assert!(output.status.success(), "{args:?}: {}", stderr(&output));
+    read_best(out)
+}
+
+#[test]
+fn new_options_are_byte_identical_for_one_and_two_threads() {
+    let dir = tempfile::tempdir().expect("temporary directory");
+    let circle = write_scenario(dir.path(), "rest.toml", SHORT);
+    let infinity = write_scenario(dir.path(), "rest-infinity.toml", SHORT_INFINITY);
+    let cases: [&[&str]; 3] = [
+        &[
+            "--ants",
+            "6",
+            "--objective",
+            "effort",
+            "--tune-kinematic-gain",
+            "--horizon",
+            "0.6",
+        ],
+        &[
+            "--ants",
+            "6",
+            "--method",
+            "random",
+            "--objective",
+            "torque-bound",
+            "--torque-bound",
+            "20",
+            "--horizon",
+            "0.4",
+        ],
+        &[
+            "--method",
+            "acor",
+            "--ants",
+            "10",
+            "--objective",
+            "effort",
+            "--effort-weight",
+            "0.01",
+            "--tune-kinematic-gain",
+        ],
+    ];
+    for (case, options) in cases.iter().enumerate() {
+        let run = |threads: usize| {
+            let out = dir.path().join(format!("case{case}-{threads}"));
+            let mut args = vec![
+                path_str(&circle),
+                path_str(&infinity),
+                "--out",
+                path_str(&out),
+                "--iterations",
+                "6",
+                "--seed",
+                "5",
+            ];
+            args.extend_from_slice(options);
+            let output = tune(&args, threads);
+            assert!(output.status.success(), "{options:?}: {}", stderr(&output));
+            (
+                fs::read(out.join("best.json")).expect("best.json"),
+                fs::read(out.join("history.csv")).expect("history.csv"),
+            )
+        };
+        let (one, two) = (run(1), run(2));
+        assert!(one.0 == two.0, "{options:?}: best.json differs");
+        assert!(one.1 == two.1, "{options:?}: history.csv differs");
+    }
+}
+
+#[test]
+fn horizon_gives_the_files_of_a_manually_shortened_scenario() {
+    let dir = tempfile::tempdir().expect("temporary directory");
+    let path = dir.path().join("rest.toml");
+    let (with, without) = (dir.path().join("with"), dir.path().join("without"));
+    let options = ["--ants", "6", "--iterations", "5", "--seed", "3"];
+    fs::write(&path, SHORT).expect("write");
+    let mut args = vec![path_str(&path), "--horizon", "0.6"];
+    args.extend(options);
+    let best = tune_ok(&args, &with);
+    assert_eq!(best["horizon"], 0.6);
+    assert_eq!(best["scenarios"][0]["duration"], 0.6);
+    // The same file, shortened by hand (the settling time 0.5 is below 0.6, so unchanged).
+    fs::write(&path, SHORT.replace("duration = 1.0", "duration = 0.6")).expect("write");
+    let mut args = vec![path_str(&path)];
+    args.extend(options);
+    let best = tune_ok(&args, &without);
+    assert!(best["horizon"].is_null());
+    let text = |dir: &Path| fs::read_to_string(dir.join("best.json")).expect("best.json");
+    let with_text = text(&with);
+    assert!(with_text.contains("\n  \"horizon\": 0.6,\n"), "{with_text}");
+    // Byte-identical but for the recorded option.
+    assert_eq!(
+        with_text.replace("\n  \"horizon\": 0.6,\n", "\n  \"horizon\": null,\n"),
+        text(&without)
+    );
+    assert_eq!(
+        fs::read(with.join("history.csv")).expect("history"),
+        fs::read(without.join("history.csv")).expect("history")
+    );
+}
+
+#[test]
+fn effort_objective_lowers_the_tuned_peak_torque() {
+    let dir = tempfile::tempdir().expect("temporary directory");
+    let scenario = write_scenario(dir.path(), "rest.toml", SHORT);
+    let s = path_str(&scenario);
+    let colony = ["--ants", "10", "--iterations", "8"];
+    let args = |extra: &[&'static str]| {
+        let mut a = vec![s];
+        a.extend(colony);
+        a.extend_from_slice(extra);
+        a
+    };
+    let paper = tune_ok(&args(&[]), &dir.path().join("paper"));
+    let effort = tune_ok(
+        &args(&["--objective", "effort"]),
+        &dir.path().join("effort"),
+    );
+    let peak = |best: &serde_json::Value| {
+        best["scenarios"][0]["tuned"]["peak_abs_torque"]
+            .as_f64()
+            .expect("a number")
+    };
+    assert!(
+        peak(&effort) < 0.5 * peak(&paper),
+        "effort {} vs paper {}",
+        peak(&effort),
+        peak(&paper)
+    );
+    // The paper's objective drives the R entries to (next to) their lower bound 0.01; the
+    // effort objective does not.
+    let r_min = |best: &serde_json::Value| {
+        best["r"]
+            .as_array()
+            .expect("r")
+            .iter()
+            .filter_map(serde_json::Value::as_f64)
+            .fold(f64::INFINITY, f64::min)
+    };
+    assert!(r_min(&effort) > 0.1, "{}", effort["r"]);
+    assert_eq!(paper["objective_definition"]["kind"], "paper");
+    assert_eq!(paper["objective_definition"]["formula"], "J");
+    assert!(paper["objective_definition"]["effort_weight"].is_null());
+    let definition = &effort["objective_definition"];
+    assert_eq!(definition["kind"], "effort");
+    assert_eq!(definition["effort_weight"], 0.002);
+    assert!(definition["torque_bound"].is_null());
+    // The reported cost is J + w·rms over the tuned run, and the RMS is √(effort / duration).
+    let tuned = &effort["scenarios"][0]["tuned"];
+    let f = |v: &serde_json::Value| v.as_f64().expect("a number");
+    assert_eq!(
+        f(&tuned["rms_torque"]),
+        (f(&tuned["effort"]) / f(&effort["scenarios"][0]["duration"])).sqrt()
+    );
+    assert_eq!(
+        f(&effort["objective"]),
+        f(&tuned["tracking_objective"]) + 0.002 * f(&tuned["rms_torque"])
+    );
+    let bounded = tune_ok(
+        &args(&["--objective", "torque-bound", "--torque-bound", "20"]),
+        &dir.path().join("bounded"),
+    );
+    assert_eq!(bounded["objective_definition"]["torque_bound"], 20.0);
+    assert!(peak(&bounded) < peak(&paper));
+}
+
+/// `mecanum simulate` of `SHORT` with the given weights and K_p: its summary's objective.
+fn simulate_objective(dir: &Path, name: &str, q: &[f64], r: &[f64], kp: f64) -> f64 {
+    let text = SHORT.replace(
+        "feedforward = false\n",
+        &format!(
+            "feedforward = false\nq = {q:?}\nr = {r:?}\nkinematic_gain = [{kp:?}, {kp:?}, {kp:?}]\n"
+        ),
+    );
+    let scenario = write_scenario(dir, &format!("{name}.toml"), &text);
+    let out = dir.join(name);
+    let output = Command::new(env!("CARGO_BIN_EXE_mecanum"))
+        .args(["simulate", path_str(&scenario), "--out", path_str(&out)])
+        .output()
+        .expect("the binary runs");
+    assert!(output.status.success(), "{}", stderr(&output));
+    let summary: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(out.join("summary.json")).expect("summary"))
+            .expect("valid JSON");
+    summary["objective"].as_f64().expect("a number")
+}
+
+#[test]
+fn tuned_kinematic_gain_is_reported_in_bounds_and_beats_the_default() {
+    let dir = tempfile::tempdir().expect("temporary directory");
+    let scenario = write_scenario(dir.path(), "rest.toml", SHORT);
+    let best = tune_ok(
+        &[
+            path_str(&scenario),
+            "--tune-kinematic-gain",
+            "--ants",
+            "10",
+            "--iterations",
+            "8",
+        ],
+        &dir.path().join("out"),
+    );
+    let kp = best["kinematic_gain"].as_f64().expect("K_p is reported");
+    assert!((0.5..=20.0).contains(&kp), "{kp}");
+    assert_eq!(best["parameters"][8], "kp");
+    assert_eq!(best["bounds"]["lower"][8], 0.5);
+    assert_eq!(best["bounds"]["upper"][8], 20.0);
+    let list = |key: &str| -> Vec<f64> {
+        serde_json::from_value(best[key].clone()).expect("a list of numbers")
+    };
+    let (q, r) = (list("q"), list("r"));
+    // The tuned Q, R, K_p simulated on their own give the reported objective, bit for bit;
+    // the same Q, R with the default K_p = 5 do no better.
+    let tuned = simulate_objective(dir.path(), "tuned", &q, &r, kp);
+    assert_eq!(best["objective"].as_f64(), Some(tuned));
+    let default_gain = simulate_objective(dir.path(), "five", &q, &r, 5.0);
+    assert!(tuned <= default_gain, "K_p {kp}: {tuned} > {default_gain}");
+    // Without the flag: eight parameters, K_p null.
+    let off = tune_ok(
+        &[path_str(&scenario), "--ants", "2", "--iterations", "1"],
+        &dir.path().join("off"),
+    );
+    assert!(off["kinematic_gain"].is_null());
+    assert_eq!(off["parameters"].as_array().map(Vec::len), Some(8));
+}
+
+#[test]
+fn bad_new_options_exit_2_naming_the_option() {
+    let dir = tempfile::tempdir().expect("temporary directory");
+    let scenario = write_scenario(dir.path(), "rest.toml", SHORT);
+    let out = dir.path().join("out");
+    let (s, o) = (path_str(&scenario), path_str(&out));
+    let fails = |extra: &[&str], needles: &[&str]| {
+        let mut args = vec![s, "--out", o, "--ants", "2", "--iterations", "1"];
+        args.extend_from_slice(extra);
+        assert_fails(&args, &out, 2, needles);
+    };
+    fails(
+        &["--objective", "speed"],
+        &["--objective", "speed", "paper, effort, torque-bound"],
+    );
+    fails(
+        &["--effort-weight", "0.1"],
+        &["--effort-weight", "only used with --objective effort"],
+    );
+    fails(
+        &["--objective", "effort", "--effort-weight=-1"],
+        &["--effort-weight", "-1", ">= 0"],
+    );
+    fails(
+        &["--objective", "effort", "--effort-weight", "nan"],
+        &["--effort-weight", "nan"],
+    );
+    fails(
+        &["--objective", "torque-bound"],
+        &["--objective torque-bound", "requires --torque-bound"],
+    );
+    fails(
+        &["--objective", "torque-bound", "--torque-bound", "0"],
+        &["--torque-bound", "0", "> 0"],
+    );
+    fails(
+        &["--objective", "effort", "--torque-bound", "2"],
+        &["--torque-bound", "only used with --objective torque-bound"],
+    );
+    fails(&["--horizon", "0"], &["--horizon", "> 0"]);
+    fails(&["--horizon", "inf"], &["--horizon", "inf"]);
+    fails(
+        &["--horizon", "2"],
+        &[
+            "--horizon 2",
+            "no longer than simulation.duration = 1 s",
+            "rest.toml",
+        ],
+    );
+    fails(
+        &["--horizon", "0.001"],
+        &["--horizon 0.001", "simulation.step = 0.002", "rest.toml"],
+    );
+    fails(&["--tune-kinematic-gain=yes"], &["--tune-kinematic-gain"]);
+}

@@ -438,3 +438,350 @@ fn best_json_has_the_contract_keys_and_round_trips() {
     assert_eq!(v["scenarios"][0]["source"], "short-circle.toml");
     assert!(text.ends_with("}\n"));
 }
+
+/// From rest without feed-forward, 1 s at a 2 ms step: the weights and K_p matter.
+fn rest_circle() -> Scenario {
+    scenario(
+        "[controller]\nfeedforward = false\n\
+         [simulation]\nduration = 1.0\nstep = 0.002\nsettling_time = 0.5\n",
+        "rest.toml",
+    )
+}
+
+#[test]
+fn search_bounds_add_the_kinematic_gain_as_a_ninth_parameter() {
+    assert_eq!(search_bounds(false), paper_bounds());
+    assert_eq!(parameter_names(false), PARAMETER_NAMES.as_slice());
+    let b = search_bounds(true);
+    assert_eq!(b.dimension(), 9);
+    assert_eq!(&b.lower()[..8], paper_bounds().lower());
+    assert_eq!(&b.upper()[..8], paper_bounds().upper());
+    assert_eq!(
+        (b.lower()[8], b.upper()[8]),
+        (KINEMATIC_GAIN_LOWER_BOUND, KINEMATIC_GAIN_UPPER_BOUND)
+    );
+    assert_eq!(
+        (KINEMATIC_GAIN_LOWER_BOUND, KINEMATIC_GAIN_UPPER_BOUND),
+        (0.5, 20.0)
+    );
+    assert_eq!(parameter_names(true).len(), 9);
+    assert_eq!(parameter_names(true)[8], "kp");
+    // The paper's K_p = 5 is inside.
+    let paper = Candidate {
+        q: PAPER_Q,
+        r: PAPER_R,
+        kinematic_gain: Some(5.0),
+    };
+    assert!(b.contains(&paper.parameters()));
+    assert_eq!(
+        Candidate::from_parameters(&paper.parameters(), true),
+        Some(paper)
+    );
+    let eight = join_parameters(PAPER_Q, PAPER_R);
+    assert_eq!(
+        Candidate::from_parameters(&eight, false).map(|c| c.kinematic_gain),
+        Some(None)
+    );
+    assert_eq!(Candidate::from_parameters(&eight, true), None);
+    assert_eq!(Candidate::from_parameters(&paper.parameters(), false), None);
+}
+
+#[test]
+fn objectives_are_their_documented_formulas() {
+    let run = RunMeasures {
+        tracking: 0.003,
+        effort: 32.0,
+        peak_abs_torque: 6.0,
+        duration: 2.0,
+    };
+    assert_eq!(run.rms_torque(), 4.0);
+    assert_eq!(Objective::Paper.cost(&run).to_bits(), 0.003f64.to_bits());
+    assert_eq!(Objective::Effort { weight: 0.0 }.cost(&run), 0.003);
+    assert_eq!(
+        Objective::Effort { weight: 1e-3 }.cost(&run),
+        0.003 + 1e-3 * 4.0
+    );
+    assert_eq!(Objective::effort(), Objective::Effort { weight: 2e-3 });
+    // Within the bound, the paper's objective; above it, scaled by peak / bound.
+    assert_eq!(Objective::TorqueBound { bound: 6.0 }.cost(&run), 0.003);
+    assert_eq!(Objective::TorqueBound { bound: 10.0 }.cost(&run), 0.003);
+    assert_eq!(
+        Objective::TorqueBound { bound: 1.5 }.cost(&run),
+        0.003 * 4.0
+    );
+    assert_eq!(Objective::default(), Objective::Paper);
+    assert_eq!(
+        [
+            Objective::Paper.name(),
+            Objective::effort().name(),
+            Objective::TorqueBound { bound: 1.0 }.name()
+        ],
+        OBJECTIVE_NAMES
+    );
+    for (bad, name) in [
+        (Objective::Effort { weight: -1e-3 }, "effort-weight"),
+        (Objective::Effort { weight: f64::NAN }, "effort-weight"),
+        (Objective::TorqueBound { bound: 0.0 }, "torque-bound"),
+        (
+            Objective::TorqueBound {
+                bound: f64::INFINITY,
+            },
+            "torque-bound",
+        ),
+    ] {
+        match bad.validate() {
+            Err(TuningError::InvalidSetting { name: n, .. }) => assert_eq!(n, name),
+            other => panic!("{bad:?}: expected an invalid `{name}`, got {other:?}"),
+        }
+        let settings = TuningSettings {
+            objective: bad,
+            ..small(Method::Graph, 1)
+        };
+        assert!(matches!(
+            tune(&[short_circle()], &settings, None),
+            Err(TuningError::InvalidSetting { .. })
+        ));
+    }
+}
+
+#[test]
+fn effort_cost_adds_the_weighted_rms_torque_of_the_run() {
+    let scenarios = [short_circle(), short_infinity()];
+    let x = join_parameters(PAPER_Q, PAPER_R);
+    let paper = ControllerCost::new(&scenarios).expect("hybrid LQR");
+    let same = ControllerCost::with_options(&scenarios, Objective::Paper, false).expect("valid");
+    assert_eq!(
+        paper.cost(&x).map(f64::to_bits),
+        same.cost(&x).map(f64::to_bits)
+    );
+    let w = 2e-3;
+    let effort = ControllerCost::with_options(&scenarios, Objective::Effort { weight: w }, false)
+        .expect("valid");
+    let each: Vec<f64> = scenarios
+        .iter()
+        .map(|s| {
+            let m = s.run(Recording::MetricsOnly).expect("runs").metrics;
+            assert!(m.effort > 0.0);
+            m.objective + w * (m.effort / s.simulation.duration).sqrt()
+        })
+        .collect();
+    assert_eq!(effort.cost(&x), Ok((each[0] + each[1]) / 2.0));
+    // A nine-parameter vector is refused by an eight-parameter cost, naming the names.
+    let e = effort.cost(&[1.0; 9]).expect_err("wrong length");
+    assert!(e.message.contains("expected 8 parameters (q1"), "{e}");
+}
+
+#[test]
+fn the_kinematic_gain_is_set_on_the_three_axes() {
+    let scenarios = [rest_circle()];
+    let cost = ControllerCost::with_options(&scenarios, Objective::Paper, true).expect("valid");
+    assert_eq!(cost.bounds().dimension(), 9);
+    let run_with = |kp: f64| {
+        let mut s = scenarios[0].clone();
+        if let crate::scenario::ControllerSpec::HybridLqr(settings) = &mut s.controller {
+            settings.kinematic_gain = [kp; 3];
+        }
+        s.run(Recording::MetricsOnly)
+            .expect("runs")
+            .metrics
+            .objective
+    };
+    let mut x = join_parameters(PAPER_Q, PAPER_R).to_vec();
+    x.push(12.0);
+    assert_eq!(cost.cost(&x), Ok(run_with(12.0)));
+    // K_p = 5 is the file's (the default): the eight-parameter cost gives the same bits.
+    x[8] = 5.0;
+    assert_eq!(
+        cost.cost(&x),
+        ControllerCost::new(&scenarios)
+            .expect("valid")
+            .cost(&x[..8])
+    );
+    assert_ne!(run_with(12.0), run_with(5.0), "K_p matters from rest");
+    x[8] = -1.0;
+    let e = cost.cost(&x).expect_err("negative gain");
+    assert!(
+        e.message.contains("rest.toml") && e.message.contains("K_p"),
+        "{e}"
+    );
+    assert!(cost.cost(&x[..8]).is_err(), "eight parameters for nine");
+}
+
+#[test]
+fn tuned_kinematic_gain_is_in_bounds_and_beats_the_default_gain() {
+    let scenarios = [rest_circle()];
+    let settings = TuningSettings {
+        ants: 10,
+        iterations: 8,
+        tune_kinematic_gain: true,
+        ..TuningSettings::paper()
+    };
+    let result = tune(&scenarios, &settings, None).expect("tunes");
+    let kp = result.kinematic_gain.expect("K_p was tuned");
+    assert!(
+        (KINEMATIC_GAIN_LOWER_BOUND..=KINEMATIC_GAIN_UPPER_BOUND).contains(&kp),
+        "{kp}"
+    );
+    let cost = ControllerCost::with_options(&scenarios, Objective::Paper, true).expect("valid");
+    let tuned = Candidate {
+        q: result.q,
+        r: result.r,
+        kinematic_gain: Some(kp),
+    };
+    assert_eq!(cost.cost(&tuned.parameters()), Ok(result.objective));
+    let default_gain = Candidate {
+        kinematic_gain: Some(5.0),
+        ..tuned
+    };
+    let at_five = cost.cost(&default_gain.parameters()).expect("runs");
+    assert!(
+        result.objective <= at_five,
+        "K_p {kp}: {} > {at_five} at K_p = 5",
+        result.objective
+    );
+    // best.json reports it, with the ninth parameter and its bounds.
+    let v: serde_json::Value =
+        serde_json::from_str(&best_json(&result).expect("json")).expect("valid JSON");
+    assert_eq!(v["kinematic_gain"].as_f64(), Some(kp));
+    assert_eq!(v["parameters"][8], "kp");
+    assert_eq!(v["bounds"]["upper"][8], 20.0);
+    // Off by default: the eight-parameter search, K_p null.
+    let off = tune(&scenarios, &small(Method::Graph, 1), None).expect("tunes");
+    assert_eq!(off.kinematic_gain, None);
+    let v: serde_json::Value =
+        serde_json::from_str(&best_json(&off).expect("json")).expect("valid JSON");
+    assert!(v["kinematic_gain"].is_null());
+    assert_eq!(v["parameters"].as_array().map(Vec::len), Some(8));
+}
+
+#[test]
+fn with_horizon_sets_the_duration_and_keeps_the_settling_time_inside() {
+    let s = rest_circle(); // 1 s, settling at 0.5 s, 2 ms step
+    let short = with_horizon(&s, 0.8).expect("valid");
+    assert_eq!(short.simulation.duration, 0.8);
+    assert_eq!(short.simulation.settling_time, 0.5);
+    let shorter = with_horizon(&s, 0.4).expect("valid");
+    assert_eq!(shorter.simulation.settling_time, 0.2);
+    let same = with_horizon(&s, 1.0).expect("the full duration");
+    assert_eq!(same.simulation, s.simulation);
+    for (bad, needle) in [
+        (1.5, "no longer than simulation.duration = 1 s of rest.toml"),
+        (0.001, "at least simulation.step = 0.002 s of rest.toml"),
+        (0.0, "> 0"),
+        (-1.0, "> 0"),
+        (f64::NAN, "> 0"),
+    ] {
+        match with_horizon(&s, bad) {
+            Err(TuningError::InvalidSetting { name, expected, .. }) => {
+                assert_eq!(name, "horizon");
+                assert!(expected.contains(needle), "{bad}: {expected}");
+            }
+            other => panic!("{bad}: expected an invalid horizon, got {other:?}"),
+        }
+    }
+}
+
+#[test]
+fn a_horizon_tunes_exactly_as_the_shortened_scenarios() {
+    let full = [rest_circle(), short_infinity()];
+    let horizon = 0.2;
+    let settings = TuningSettings {
+        horizon: Some(horizon),
+        objective: Objective::effort(),
+        ..small(Method::Graph, 13)
+    };
+    let with = tune(&full, &settings, None).expect("tunes");
+    let manual: Vec<Scenario> = full
+        .iter()
+        .map(|s| {
+            let mut s = s.clone();
+            s.simulation.duration = horizon;
+            s.simulation.settling_time = s.simulation.settling_time.min(0.1);
+            s
+        })
+        .collect();
+    let without = tune(
+        &manual,
+        &TuningSettings {
+            horizon: None,
+            ..settings
+        },
+        None,
+    )
+    .expect("tunes");
+    assert_eq!((with.q, with.r), (without.q, without.r));
+    assert_eq!(with.objective.to_bits(), without.objective.to_bits());
+    assert_eq!(with.optimization.history, without.optimization.history);
+    assert_eq!(with.scenarios, without.scenarios);
+    assert_eq!(with.scenarios[0].tuned_measures.duration, horizon);
+    // A horizon longer than a scenario is refused.
+    let long = TuningSettings {
+        horizon: Some(0.5),
+        ..settings
+    };
+    assert!(matches!(
+        tune(&full, &long, None),
+        Err(TuningError::InvalidSetting {
+            name: "horizon",
+            ..
+        })
+    ));
+}
+
+#[test]
+fn the_effort_objective_moves_the_optimum_off_the_corner() {
+    let scenarios = [rest_circle()];
+    let base = TuningSettings {
+        ants: 10,
+        iterations: 8,
+        ..TuningSettings::paper()
+    };
+    let paper = tune(&scenarios, &base, None).expect("tunes");
+    let effort = tune(
+        &scenarios,
+        &TuningSettings {
+            objective: Objective::effort(),
+            ..base
+        },
+        None,
+    )
+    .expect("tunes");
+    let peak = |r: &TuningResult| r.scenarios[0].tuned_measures.peak_abs_torque;
+    let rms = |r: &TuningResult| r.scenarios[0].tuned_measures.rms_torque();
+    assert!(
+        peak(&effort) < peak(&paper) && rms(&effort) < rms(&paper),
+        "effort: Q {:?} R {:?} peak {} rms {}; paper: Q {:?} R {:?} peak {} rms {}",
+        effort.q,
+        effort.r,
+        peak(&effort),
+        rms(&effort),
+        paper.q,
+        paper.r,
+        peak(&paper),
+        rms(&paper)
+    );
+    // The paper's objective tracks better, by construction of what each minimizes.
+    assert!(
+        paper.scenarios[0].tuned_measures.tracking < effort.scenarios[0].tuned_measures.tracking
+    );
+    // Both costs are reported under their own objective.
+    let m = effort.scenarios[0].tuned_measures;
+    assert_eq!(effort.objective, m.tracking + 2e-3 * m.rms_torque());
+    // A torque bound below the paper-optimum's peak also lowers the peak.
+    let bound = 0.5 * peak(&paper);
+    let bounded = tune(
+        &scenarios,
+        &TuningSettings {
+            objective: Objective::TorqueBound { bound },
+            ..base
+        },
+        None,
+    )
+    .expect("tunes");
+    assert!(
+        peak(&bounded) < peak(&paper),
+        "{} vs {}",
+        peak(&bounded),
+        peak(&paper)
+    );
+}
