@@ -146,8 +146,9 @@ fn option_error(error: TuningError) -> CliError {
 ///
 /// # Errors
 /// [`CliError::Input`] for a scenario file that cannot be read or validated, a scenario
-/// whose controller is not the hybrid LQR, or settings the method rejects (for example an
-/// ACO_R budget smaller than its archive); [`CliError::Runtime`] when every candidate fails or
+/// whose controller is not the hybrid LQR, settings the method rejects (for example an
+/// ACO_R budget smaller than its archive), an objective parameter given for another objective
+/// or missing, or a `--horizon` that does not fit a scenario (the message names the option); [`CliError::Runtime`] when every candidate fails or
 /// an output file cannot be written.
 pub fn run(args: &Args) -> Result<(), CliError> {
     let scenarios = args

@@ -42,9 +42,9 @@ pub struct TuningSettings {
     /// the scenarios of [`Objective::cost`]; [`Objective::Paper`] by default.
     pub objective: Objective,
     /// Whether the kinematic gain K_p (one value for x, y and θ) is searched as a ninth
-    /// parameter in [`crate::tuning::KINEMATIC_GAIN_LOWER_BOUND`,
-    /// `KINEMATIC_GAIN_UPPER_BOUND`] (`--tune-kinematic-gain`); `false` keeps each scenario's
-    /// own `controller.kinematic_gain` and searches the eight weights only.
+    /// parameter, between [`crate::tuning::KINEMATIC_GAIN_LOWER_BOUND`] and
+    /// [`crate::tuning::KINEMATIC_GAIN_UPPER_BOUND`] (`--tune-kinematic-gain`); `false` keeps
+    /// each scenario's own `controller.kinematic_gain` and searches the eight weights only.
     pub tune_kinematic_gain: bool,
     /// Simulate only the first `horizon` seconds of each scenario (`--horizon`), see
     /// [`crate::tuning::with_horizon`]; `None` runs each scenario's full `simulation.duration`.
