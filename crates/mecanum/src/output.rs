@@ -1,5 +1,14 @@
-//! Output files are written completely or not at all: to a temporary name beside the target,
-//! then renamed over it (a rename within one directory is atomic on POSIX file systems).
+//! Writing output files: [`OutputSet`], the transaction every command writes its files
+//! through (a private staging directory inside `--out`, a lock, a manifest, and a commit that
+//! replaces the previous set as a whole), and [`write_atomically`] for a single file.
+//!
+//! The contract (where files go, what is atomic, the lock, the exit statuses) is in
+//! `docs/interfaces.md`, section "Outputs".
+
+mod cleanup;
+mod set;
+
+pub use set::{LOCK_FILE, OutputSet, RESERVED_PREFIX, manifest_name, staging_candidates};
 
 use std::fs;
 use std::io::Write;
@@ -7,7 +16,10 @@ use std::path::Path;
 
 use crate::CliError;
 
-/// Writes `contents` to `path` atomically, creating the parent directory if needed.
+/// Writes `contents` to `path` atomically, creating the parent directory if needed: to a new
+/// temporary file beside it (created exclusively, so a symbolic link planted at that name is
+/// never followed), then renamed over `path` (atomic within one directory on POSIX file
+/// systems). For one file on its own; the commands write through [`OutputSet`].
 ///
 /// # Errors
 /// A [`CliError::Runtime`] naming the path when the directory cannot be created or the file
@@ -24,15 +36,24 @@ pub fn write_atomically(path: &Path, contents: &[u8]) -> Result<(), CliError> {
     let file_name = path
         .file_name()
         .ok_or_else(|| CliError::input(format!("{} is not a file path", path.display())))?;
-    let mut temporary_name = std::ffi::OsString::from(".");
-    temporary_name.push(file_name);
-    temporary_name.push(format!(".tmp{}", std::process::id()));
-    let temporary = parent.join(temporary_name);
-    let result = fs::File::create(&temporary)
-        .and_then(|mut file| {
-            file.write_all(contents)?;
-            file.sync_all()
-        })
+    let mut attempt = 0u32;
+    let (temporary, file) = loop {
+        let mut temporary_name = std::ffi::OsString::from(".");
+        temporary_name.push(file_name);
+        temporary_name.push(format!(".tmp{}-{attempt}", std::process::id()));
+        let temporary = parent.join(temporary_name);
+        match set::create_new_file(&temporary) {
+            Ok(file) => break (temporary, file),
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists && attempt < 64 => {
+                attempt += 1;
+            }
+            Err(e) => return Err(io_error("write", e)),
+        }
+    };
+    let mut file = file;
+    let result = file
+        .write_all(contents)
+        .and_then(|()| file.sync_all())
         .and_then(|()| fs::rename(&temporary, path));
     if let Err(e) = result {
         let _ = fs::remove_file(&temporary);
@@ -42,32 +63,4 @@ pub fn write_atomically(path: &Path, contents: &[u8]) -> Result<(), CliError> {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn writes_whole_file_and_leaves_no_temporary() {
-        let dir = tempfile::tempdir().expect("temporary directory");
-        let path = dir.path().join("sub").join("out.json");
-        write_atomically(&path, b"{\"a\": 1}").expect("write");
-        assert_eq!(fs::read(&path).expect("read back"), b"{\"a\": 1}");
-        let entries: Vec<_> = fs::read_dir(path.parent().expect("parent"))
-            .expect("list")
-            .map(|e| e.expect("entry").file_name())
-            .collect();
-        assert_eq!(entries, vec![std::ffi::OsString::from("out.json")]);
-    }
-
-    #[test]
-    fn unwritable_target_is_a_runtime_error_naming_the_path() {
-        let dir = tempfile::tempdir().expect("temporary directory");
-        // A directory cannot be replaced by a file.
-        let target = dir.path().join("taken");
-        fs::create_dir(&target).expect("mkdir");
-        let error = write_atomically(&target, b"x").expect_err("must fail");
-        assert!(
-            matches!(error, CliError::Runtime(ref m) if m.contains("taken")),
-            "{error}"
-        );
-    }
-}
+mod tests;
