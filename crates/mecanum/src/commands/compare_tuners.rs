@@ -23,7 +23,7 @@ use crate::comparison::{
     self, ComparisonError, DEFAULT_BUDGET, DEFAULT_COLONY, DEFAULT_SEEDS, RunOutcome,
     StudySettings, TunerMethod, figure, report,
 };
-use crate::output::write_atomically;
+use crate::output::OutputSet;
 use crate::scenario::Scenario;
 
 /// Arguments of `mecanum compare-tuners`.
@@ -65,6 +65,8 @@ pub struct Args {
 pub fn run(args: &Args) -> Result<(), CliError> {
     let settings = settings(args)?;
     let scenarios = scenarios(args)?;
+    // Refuse an unusable or busy output directory before the study, not after.
+    let mut out = OutputSet::begin(&args.out, "compare-tuners")?;
     let started = Instant::now();
     let runs = settings.methods.len() * settings.seeds.len();
     let bar = std::io::stderr().is_terminal().then(|| {
@@ -100,8 +102,9 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         ("convergence.svg", svg.as_bytes()),
     ];
     for (name, contents) in files {
-        write_atomically(&args.out.join(name), contents)?;
+        out.write(name, contents)?;
     }
+    out.commit()?;
     println!(
         "{} methods × {} seeds × {} evaluations on {} scenario(s) in {:.1} s",
         settings.methods.len(),
@@ -115,6 +118,59 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         "wrote comparison.json, comparison.md, convergence.csv and convergence.svg in {}",
         args.out.display()
     );
+    Ok(())
+}
+
+/// Most `--seeds`.
+pub const MAX_SEEDS: usize = 10_000;
+/// Most `--budget` (cost evaluations per run).
+pub const MAX_BUDGET: usize = 10_000_000;
+/// Most `--colony` (candidates held and evaluated together).
+pub const MAX_COLONY: usize = 100_000;
+/// Most cost evaluations of one method over all seeds, `--seeds` × `--budget`.
+pub const MAX_EVALUATIONS_PER_METHOD: usize = 1_000_000_000;
+/// Most memory for the runs' convergence records, bytes.
+pub const MAX_RECORD_BYTES: usize = 1 << 30;
+/// Bytes per point of a run's convergence curve (its best-so-far in memory and its text in
+/// comparison.json), a generous estimate.
+const BYTES_PER_CURVE_POINT: usize = 64;
+
+/// Refuses counts that would not fit in memory or time, before anything is allocated.
+fn check_sizes(args: &Args, methods: usize) -> Result<(), CliError> {
+    for (name, value, max) in [
+        ("seeds", args.seeds, MAX_SEEDS),
+        ("budget", args.budget, MAX_BUDGET),
+        ("colony", args.colony, MAX_COLONY),
+    ] {
+        if value > max {
+            return Err(CliError::input(format!(
+                "--{name} {value}: expected at most {max}"
+            )));
+        }
+    }
+    // Within the bounds above none of these products overflows a u64.
+    let evaluations = args.seeds as u64 * args.budget as u64;
+    if evaluations > MAX_EVALUATIONS_PER_METHOD as u64 {
+        return Err(CliError::input(format!(
+            "--seeds {} × --budget {}: expected at most {MAX_EVALUATIONS_PER_METHOD:e} cost \
+             evaluations per method",
+            args.seeds, args.budget
+        )));
+    }
+    let points = args.budget as u64 / args.colony.max(1) as u64 + 1;
+    let bytes = methods as u64 * args.seeds as u64 * points * BYTES_PER_CURVE_POINT as u64;
+    if bytes > MAX_RECORD_BYTES as u64 {
+        return Err(CliError::input(format!(
+            "--seeds {} × --budget {} / --colony {}: the convergence records of {methods} \
+             methods would take about {:.1} GB; expected at most {:.1} GB (fewer seeds, a \
+             smaller budget or a larger colony)",
+            args.seeds,
+            args.budget,
+            args.colony,
+            bytes as f64 / 1e9,
+            MAX_RECORD_BYTES as f64 / 1e9
+        )));
+    }
     Ok(())
 }
 
@@ -132,6 +188,7 @@ fn settings(args: &Args) -> Result<StudySettings, CliError> {
             args.seeds
         )));
     }
+    check_sizes(args, methods.len())?;
     let settings = StudySettings {
         colony: args.colony,
         ..StudySettings::new(

@@ -10,7 +10,7 @@
 //! files depend only on the inputs and the seed, never on the thread count or the timing.
 //!
 //! A malformed scenario or study exits with status 2; nothing is written before every run has
-//! finished.
+//! finished, and then the files replace the previous run's set together ([`OutputSet`]).
 
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -19,7 +19,7 @@ use std::time::Instant;
 use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::CliError;
-use crate::output::write_atomically;
+use crate::output::OutputSet;
 use crate::robustness::{
     OutputError, Study, run_study, sampled_data_comparison, sampled_data_files, study_files,
 };
@@ -70,6 +70,11 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         study.seed = seed;
     }
 
+    check_file_names(&study, args)?;
+    check_total_runs(&study)?;
+    // Refuse an unusable or busy output directory before the study, not after.
+    let mut out = OutputSet::begin(&args.out, "robustness")?;
+
     let total = study.total_runs() as u64;
     let bar = if std::io::stderr().is_terminal() {
         let bar = ProgressBar::new(total);
@@ -114,9 +119,12 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     if let Some(comparison) = &sampled {
         files.extend(sampled_data_files(comparison).map_err(render)?);
     }
+    // One set: the previous run's files (stale envelope-*.svg, sampled_data.* included) are
+    // replaced as a whole.
     for file in &files {
-        write_atomically(&args.out.join(&file.name), file.contents.as_bytes())?;
+        out.write(&file.name, file.contents.as_bytes())?;
     }
+    out.commit()?;
     for name in ["robustness.md", "sampled_data.md"] {
         if let Some(file) = files.iter().find(|f| f.name == name) {
             println!("{}", file.contents);
@@ -124,4 +132,45 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     }
     println!("wrote {} files to {}", files.len(), args.out.display());
     Ok(())
+}
+
+/// The longest file name most file systems accept, in bytes.
+const MAX_FILE_NAME_BYTES: usize = 255;
+
+/// Each configuration names a file `envelope-<name>.svg`: refuse, before any run, a name too
+/// long for a file name (bad input naming the key).
+fn check_file_names(study: &Study, args: &Args) -> Result<(), CliError> {
+    let room = MAX_FILE_NAME_BYTES - "envelope-.svg".len();
+    for (i, configuration) in study.configurations.iter().enumerate() {
+        let name = &configuration.name;
+        if name.len() > room {
+            let file = args.study.as_ref().map_or_else(
+                || "the built-in study".to_owned(),
+                |p| p.display().to_string(),
+            );
+            return Err(CliError::input(format!(
+                "{file}: key `configuration[{i}].name` ({} characters): expected at most {room} \
+                 characters (it names the file envelope-<name>.svg, and a file name has at most \
+                 {MAX_FILE_NAME_BYTES} bytes)",
+                name.len()
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// Most closed-loop runs of one study, configurations × runs (each run's metrics are kept).
+pub const MAX_TOTAL_RUNS: usize = 10_000_000;
+
+/// Refuses a study of more than [`MAX_TOTAL_RUNS`] runs before any is started.
+fn check_total_runs(study: &Study) -> Result<(), CliError> {
+    let configurations = study.configurations.len();
+    match configurations.checked_mul(study.runs) {
+        Some(total) if total <= MAX_TOTAL_RUNS => Ok(()),
+        _ => Err(CliError::input(format!(
+            "--runs {} (or the study's `runs`) × {configurations} configurations: expected at \
+             most {MAX_TOTAL_RUNS:e} closed-loop runs in all",
+            study.runs
+        ))),
+    }
 }

@@ -2,15 +2,15 @@
 //! `DIR/summary.json` (see `docs/interfaces.md`), then prints a short table.
 //!
 //! A malformed scenario exits with status 2, a diverging simulation with status 1; in both
-//! cases nothing is written (the whole run is computed before the first file is written, and
-//! each file is written atomically).
+//! cases nothing is written. `--out` is checked and locked before the run; both files are
+//! written into a staging directory and put in place together ([`OutputSet`]).
 
 use std::path::PathBuf;
 
 use mecanum_sim::{Metrics, Recording};
 
 use crate::CliError;
-use crate::output::write_atomically;
+use crate::output::OutputSet;
 use crate::scenario::Scenario;
 use crate::scenario::report::{log_csv, summary_json};
 
@@ -39,14 +39,19 @@ pub struct Args {
 pub fn run(args: &Args) -> Result<(), CliError> {
     let scenario = Scenario::from_toml_path(&args.scenario)?;
     check_log_size(&scenario)?;
+    // Refuse an unusable or busy output directory before the run, not after.
+    let mut files = OutputSet::begin(&args.out, "simulate")?;
     let output = scenario.run(Recording::FullLog)?;
     let csv = log_csv(&output.log);
+    drop(output.log);
     let summary = summary_json(&scenario, &output.metrics)
         .map_err(|e| CliError::runtime(format!("cannot encode summary.json: {e}")))?;
-    let log_path = args.out.join("log.csv");
-    let summary_path = args.out.join("summary.json");
-    write_atomically(&log_path, csv.as_bytes())?;
-    write_atomically(&summary_path, summary.as_bytes())?;
+    let log_path = files.path("log.csv");
+    let summary_path = files.path("summary.json");
+    files.write("log.csv", csv.as_bytes())?;
+    drop(csv);
+    files.write("summary.json", summary.as_bytes())?;
+    files.commit()?;
     print!("{}", table(&scenario, &output.metrics));
     println!(
         "wrote {} and {}",

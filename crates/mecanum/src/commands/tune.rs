@@ -8,8 +8,8 @@
 //! scenarios and the options, never on the number of threads (`RAYON_NUM_THREADS`).
 //!
 //! Exit status 2 for bad arguments or scenario files (nothing is run), 1 when every candidate
-//! fails or an output file cannot be written. Both files are written, each atomically, only
-//! after the whole search succeeded.
+//! fails or an output file cannot be written. `--out` is checked and locked before the search;
+//! both files are put in place together ([`OutputSet`]) only after it succeeded.
 
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -19,7 +19,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use mecanum_aco::{IterationRecord, Method};
 
 use crate::CliError;
-use crate::output::write_atomically;
+use crate::output::OutputSet;
 use crate::scenario::Scenario;
 use crate::tuning::report::{best_json, history_csv};
 use crate::tuning::{DEFAULT_SEED, TuningResult, TuningSettings, tune};
@@ -38,15 +38,35 @@ pub struct Args {
     pub method: Method,
     /// Candidates evaluated (in parallel) per iteration; the paper's colony has 30 ants.
     #[arg(long, value_name = "N", default_value_t = 30,
-          value_parser = RangedU64ValueParser::<usize>::new().range(1..))]
+          value_parser = RangedU64ValueParser::<usize>::new().range(1..=MAX_ANTS as u64))]
     pub ants: usize,
     /// Iterations; the paper runs 100. The budget is ants × iterations cost evaluations.
     #[arg(long, value_name = "N", default_value_t = 100,
-          value_parser = RangedU64ValueParser::<usize>::new().range(1..))]
+          value_parser = RangedU64ValueParser::<usize>::new().range(1..=MAX_ITERATIONS as u64))]
     pub iterations: usize,
     /// Seed of every random draw: the same seed gives byte-identical files.
     #[arg(long, value_name = "S", default_value_t = DEFAULT_SEED)]
     pub seed: u64,
+}
+
+/// Most `--ants`: an iteration's candidates are held (and evaluated) together, about 100
+/// bytes each.
+pub const MAX_ANTS: usize = 100_000;
+/// Most `--iterations`: the history keeps one record (and one CSV row) per iteration.
+pub const MAX_ITERATIONS: usize = 1_000_000;
+/// Most cost evaluations, `--ants` × `--iterations` (each is a closed-loop run per scenario).
+pub const MAX_EVALUATIONS: usize = 100_000_000;
+
+/// Refuses an evaluation budget above [`MAX_EVALUATIONS`], before anything is allocated.
+fn check_budget(args: &Args) -> Result<(), CliError> {
+    match args.ants.checked_mul(args.iterations) {
+        Some(budget) if budget <= MAX_EVALUATIONS => Ok(()),
+        _ => Err(CliError::input(format!(
+            "--ants {} × --iterations {}: expected at most {MAX_EVALUATIONS:e} cost evaluations \
+             in all",
+            args.ants, args.iterations
+        ))),
+    }
 }
 
 /// `--method`: one of the names of [`Method`].
@@ -62,6 +82,7 @@ fn parse_method(name: &str) -> Result<Method, String> {
 /// ACO_R budget smaller than its archive); [`CliError::Runtime`] when every candidate fails or
 /// an output file cannot be written.
 pub fn run(args: &Args) -> Result<(), CliError> {
+    check_budget(args)?;
     let scenarios = args
         .scenarios
         .iter()
@@ -74,13 +95,8 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         seed: args.seed,
     };
     let budget = settings.evaluation_budget()?;
-    // Refuse an unusable output directory before a search that may take minutes, not after.
-    if args.out.exists() && !args.out.is_dir() {
-        return Err(CliError::input(format!(
-            "--out {}: exists and is not a directory; expected a directory (created if missing)",
-            args.out.display()
-        )));
-    }
+    // Refuse an unusable or busy output directory before a search that may take minutes.
+    let mut files = OutputSet::begin(&args.out, "tune")?;
     let result = if std::io::stderr().is_terminal() {
         let bar = progress_bar(budget);
         let mut update = |record: &IterationRecord| {
@@ -93,13 +109,14 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     } else {
         tune(&scenarios, &settings, None)?
     };
-    let best_path = args.out.join("best.json");
-    let history_path = args.out.join("history.csv");
+    let best_path = files.path("best.json");
+    let history_path = files.path("history.csv");
     let best = best_json(&result)
         .map_err(|e| CliError::runtime(format!("cannot encode best.json: {e}")))?;
     let history = history_csv(&result.optimization.history);
-    write_atomically(&best_path, best.as_bytes())?;
-    write_atomically(&history_path, history.as_bytes())?;
+    files.write("best.json", best.as_bytes())?;
+    files.write("history.csv", history.as_bytes())?;
+    files.commit()?;
     println!(
         "{}; wrote {} and {}",
         summary(&result),
