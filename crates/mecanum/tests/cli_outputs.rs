@@ -152,6 +152,35 @@ fn planted_links_are_never_written_through() {
     }
     assert_consistent_simulate_set(&out);
 
+    // Links at the exact temporary names of the run: `sh` plants them with its own process
+    // id, then `exec`s mecanum, which keeps that id. The old `.<file>.tmp<pid>` names, the
+    // staging and previous-set directories (links to a directory of the victim's).
+    let victim_dir = dir.path().join("victim-dir");
+    fs::create_dir(&victim_dir).expect("victim dir");
+    let script = "for f in .log.csv.tmp$$ .summary.json.tmp$$; do ln -s \"$1\" \"$3/$f\"; done; \
+         for n in 0 1 2; do ln -s \"$2\" \"$3/.mecanum-staging-$$-$n\"; \
+         ln -s \"$2\" \"$3/.mecanum-previous-$$-$n\"; done; \
+         exec \"$4\" simulate \"$5\" --out \"$3\"";
+    let output = Command::new("sh")
+        .arg("-c")
+        .arg(script)
+        .arg("sh")
+        .arg(&victim)
+        .arg(&victim_dir)
+        .arg(&out)
+        .arg(env!("CARGO_BIN_EXE_mecanum"))
+        .arg(&circle)
+        .output()
+        .expect("sh runs");
+    assert!(output.status.success(), "{}", stderr(&output));
+    assert_eq!(fs::read_to_string(&victim).expect("victim"), "precious");
+    assert!(
+        sorted_names(&victim_dir).is_empty(),
+        "{:?}",
+        sorted_names(&victim_dir)
+    );
+    assert_consistent_simulate_set(&out);
+
     // A link planted at the lock: refused, exit 1, nothing followed or replaced.
     let before = fs::read(out.join("log.csv")).expect("log");
     symlink(&victim, out.join(LOCK_FILE)).expect("plant");
