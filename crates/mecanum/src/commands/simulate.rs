@@ -12,10 +12,10 @@ use mecanum_sim::{Metrics, Recording};
 use crate::CliError;
 use crate::output::OutputSet;
 use crate::scenario::Scenario;
-use crate::scenario::report::{log_csv, summary_json};
+use crate::scenario::report::{summary_json, write_log_csv};
 
 /// Most integration steps `mecanum simulate` logs: 5·10⁶ rows (5000 s at 1 ms) hold about
-/// 1 GB in memory and write a 2 GB CSV. Longer runs are refused before they start, as bad input,
+/// 1 GB in memory and write a 2 GB CSV (streamed from the log, not built as text). Longer runs are refused before they start, as bad input,
 /// instead of running out of memory.
 pub const MAX_LOGGED_STEPS: f64 = 5e6;
 
@@ -42,14 +42,13 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     // Refuse an unusable or busy output directory before the run, not after.
     let mut files = OutputSet::begin(&args.out, "simulate")?;
     let output = scenario.run(Recording::FullLog)?;
-    let csv = log_csv(&output.log);
-    drop(output.log);
     let summary = summary_json(&scenario, &output.metrics)
         .map_err(|e| CliError::runtime(format!("cannot encode summary.json: {e}")))?;
     let log_path = files.path("log.csv");
     let summary_path = files.path("summary.json");
-    files.write("log.csv", csv.as_bytes())?;
-    drop(csv);
+    // Streamed row by row from the in-memory log: no second, text copy of it.
+    files.write_with("log.csv", |file| write_log_csv(&output.log, file))?;
+    drop(output.log);
     files.write("summary.json", summary.as_bytes())?;
     files.commit()?;
     print!("{}", table(&scenario, &output.metrics));

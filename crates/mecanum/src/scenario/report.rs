@@ -24,24 +24,45 @@ pub fn log_csv(log: &[LogRow]) -> String {
     csv.push_str(LOG_HEADER);
     csv.push('\n');
     for row in log {
-        let columns = [row.t]
-            .into_iter()
-            .chain(row.state.q.iter().copied())
-            .chain(row.state.q_dot.iter().copied())
-            .chain(row.reference.pose.iter().copied())
-            .chain(row.error.iter().copied())
-            .chain(row.wheel_speeds.iter().copied())
-            .chain(row.torques.iter().copied());
-        for (i, value) in columns.enumerate() {
-            if i > 0 {
-                csv.push(',');
-            }
-            // Writing into a String cannot fail.
-            let _ = write!(csv, "{value:?}");
-        }
-        csv.push('\n');
+        push_row(&mut csv, row);
     }
     csv
+}
+
+/// [`log_csv`], streamed into `out` row by row instead of built in memory (the same bytes).
+///
+/// # Errors
+/// Whatever writing to `out` returns.
+pub fn write_log_csv(log: &[LogRow], out: &mut impl std::io::Write) -> std::io::Result<()> {
+    out.write_all(LOG_HEADER.as_bytes())?;
+    out.write_all(b"\n")?;
+    let mut line = String::with_capacity(ROW_CAPACITY);
+    for row in log {
+        line.clear();
+        push_row(&mut line, row);
+        out.write_all(line.as_bytes())?;
+    }
+    Ok(())
+}
+
+/// One row of the log, with its newline.
+fn push_row(csv: &mut String, row: &LogRow) {
+    let columns = [row.t]
+        .into_iter()
+        .chain(row.state.q.iter().copied())
+        .chain(row.state.q_dot.iter().copied())
+        .chain(row.reference.pose.iter().copied())
+        .chain(row.error.iter().copied())
+        .chain(row.wheel_speeds.iter().copied())
+        .chain(row.torques.iter().copied());
+    for (i, value) in columns.enumerate() {
+        if i > 0 {
+            csv.push(',');
+        }
+        // Writing into a String cannot fail.
+        let _ = write!(csv, "{value:?}");
+    }
+    csv.push('\n');
 }
 
 /// x, y, θ components of an error measure.
