@@ -31,7 +31,9 @@ pub(crate) fn block(results: &Results) -> String {
     for (_, label, _) in COLUMNS {
         s.push_str(&format!(" {label} |"));
     }
-    s.push_str("\n|---|---|---|---|---|---|---|\n");
+    s.push_str("\n|---|---|---|");
+    s.push_str(&"---|".repeat(COLUMNS.len()));
+    s.push('\n');
     for row in results
         .comparison
         .iter()

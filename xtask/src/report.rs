@@ -174,8 +174,9 @@ pub(crate) fn render(results: &Results, timings: &Timings, figures: &[Figure]) -
     );
     let _ = writeln!(
         s,
-        "| trajectory | quantity | source | paper | {} |\n|---|---|---|---|---|---|---|---|",
-        COLUMNS.map(|(_, label, _)| label).join(" | ")
+        "| trajectory | quantity | source | paper | {} |\n|---|---|---|---|{}",
+        COLUMNS.map(|(_, label, _)| label).join(" | "),
+        "---|".repeat(COLUMNS.len())
     );
     for row in &results.comparison {
         let cells: Vec<String> = row.cells.iter().map(|c| comparison_cell(row, c)).collect();
@@ -347,6 +348,37 @@ fn explain(s: &mut String, results: &Results) {
             sci(sat_c.objective),
             sci(sat_i.objective),
             saturated_verdict(results)
+        );
+    }
+    if let (Some(t), Some(c)) = (
+        results.tuning.iter().find(|t| t.method == "graph-effort"),
+        results.summary("tuned-graph-effort.circle"),
+    ) {
+        let _ = writeln!(
+            s,
+            "- **Tuned against an effort-aware objective (ours).** Minimizing `{}` (w = {} m/(N m), chosen so that both terms are of the same size for the paper's Q/R) instead of J alone, the paper's ACO picks Q = diag({}), R = diag({}) ({}): on the full circle J = {} and a start-up peak of {} N m, against J = {} and {} N m for the weights tuned on J alone. {}",
+            t.objective_formula,
+            mecanum::tuning::DEFAULT_EFFORT_WEIGHT,
+            list4(&t.q),
+            list4(&t.r),
+            if at_corner(&t.q, &t.r) {
+                "still the corner of the box"
+            } else {
+                "away from the corner of the box"
+            },
+            sci(c.objective),
+            sci(c.peak_torque()),
+            results
+                .summary("tuned-graph.circle")
+                .map_or("—".to_owned(), |r| sci(r.objective)),
+            results
+                .summary("tuned-graph.circle")
+                .map_or("—".to_owned(), |r| sci(r.peak_torque())),
+            if t.r.iter().all(|&r| (0.44..=72.8).contains(&r)) {
+                "Pricing the torques is enough to give an interior optimum, with every R within a factor of 10 of the paper's 4.36–7.28."
+            } else {
+                "Its R are not within a factor of 10 of the paper's 4.36–7.28."
+            }
         );
     }
     let _ = writeln!(s);
@@ -537,11 +569,11 @@ fn tuning_section(s: &mut String, results: &Results) {
     );
     let _ = writeln!(
         s,
-        "The last row tunes again with the paper's ACO, the wheel torques saturated at ±1.5 N m during the tuning and its full runs (its \"paper's Q/R\" column: the paper's weights under the same saturation).\n"
+        "The saturated row tunes again with the paper's ACO, the wheel torques saturated at ±1.5 N m during the tuning and its full runs (its \"paper's Q/R\" column: the paper's weights under the same saturation). The effort row minimizes our effort-aware objective instead of the paper's (its best cost is in that objective's units; the full-run columns are the paper's J for every row).\n"
     );
     let _ = writeln!(
         s,
-        "| method | evaluations (failed) | best cost, {} s | paper's Q/R, {} s | full circle | full figure-eight | peak \\|τ\\| circle, figure-eight (N m) | Q | R |\n|---|---|---|---|---|---|---|---|---|",
+        "| method | objective | evaluations (failed) | best cost, {} s | paper's Q/R, {} s | full circle (J) | full figure-eight (J) | peak \\|τ\\| circle, figure-eight (N m) | Q | R |\n|---|---|---|---|---|---|---|---|---|---|",
         results.setup.tuning_horizon, results.setup.tuning_horizon
     );
     for t in &results.tuning {
@@ -552,8 +584,9 @@ fn tuning_section(s: &mut String, results: &Results) {
         };
         let _ = writeln!(
             s,
-            "| {} | {} ({}) | {} | {} | {} | {} | {}, {} | diag({}) | diag({}) |",
+            "| {} | `{}` | {} ({}) | {} | {} | {} | {} | {}, {} | diag({}) | diag({}) |",
             t.title,
+            t.objective_formula,
             t.evaluations,
             t.failed_evaluations,
             sci(t.objective_tuning_horizon),
@@ -572,7 +605,7 @@ fn tuning_section(s: &mut String, results: &Results) {
     ) {
         let _ = writeln!(
             s,
-            "| paper's Q/R (eqs. 35–36) | — | — | {} | {} | {} | {}, {} | diag(12.59, 27.35, 18.22, 14.87) | diag(4.36, 5.88, 7.21, 7.28) |",
+            "| paper's Q/R (eqs. 35–36) | `J` | — | — | {} | {} | {} | {}, {} | diag(12.59, 27.35, 18.22, 14.87) | diag(4.36, 5.88, 7.21, 7.28) |",
             results
                 .tuning
                 .first()
@@ -586,7 +619,7 @@ fn tuning_section(s: &mut String, results: &Results) {
     let free: Vec<_> = results
         .tuning
         .iter()
-        .filter(|t| t.torque_limit.is_none())
+        .filter(|t| t.torque_limit.is_none() && t.objective == "paper")
         .collect();
     if let (Some(best), Some(aco)) = (
         free.iter().min_by(|a, b| {

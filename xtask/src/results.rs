@@ -75,7 +75,7 @@ impl RunRecord {
 }
 
 /// The columns of the paper-versus-ours table: (key, short label, title).
-pub(crate) const COLUMNS: [(&str, &str, &str); 4] = [
+pub(crate) const COLUMNS: [(&str, &str, &str); 5] = [
     (
         "paper-method",
         "paper's method",
@@ -95,6 +95,11 @@ pub(crate) const COLUMNS: [(&str, &str, &str); 4] = [
         "tuned-saturated",
         "ACO-tuned, ±1.5 N m",
         "the paper's method with the Q/R tuned by the paper's ACO, torques saturated at ±1.5 N m (tuning and run)",
+    ),
+    (
+        "tuned-effort",
+        "ACO-tuned, effort objective",
+        "the paper's method with the Q/R tuned by the paper's ACO against our effort-aware objective J + w·√(∫‖τ‖²dt / T)",
     ),
 ];
 
@@ -203,6 +208,10 @@ pub(crate) struct TuningRecord {
     pub(crate) history: Vec<(usize, f64)>,
     /// Per-wheel torque saturation during the tuning and the tuned runs, N m (`null`: none).
     pub(crate) torque_limit: Option<f64>,
+    /// What the tuner minimized (`paper`, `effort`), as `mecanum tune --objective` names it.
+    pub(crate) objective: &'static str,
+    /// Its formula.
+    pub(crate) objective_formula: &'static str,
 }
 
 /// One row of the ablation table.
@@ -343,6 +352,7 @@ impl Results {
                 .and_then(|o| o.summary.as_ref().ok())
         };
         let saturated_aco = tuned.methods.iter().find(|m| m.name == "graph-saturated");
+        let effort_aco = tuned.methods.iter().find(|m| m.name == "graph-effort");
         let mut comparison = Vec::new();
         for number in paper::numbers() {
             let cells = match (number.measure, number.track) {
@@ -360,6 +370,7 @@ impl Results {
                         given(),
                         paper_aco.map(weight),
                         saturated_aco.map(weight),
+                        effort_aco.map(weight),
                     ]
                     .into_iter()
                     .zip(COLUMNS)
@@ -387,6 +398,7 @@ impl Results {
                         with_ff(track).and_then(|r| paper::ours(measure, r)),
                         ours_of(paper_aco),
                         ours_of(saturated_aco),
+                        ours_of(effort_aco),
                     ];
                     values
                         .into_iter()
@@ -470,6 +482,8 @@ impl Results {
                     failed_evaluations: m.failed_evaluations,
                     history: m.history.clone(),
                     torque_limit: m.torque_limit,
+                    objective: m.objective_name,
+                    objective_formula: m.objective_formula,
                 }
             })
             .collect();
@@ -581,12 +595,9 @@ impl Results {
             self.by_construction_count(0),
         );
         format!(
-            "Of the paper's {comparable} comparable numbers, {constructed} hold by construction (the reference's own speeds) and are not counted; under ±1.5 N m saturation {} more (a clipped peak torque) are not counted either. Counted, of the rows left: {}; {}; {}; {}.",
+            "Of the paper's {comparable} comparable numbers, {constructed} hold by construction (the reference's own speeds) and are not counted; under ±1.5 N m saturation {} more (a clipped peak torque) are not counted either. Counted, of the rows left: {}.",
             self.by_construction_count(3) - constructed,
-            part(0),
-            part(1),
-            part(2),
-            part(3)
+            (0..COLUMNS.len()).map(part).collect::<Vec<_>>().join("; ")
         )
     }
 

@@ -10,7 +10,7 @@
 //! about 2 s); the tuned weights are then run on the full trajectories.
 
 use anyhow::{Context, Result};
-use mecanum::tuning::{TuningSettings, tune};
+use mecanum::tuning::{Objective, TuningSettings, tune};
 use mecanum_aco::Method;
 
 use crate::Timings;
@@ -34,35 +34,52 @@ struct TuningCase {
     method: Method,
     /// Per-wheel torque saturation during the tuning and the tuned runs, N m.
     torque_limit: Option<f64>,
+    /// What the tuner minimizes.
+    objective: Objective,
 }
 
 /// The tuning runs, the paper's ACO first. The last one asks whether the paper's interior
 /// optimum (equations 35–36) could come from actuators limited to the ±1.5 N m it reports:
-/// the paper's ACO again, with the torques saturated at that bound.
-const CASES: [TuningCase; 4] = [
+/// the paper's ACO again, with the torques saturated at that bound. The effort case asks the
+/// same with an objective that prices the torques (J + w·√(∫‖τ‖²dt / T), ours, not the
+/// paper's): the paper's objective alone is minimized at the box's high-gain corner.
+const CASES: [TuningCase; 5] = [
     TuningCase {
         name: "graph",
         title: "graph ACO (the paper's)",
         method: Method::Graph,
         torque_limit: None,
+        objective: Objective::Paper,
     },
     TuningCase {
         name: "acor",
         title: "ACO_R",
         method: Method::AcoR,
         torque_limit: None,
+        objective: Objective::Paper,
     },
     TuningCase {
         name: "random",
         title: "random search",
         method: Method::Random,
         torque_limit: None,
+        objective: Objective::Paper,
     },
     TuningCase {
         name: "graph-saturated",
         title: "graph ACO, torques saturated at ±1.5 N m",
         method: Method::Graph,
         torque_limit: Some(PAPER_TORQUE_BOUND),
+        objective: Objective::Paper,
+    },
+    TuningCase {
+        name: "graph-effort",
+        title: "graph ACO, effort-aware objective (ours)",
+        method: Method::Graph,
+        torque_limit: None,
+        objective: Objective::Effort {
+            weight: mecanum::tuning::DEFAULT_EFFORT_WEIGHT,
+        },
     },
 ];
 
@@ -89,6 +106,10 @@ pub(crate) struct TunedMethod {
     pub(crate) history: Vec<(usize, f64)>,
     /// Per-wheel torque saturation during the tuning (and the tuned runs), N m.
     pub(crate) torque_limit: Option<f64>,
+    /// What the tuner minimized, as `mecanum tune --objective` names it, and its formula.
+    pub(crate) objective_name: &'static str,
+    /// The formula of the objective.
+    pub(crate) objective_formula: &'static str,
 }
 
 /// The tuners' outcomes, the paper's ACO first.
@@ -121,6 +142,7 @@ pub(crate) fn run_all(base: &Scenarios, timings: &mut Timings) -> Result<TunedSe
         let settings = TuningSettings {
             method: case.method,
             seed: SEED,
+            objective: case.objective,
             ..TuningSettings::paper()
         };
         let start = std::time::Instant::now();
@@ -149,6 +171,8 @@ pub(crate) fn run_all(base: &Scenarios, timings: &mut Timings) -> Result<TunedSe
                 .map(|h| (h.evaluations, h.best_cost))
                 .collect(),
             torque_limit: case.torque_limit,
+            objective_name: case.objective.name(),
+            objective_formula: case.objective.formula(),
         });
     }
     Ok(TunedSet { methods })
