@@ -47,16 +47,29 @@ fn symplectic_route(
     }
 }
 
+/// M − N singular (or too ill-conditioned for its subspace to pass the checks) means λ = 1 is,
+/// to working accuracy, an eigenvalue of the pencil.
+fn not_invertible(n: usize) -> LqrError {
+    LqrError::EigenvaluesNearUnitCircle {
+        distance: 0.0,
+        tolerance: boundary_tolerance(n),
+    }
+}
+
 /// The stable deflating subspace of the symplectic pencil M − λN, M = `[[A, 0], [−Q, I]]`,
 /// N = `[[I, G], [0, Aᵀ]]`, through the Cayley transform C = (M − N)⁻¹(M + N): an eigenvalue
 /// λ of the pencil becomes μ = (λ + 1)/(λ − 1) of C, |λ| < 1 ⇔ Re μ < 0, and the subspaces
 /// coincide. M − N is invertible exactly when 1 is not an eigenvalue of the pencil, which
 /// a stabilizing solution requires anyway; A may be singular. With G, Q balanced as βG, Q/β
 /// (a similarity diag(I, βI) of the pencil), P = β·U₂₁U₁₁⁻¹.
+///
+/// Also returns the reciprocal condition number of M − N when it is below
+/// [`MIN_RECIPROCAL_CONDITION`]: such a subspace is kept (it must still pass every check), but
+/// if it fails, the failure is reported as λ = 1 being too close to the pencil's spectrum.
 fn cayley_route(
     v: &Validated,
     (a, q, g): (&Dense, &Dense, &Dense),
-) -> Result<(Subspace, f64), LqrError> {
+) -> Result<(Subspace, f64, Option<f64>), LqrError> {
     let n = a.rows();
     let beta = off_diagonal_balance(g.norm_fro(), q.norm_fro());
     let mut minus = Dense::zeros(2 * n, 2 * n);
@@ -76,19 +89,18 @@ fn cayley_route(
             plus.set(n + i, n + j, id + at);
         }
     }
-    // M − N singular means λ = 1 is (to working accuracy) an eigenvalue of the pencil.
-    let not_invertible = |_rcond: f64| LqrError::EigenvaluesNearUnitCircle {
-        distance: 0.0,
-        tolerance: boundary_tolerance(n),
-    };
-    let lu = Lu::new(&minus).ok_or_else(|| explain(v, Stability::UnitDisc, not_invertible(0.0)))?;
+    let lu = Lu::new(&minus).ok_or_else(|| explain(v, Stability::UnitDisc, not_invertible(n)))?;
     let rcond = lu.reciprocal_condition(minus.norm_one());
-    if !(rcond >= MIN_RECIPROCAL_CONDITION) {
-        return Err(explain(v, Stability::UnitDisc, not_invertible(rcond)));
-    }
     lu.solve_in_place(&mut plus);
+    // An ill-conditioned M − N (badly scaled weights beside a nearly singular A make its 1-norm
+    // condition number huge without λ = 1 being near the spectrum) does not refuse by itself:
+    // the subspace it gives is refined by Newton steps and must pass the residual and
+    // closed-loop checks of `accept` like any other. It only decides the error reported when
+    // the subspace computation itself fails.
+    let ill = (!(rcond >= MIN_RECIPROCAL_CONDITION)).then_some(rcond);
     match stable_subspace(&mut plus, n, Stability::CayleyOfUnitDisc) {
-        Ok(s) => Ok((s, beta)),
+        Ok(s) => Ok((s, beta, ill)),
+        Err(_) if ill.is_some() => Err(explain(v, Stability::UnitDisc, not_invertible(n))),
         Err(e) => Err(explain(v, Stability::UnitDisc, e)),
     }
 }
@@ -154,12 +166,28 @@ pub fn solve_dare(
         let rcond = lu.reciprocal_condition(ab.norm_one());
         (rcond, lu)
     });
-    let (subspace, beta) = match a_rcond {
+    let (subspace, beta, ill) = match a_rcond {
         Some((rcond, lu)) if rcond >= SYMPLECTIC_MIN_RECIPROCAL_CONDITION => {
-            symplectic_route(&s.v, (ab, qb, gb), &lu)?
+            let (subspace, beta) = symplectic_route(&s.v, (ab, qb, gb), &lu)?;
+            (subspace, beta, None)
         }
         _ => cayley_route(&s.v, (ab, qb, gb))?,
     };
+    finish(&v, &s, subspace, beta).map_err(|e| match ill {
+        Some(_) => explain(&s.v, Stability::UnitDisc, not_invertible(v.a.rows())),
+        None => e,
+    })
+}
+
+/// From the stable subspace to the checked solution: P unscaled, Newton refinement, K, and
+/// `accept`.
+fn finish(
+    v: &Validated,
+    s: &Scaled,
+    subspace: Subspace,
+    beta: f64,
+) -> Result<RiccatiSolution, LqrError> {
+    let (ab, qb) = (&s.v.a, &s.v.q);
     let mut diagnostics = Diagnostics::of(&subspace, beta / s.sigma());
     let mut p = subspace.p;
     p.scale(beta);
@@ -198,7 +226,7 @@ pub fn solve_dare(
 
     let kb = s.balanced_gain(&k);
     accept(
-        (&v, &s.v),
+        (v, &s.v),
         Stability::UnitDisc,
         p,
         (k, &kb),
