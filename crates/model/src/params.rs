@@ -10,6 +10,11 @@ use crate::error::ModelError;
 /// the friction model (equation 19); they differ in M(q) and in the velocity terms. See
 /// `docs/model.md`, section "Three models".
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "kebab-case")
+)]
 pub enum ModelVariant {
     /// The physically correct dynamics of the nonholonomic rolling constraint
     /// (Lagrange–d'Alembert: the constraint φ̇ = J R(θ) q̇ is imposed after differentiation).
@@ -84,6 +89,11 @@ pub const DEFAULT_FRICTION_SMOOTHING: f64 = 0.01;
 /// how the weight is shared between the wheels; the defaults chosen for those are documented on
 /// each field and in `docs/model.md`.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(deny_unknown_fields)
+)]
 pub struct RobotParams {
     /// m_r, kg: mass of the platform (equation 9). The paper's "M = 8 kg" (section 4).
     /// Must be finite and > 0.

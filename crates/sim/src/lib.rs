@@ -57,7 +57,8 @@ mod time_grid;
 
 pub use angle::wrap_angle;
 pub use controller::{
-    Controller, HybridLqr, HybridLqrSettings, LqrDesign, OpenLoop, wheel_space_design_model,
+    Controller, FixedGainLqr, Gains, HybridLqr, HybridLqrSettings, LqrDesign, OpenLoop,
+    wheel_space_design_model,
 };
 pub use dopri::{Dopri5Step, IntegrationStats, OdeVector, dopri5_integrate, dopri5_step};
 pub use error::SimError;

@@ -1,8 +1,10 @@
 //! The controller interface and the controllers of the paper.
 
+mod fixed_gain;
 mod hybrid;
 mod open_loop;
 
+pub use fixed_gain::{FixedGainLqr, Gains};
 pub use hybrid::{HybridLqr, HybridLqrSettings, LqrDesign, wheel_space_design_model};
 pub use open_loop::OpenLoop;
 

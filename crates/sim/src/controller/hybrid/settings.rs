@@ -4,6 +4,11 @@ use crate::error::SimError;
 
 /// How the inner-loop LQR gain is designed.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "kebab-case", tag = "kind")
+)]
 pub enum LqrDesign {
     /// Continuous-time design: K from the algebraic Riccati equation 27, K = R⁻¹ Bᵀ P (eq. 26).
     /// The paper's design; appropriate when the controller is sampled much faster than the
@@ -21,6 +26,11 @@ pub enum LqrDesign {
 /// Settings of the paper's hybrid controller: kinematic outer loop, LQR inner loop on the four
 /// wheel speeds, optional dynamic-model feed-forward (see `docs/controller.md`).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(deny_unknown_fields)
+)]
 pub struct HybridLqrSettings {
     /// Diagonal of Q (equation 24): weights of the four wheel speeds φ̇_i (rad/s) in the cost of
     /// equation 23. Finite and ≥ 0 (Q positive semi-definite; with A = 0 a zero entry makes the
