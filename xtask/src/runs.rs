@@ -742,15 +742,20 @@ mod tests {
             Ablation::Saturated.apply(&base).simulation.torque_limit,
             Some(PAPER_TORQUE_BOUND)
         );
-        let Integrator::DormandPrince(ode45) =
-            Ablation::DormandPrinceDefault.apply(&base).simulation.integrator
+        let Integrator::DormandPrince(ode45) = Ablation::DormandPrinceDefault
+            .apply(&base)
+            .simulation
+            .integrator
         else {
             panic!("not Dormand–Prince");
         };
         assert_eq!(ode45.rel_tol, 1e-3);
         assert_eq!(ode45.max_step, Some(base.simulation.duration / 50.0));
         assert!(matches!(
-            Ablation::DormandPrinceTight.apply(&base).simulation.integrator,
+            Ablation::DormandPrinceTight
+                .apply(&base)
+                .simulation
+                .integrator,
             Integrator::DormandPrince(DormandPrinceSettings { rel_tol: 1e-10, .. })
         ));
         let mismatch = Ablation::FeedforwardPaperLagrangianDesign;

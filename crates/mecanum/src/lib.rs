@@ -10,6 +10,7 @@
 pub mod cli_error;
 pub mod commands;
 pub mod comparison;
+pub mod design;
 pub mod output;
 pub mod robustness;
 pub mod scenario;

@@ -1,4 +1,4 @@
-//! The `mecanum` command: `lqr`, `simulate`, `tune`, `robustness` and `compare-tuners` (see `docs/interfaces.md`).
+//! The `mecanum` command: `lqr`, `simulate`, `tune`, `robustness`, `compare-tuners` and `design` (see `docs/interfaces.md`).
 
 use std::process::ExitCode;
 
@@ -25,6 +25,8 @@ enum Command {
     Robustness(commands::robustness::Args),
     /// Compare tuners (ACO, ACO_R, random search, and an established method) over many seeds.
     CompareTuners(commands::compare_tuners::Args),
+    /// Design a scenario's controller and write its gains (for FixedGainLqr on the robot).
+    Design(commands::design::Args),
 }
 
 fn main() -> ExitCode {
@@ -43,6 +45,7 @@ fn main() -> ExitCode {
         Command::Tune(args) => commands::tune::run(args),
         Command::Robustness(args) => commands::robustness::run(args),
         Command::CompareTuners(args) => commands::compare_tuners::run(args),
+        Command::Design(args) => commands::design::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

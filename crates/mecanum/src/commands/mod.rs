@@ -2,6 +2,7 @@
 //! `run` function that returns a [`crate::CliError`] instead of exiting.
 
 pub mod compare_tuners;
+pub mod design;
 pub mod lqr;
 pub mod robustness;
 pub mod simulate;

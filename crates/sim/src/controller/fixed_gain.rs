@@ -263,7 +263,10 @@ mod tests {
         let mut designed = HybridLqr::design(robot, settings).unwrap();
         let gains = Gains::of(robot, &designed);
         let mut fixed = FixedGainLqr::from_gains(&gains).unwrap();
-        assert_eq!(fixed.design_sample_period(), designed.design_sample_period());
+        assert_eq!(
+            fixed.design_sample_period(),
+            designed.design_sample_period()
+        );
         let mut rng = Uniform(7);
         for i in 0..1000 {
             let state = PlantState {

@@ -1,0 +1,78 @@
+//! `mecanum design SCENARIO.toml --out gains.json`: designs the scenario's hybrid LQR
+//! controller and writes everything its control step needs (K, V, K_p, the feed-forward flag,
+//! the design model, the sample period, wheel order and units) as one JSON file, for
+//! [`mecanum_sim::FixedGainLqr::from_gains`] on the robot (see `docs/embedding.md`).
+//!
+//! A scenario that cannot be read, is not a `hybrid-lqr` scenario or cannot be designed exits
+//! with status 2; an unwritable output with status 1. The file is written atomically.
+
+use std::path::PathBuf;
+
+use mecanum_model::Robot;
+use mecanum_sim::Gains;
+
+use crate::CliError;
+use crate::design::GainsFile;
+use crate::output::write_atomically;
+use crate::scenario::{ControllerSpec, Scenario, ScenarioRunError};
+
+/// Arguments of `mecanum design`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// The scenario file (TOML; its controller must be `hybrid-lqr`).
+    #[arg(value_name = "SCENARIO.toml")]
+    pub scenario: PathBuf,
+    /// The gains file to write (JSON; replaced if it exists).
+    #[arg(long, value_name = "GAINS.json")]
+    pub out: PathBuf,
+}
+
+/// Designs the gains of a scenario's controller, on the scenario's robot.
+///
+/// # Errors
+/// [`CliError::Input`] when the controller is not `hybrid-lqr` or cannot be designed.
+pub fn design_gains(scenario: &Scenario) -> Result<Gains, CliError> {
+    let ControllerSpec::HybridLqr(settings) = &scenario.controller else {
+        return Err(CliError::input(format!(
+            "{}: key `controller.kind` = {:?}: expected \"hybrid-lqr\" (only the hybrid LQR \
+             controller has gains to design)",
+            scenario.source,
+            scenario.controller.kind()
+        )));
+    };
+    let wrap = |error| {
+        CliError::from(ScenarioRunError {
+            file: scenario.source.clone(),
+            error,
+        })
+    };
+    let robot = Robot::new(scenario.robot).map_err(|e| wrap(e.into()))?;
+    Gains::design(&robot, settings).map_err(wrap)
+}
+
+/// Runs `mecanum design`.
+///
+/// # Errors
+/// As [`design_gains`]; [`CliError::Runtime`] when the file cannot be written.
+pub fn run(args: &Args) -> Result<(), CliError> {
+    let scenario = Scenario::from_toml_path(&args.scenario)?;
+    let gains = design_gains(&scenario)?;
+    let text = GainsFile::new(gains, &scenario.source, &scenario.name)
+        .to_json()
+        .map_err(|e| CliError::runtime(format!("cannot encode the gains: {e}")))?;
+    write_atomically(&args.out, text.as_bytes())?;
+    let diagonal: Vec<String> = (0..4).map(|i| format!("{:.6}", gains.k[i][i])).collect();
+    println!(
+        "scenario {} ({}): K diagonal [{}] N m s/rad, feed-forward {}, {} design",
+        scenario.name,
+        scenario.source,
+        diagonal.join(", "),
+        if gains.feedforward { "on" } else { "off" },
+        match gains.sample_period {
+            None => "continuous".to_owned(),
+            Some(t) => format!("discrete (T = {t} s)"),
+        }
+    );
+    println!("wrote {}", args.out.display());
+    Ok(())
+}

@@ -1,0 +1,62 @@
+//! `mecanum design` as a process: the gains file it writes reads back into a controller, and a
+//! scenario without gains to design exits with status 2 naming the file and the key.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn fixture(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../fixtures/scenarios")
+        .join(name)
+}
+
+fn design(scenario: &Path, out: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_mecanum"))
+        .arg("design")
+        .arg(scenario)
+        .arg("--out")
+        .arg(out)
+        .output()
+        .expect("the binary runs")
+}
+
+#[test]
+fn writes_a_gains_file_that_reads_back() {
+    let dir = tempfile::tempdir().expect("temporary directory");
+    let out = dir.path().join("sub/gains.json");
+    let output = design(&fixture("paper-circle.toml"), &out);
+    assert!(
+        output.status.success(),
+        "stderr: {}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(stdout.contains("wrote"), "{stdout}");
+    let gains = mecanum::design::read_gains_file(&out).expect("the file reads back");
+    let controller = mecanum_sim::FixedGainLqr::from_gains(&gains).expect("a controller");
+    // The paper's Q and R: K is diagonal-dominant and positive on the diagonal.
+    assert!((0..4).all(|i| controller.gain()[(i, i)] > 0.5));
+    let text = fs::read_to_string(&out).expect("read");
+    assert!(text.contains("paper-circle.toml"), "{text}");
+}
+
+#[test]
+fn open_loop_scenario_is_bad_input() {
+    let dir = tempfile::tempdir().expect("temporary directory");
+    let scenario = dir.path().join("open.toml");
+    fs::write(
+        &scenario,
+        "[controller]\nkind = \"open-loop\"\ntorque = [0.1, 0.1, 0.1, 0.1]\n",
+    )
+    .expect("write");
+    let out = dir.path().join("gains.json");
+    let output = design(&scenario, &out);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("open.toml") && stderr.contains("controller.kind"),
+        "{stderr}"
+    );
+    assert!(!out.exists());
+}
