@@ -51,11 +51,13 @@ mod error;
 mod friction;
 mod inertia;
 mod kinematics;
+mod odometry;
 mod params;
 mod robot;
 pub mod ros2;
 
 pub use error::ModelError;
 pub use kinematics::{NULL_DIRECTION, null_direction, rotation};
+pub use odometry::{Odometry, se2_exp};
 pub use params::{DEFAULT_FRICTION_SMOOTHING, ModelVariant, RobotParams};
 pub use robot::Robot;
