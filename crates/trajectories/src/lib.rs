@@ -70,6 +70,7 @@ mod lissajous;
 mod ratio;
 mod reference;
 mod spline;
+mod twist;
 
 pub use circle::Circle;
 pub use error::TrajectoryError;
@@ -78,3 +79,4 @@ pub use line::Line;
 pub use lissajous::Lissajous;
 pub use reference::{Reference, Trajectory};
 pub use spline::{Spline, SplineEnds, Waypoint};
+pub use twist::{TwistSample, TwistTrajectory};

@@ -66,7 +66,7 @@ pub(crate) struct RawRobot {
 #[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawTrajectory {
-    /// "circle" | "infinity" | "lissajous" | "line" | "waypoints"; default "circle".
+    /// "circle" | "infinity" | "lissajous" | "line" | "waypoints" | "twist"; default "circle".
     pub(crate) kind: Option<String>,
     /// "tangent" or a fixed angle in rad.
     pub(crate) heading: Option<toml::Value>,

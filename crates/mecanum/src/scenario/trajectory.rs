@@ -4,14 +4,23 @@
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use mecanum_trajectories::{Circle, Heading, Line, Lissajous, Spline, Trajectory, TrajectoryError};
+use mecanum_trajectories::{
+    Circle, Heading, Line, Lissajous, Spline, Trajectory, TrajectoryError, TwistTrajectory,
+};
 
 use super::ScenarioError;
 use super::check::{Checker, Range};
 use super::raw::RawTrajectory;
 
 /// The accepted values of `trajectory.kind`.
-pub const TRAJECTORY_KINDS: [&str; 5] = ["circle", "infinity", "lissajous", "line", "waypoints"];
+pub const TRAJECTORY_KINDS: [&str; 6] = [
+    "circle",
+    "infinity",
+    "lissajous",
+    "line",
+    "waypoints",
+    "twist",
+];
 
 /// A validated desired motion, as chosen by `trajectory.kind`.
 #[derive(Debug, Clone)]
@@ -31,6 +40,14 @@ pub enum TrajectorySpec {
         /// The spline through its waypoints (shared: scenarios are cloned by the tuner).
         spline: Arc<Spline>,
     },
+    /// `kind = "twist"`: body twists `t,v_x,v_y,omega` read from a CSV file (as `cmd_vel`
+    /// carries them), held between samples and integrated into a pose reference.
+    Twist {
+        /// The CSV file, resolved against the scenario file's directory.
+        file: PathBuf,
+        /// The integrated reference (shared: scenarios are cloned by the tuner).
+        twist: Arc<TwistTrajectory>,
+    },
 }
 
 impl TrajectorySpec {
@@ -42,6 +59,7 @@ impl TrajectorySpec {
             TrajectorySpec::Lissajous(_) => "lissajous",
             TrajectorySpec::Line(_) => "line",
             TrajectorySpec::Waypoints { .. } => "waypoints",
+            TrajectorySpec::Twist { .. } => "twist",
         }
     }
 
@@ -52,6 +70,7 @@ impl TrajectorySpec {
             TrajectorySpec::Infinity(curve) | TrajectorySpec::Lissajous(curve) => curve,
             TrajectorySpec::Line(line) => line,
             TrajectorySpec::Waypoints { spline, .. } => spline.as_ref(),
+            TrajectorySpec::Twist { twist, .. } => twist.as_ref(),
         }
     }
 }
@@ -63,6 +82,7 @@ fn kind_keys(kind: &str) -> &'static [&'static str] {
         "infinity" | "lissajous" => &["center", "amplitude", "rate", "phase"],
         "line" => &["start", "velocity"],
         "waypoints" => &["file"],
+        "twist" => &["file", "start"],
         _ => &[],
     }
 }
@@ -207,6 +227,48 @@ pub(crate) fn build(
             };
             let velocity = check.array("trajectory.velocity", velocity, Range::Finite)?;
             TrajectorySpec::Line(Line::new(start, velocity, heading).map_err(map)?)
+        }
+        "twist" => {
+            let Some(file) = &raw.file else {
+                return Err(check.missing(
+                    "trajectory.file",
+                    "the path of a twist CSV file (t,v_x,v_y,omega), relative to the scenario \
+                     file",
+                ));
+            };
+            let start = check.array_or(
+                "trajectory.start",
+                raw.start.as_deref(),
+                [0.0, 0.0],
+                Range::Finite,
+            )?;
+            // The heading is integrated from the twists; `heading` gives its initial value.
+            let theta = match (&raw.heading, heading) {
+                (None, _) => 0.0,
+                (Some(_), Heading::Fixed(angle)) => angle,
+                (Some(_), Heading::Tangent) => {
+                    return Err(check.invalid(
+                        "trajectory.heading",
+                        "\"tangent\"",
+                        "the initial heading in rad (a finite number; a twist trajectory \
+                         integrates its heading from omega)",
+                    ));
+                }
+            };
+            let path = base_dir.join(file);
+            let twist_error = |message: String| ScenarioError::Waypoints {
+                file: check.file.to_owned(),
+                csv: path.display().to_string(),
+                message,
+            };
+            let text = std::fs::read_to_string(&path)
+                .map_err(|e| twist_error(format!("cannot read the twist file: {e}")))?;
+            let twist = TwistTrajectory::from_csv_str(&text, [start[0], start[1], theta])
+                .map_err(|e| twist_error(e.to_string()))?;
+            TrajectorySpec::Twist {
+                file: path,
+                twist: Arc::new(twist),
+            }
         }
         // "waypoints", the last of the kinds checked above.
         _ => {
