@@ -1,4 +1,4 @@
-//! The `mecanum` command: `lqr`, `simulate`, `tune`, `robustness`, `compare-tuners` and `design` (see `docs/interfaces.md`).
+//! The `mecanum` command: `lqr`, `simulate`, `tune`, `robustness`, `compare-tuners`, `design` and `kinematics` (see `docs/interfaces.md`).
 
 use std::process::ExitCode;
 
@@ -27,6 +27,8 @@ enum Command {
     CompareTuners(commands::compare_tuners::Args),
     /// Design a scenario's controller and write its gains (for FixedGainLqr on the robot).
     Design(commands::design::Args),
+    /// Wheel speeds of a body twist (both wheel orders), or the twist of four wheel speeds.
+    Kinematics(commands::kinematics::Args),
 }
 
 fn main() -> ExitCode {
@@ -46,6 +48,7 @@ fn main() -> ExitCode {
         Command::Robustness(args) => commands::robustness::run(args),
         Command::CompareTuners(args) => commands::compare_tuners::run(args),
         Command::Design(args) => commands::design::run(args),
+        Command::Kinematics(args) => commands::kinematics::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

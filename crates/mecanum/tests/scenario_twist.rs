@@ -41,7 +41,11 @@ fn twist_scenario_reads_integrates_and_runs() {
     );
     let output = scenario.run(Recording::MetricsOnly).expect("runs");
     assert!(
-        output.metrics.settled_max_abs_error.iter().all(|e| *e < 1e-3),
+        output
+            .metrics
+            .settled_max_abs_error
+            .iter()
+            .all(|e| *e < 1e-3),
         "{:?}",
         output.metrics
     );

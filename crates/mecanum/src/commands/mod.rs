@@ -3,6 +3,7 @@
 
 pub mod compare_tuners;
 pub mod design;
+pub mod kinematics;
 pub mod lqr;
 pub mod robustness;
 pub mod simulate;
