@@ -37,7 +37,7 @@ fn twist_scenario_reads_integrates_and_runs() {
     // The initial state defaults to the reference's start; the robot tracks it.
     assert_eq!(
         scenario.initial.q,
-        nalgebra::Vector3::new(1.0, 0.0, 1.5707963267948966)
+        nalgebra::Vector3::new(1.0, 0.0, std::f64::consts::FRAC_PI_2)
     );
     let output = scenario.run(Recording::MetricsOnly).expect("runs");
     assert!(

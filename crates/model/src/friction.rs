@@ -1,5 +1,7 @@
 //! The regularized Coulomb friction of the wheels (equations 11 and 19).
 
+#[cfg(not(feature = "std"))]
+use nalgebra::ComplexField;
 use nalgebra::Vector4;
 
 /// sgn(x) regularized as tanh(x / width): smooth, odd, with slope 1/width at 0 and within 1 % of

@@ -1,6 +1,8 @@
 //! Kinematics (equations 1–6): the wheel Jacobian J, its pseudo-inverse J⁺, the rotation R(θ)
 //! and the null direction of J⁺.
 
+#[cfg(not(feature = "std"))]
+use nalgebra::ComplexField;
 use nalgebra::{Matrix3, Matrix3x4, Matrix4x3, Vector4};
 
 /// The wheel-speed pattern that no rigid motion of the platform produces,

@@ -47,6 +47,8 @@
 //! assert!((back - q_dot).norm() < 1e-12);
 //! ```
 
+#![cfg_attr(not(feature = "std"), no_std)]
+
 mod error;
 mod friction;
 mod inertia;

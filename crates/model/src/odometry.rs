@@ -184,7 +184,7 @@ mod tests {
     #[test]
     fn constant_twist_arc_is_exact_at_any_sampling() {
         let robot = robot();
-        let (vx, vy, w, t) = (0.3, -0.1, 0.8, 3.0);
+        let (vx, vy, w, t): (f64, f64, f64, f64) = (0.3, -0.1, 0.8, 3.0);
         // Closed form: body velocity (vx, vy) rotating at w, from the origin at heading 0.
         let (s, c) = (w * t).sin_cos();
         let expected = Vector3::new(

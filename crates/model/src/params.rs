@@ -1,6 +1,6 @@
 //! Robot parameters (section 4 of the paper) and their validation.
 
-use std::fmt;
+use core::fmt;
 
 use crate::error::ModelError;
 

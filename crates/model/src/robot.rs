@@ -1,6 +1,8 @@
 //! [`Robot`]: validated parameters with the constant matrices precomputed, and every kinematic
 //! and dynamic quantity of section 2 as a method.
 
+#[cfg(not(feature = "std"))]
+use nalgebra::ComplexField;
 use nalgebra::{Cholesky, Matrix3, Matrix3x4, Matrix4, Matrix4x3, Vector3, Vector4};
 
 use crate::error::ModelError;
