@@ -1,0 +1,79 @@
+//! The shape of a robot's control loop with stored gains: read the encoders, update the
+//! odometry, compute the torques with `FixedGainLqr`, and time one step.
+//!
+//! The "robot" here is simulated (the encoder angles are integrated from the commanded
+//! motion), so the example runs anywhere: `cargo run -p mecanum-sim --example robot_loop`.
+//! On a robot, the gains come from `mecanum design SCENARIO.toml --out gains.json`, read with
+//! `mecanum::design::read_gains_file`; here they are designed in place.
+
+use std::time::Instant;
+
+use mecanum_model::{Odometry, Robot};
+use mecanum_sim::{Controller, FixedGainLqr, Gains, HybridLqrSettings, PlantState, SimError};
+use mecanum_trajectories::{Circle, Trajectory};
+use nalgebra::Vector4;
+
+fn main() -> Result<(), SimError> {
+    let robot = Robot::paper();
+    let gains = Gains::design(
+        &robot,
+        &HybridLqrSettings {
+            feedforward: true,
+            ..HybridLqrSettings::paper()
+        },
+    )?;
+    // On the robot: let gains = mecanum::design::read_gains_file(path)?;
+    let mut controller = FixedGainLqr::from_gains(&gains)?;
+    let circle = Circle::paper();
+    let period = 0.001;
+
+    let start = circle.reference(0.0);
+    let mut odometry = Odometry::new(controller.model(), start.pose);
+    // Stand-in for the encoders: wheel angles (rad, paper order FL, FR, RL, RR).
+    let mut encoder_angles = Vector4::zeros();
+    odometry.update_angles(&encoder_angles);
+    let mut wheel_speeds = controller
+        .model()
+        .wheel_speeds_from_global(start.pose.z, &start.velocity);
+
+    let mut slowest = 0.0_f64;
+    for step in 0..1000 {
+        let t = f64::from(step) * period;
+        let began = Instant::now();
+        // 1. Read the encoders (here: integrate the wheel speeds of the last period).
+        encoder_angles += wheel_speeds * period;
+        // 2. Update the odometry: pose from the angle increments.
+        let pose = odometry.update_angles(&encoder_angles);
+        // The velocity estimate from the wheel speeds (forward kinematics).
+        let velocity = controller
+            .model()
+            .global_velocity_from_wheels(pose.z, &wheel_speeds);
+        let state = PlantState {
+            q: pose,
+            q_dot: velocity,
+        };
+        // 3. The torques (paper order; reorder with mecanum_model::ros2 for a ROS 2 driver).
+        let reference = circle.reference(t);
+        let torques = controller.torques(t, &state, &wheel_speeds, &reference);
+        slowest = slowest.max(began.elapsed().as_secs_f64());
+        // Stand-in for the motors: the robot follows the reference's wheel speeds.
+        wheel_speeds = controller
+            .model()
+            .wheel_speeds_from_global(reference.pose.z, &reference.velocity);
+        if step % 250 == 0 {
+            println!(
+                "t = {t:.3} s: pose ({:.4}, {:.4}, {:.4}), torques {:.4?}",
+                pose.x,
+                pose.y,
+                pose.z,
+                torques.as_slice()
+            );
+        }
+    }
+    println!(
+        "slowest step (encoders, odometry, torques): {:.1} µs; null-space angle {:.2e} rad",
+        slowest * 1e6,
+        odometry.null_space_angle()
+    );
+    Ok(())
+}
