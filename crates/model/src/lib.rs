@@ -47,15 +47,19 @@
 //! assert!((back - q_dot).norm() < 1e-12);
 //! ```
 
+#![cfg_attr(not(feature = "std"), no_std)]
+
 mod error;
 mod friction;
 mod inertia;
 mod kinematics;
+mod odometry;
 mod params;
 mod robot;
 pub mod ros2;
 
 pub use error::ModelError;
 pub use kinematics::{NULL_DIRECTION, null_direction, rotation};
+pub use odometry::{Odometry, se2_exp};
 pub use params::{DEFAULT_FRICTION_SMOOTHING, ModelVariant, RobotParams};
 pub use robot::Robot;
