@@ -166,17 +166,35 @@ pub fn solve_dare(
         let rcond = lu.reciprocal_condition(ab.norm_one());
         (rcond, lu)
     });
-    let (subspace, beta, ill) = match a_rcond {
-        Some((rcond, lu)) if rcond >= SYMPLECTIC_MIN_RECIPROCAL_CONDITION => {
-            let (subspace, beta) = symplectic_route(&s.v, (ab, qb, gb), &lu)?;
-            (subspace, beta, None)
-        }
-        _ => cayley_route(&s.v, (ab, qb, gb))?,
+    let symplectic = || {
+        let (_, lu) = a_rcond.as_ref()?;
+        Some(
+            symplectic_route(&s.v, (ab, qb, gb), lu)
+                .and_then(|(subspace, beta)| finish(&v, &s, subspace, beta)),
+        )
     };
-    finish(&v, &s, subspace, beta).map_err(|e| match ill {
-        Some(_) => explain(&s.v, Stability::UnitDisc, not_invertible(v.a.rows())),
-        None => e,
-    })
+    let cayley = || {
+        let (subspace, beta, ill) = cayley_route(&s.v, (ab, qb, gb))?;
+        finish(&v, &s, subspace, beta).map_err(|e| match ill {
+            Some(_) => explain(&s.v, Stability::UnitDisc, not_invertible(v.a.rows())),
+            None => e,
+        })
+    };
+    // The route whose matrices are better conditioned first; when its answer fails the checks,
+    // the other route is tried before refusing (every answer passes `accept` either way). The
+    // reported error is the first route's.
+    let well_conditioned_a = a_rcond
+        .as_ref()
+        .is_some_and(|(rcond, _)| *rcond >= SYMPLECTIC_MIN_RECIPROCAL_CONDITION);
+    if well_conditioned_a {
+        match symplectic() {
+            Some(Ok(solution)) => Ok(solution),
+            Some(Err(first)) => cayley().map_err(|_| first),
+            None => cayley(),
+        }
+    } else {
+        cayley().or_else(|first| symplectic().map_or(Err(first.clone()), |r| r.map_err(|_| first)))
+    }
 }
 
 /// From the stable subspace to the checked solution: P unscaled, Newton refinement, K, and

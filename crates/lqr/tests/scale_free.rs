@@ -473,18 +473,14 @@ fn agrees_with_scipy_references() {
     }
     assert_eq!(largest_n, 30);
     eprintln!("worst relative error {:e} ({})", worst.0, worst.1);
-    // Known gap: three discrete problems with badly scaled weights and a nearly singular A
-    // take the Cayley route, whose M − N is too ill-conditioned (rcond below 1e-12) for the
-    // subspace it gives to pass the residual and closed-loop checks even after Newton
-    // refinement; they are refused as having λ = 1 (to working accuracy) in the pencil's
-    // spectrum, while scipy solves them. A fourth (n8-m4-35) is solved since the
-    // ill-conditioned M − N no longer refuses by itself. Listed here so that a fix (or a
-    // regression elsewhere) shows up.
-    let known: [&str; 3] = [
-        "dare-badly_scaled-n25-m1-21",
-        "dare-badly_scaled-n30-m4-27",
-        "dare-badly_scaled-n6-m2-34",
-    ];
+    // Known gap: one discrete problem with badly scaled weights and a nearly singular A, which
+    // neither route (the symplectic matrix, the Cayley-transformed pencil, each refined by
+    // Newton steps) brings through the residual and closed-loop checks; it is refused as
+    // having λ = 1 (to working accuracy) in the pencil's spectrum, while scipy's QZ-based solver
+    // solves it. Three others are solved since an ill-conditioned M − N no longer refuses by
+    // itself and a route whose answer fails the checks hands over to the other. Listed here so
+    // that a fix (or a regression elsewhere) shows up.
+    let known: [&str; 1] = ["dare-badly_scaled-n30-m4-27"];
     assert_eq!(refused.len(), known.len(), "refused: {refused:#?}");
     for (got, name) in refused.iter().zip(known) {
         assert!(
@@ -492,5 +488,5 @@ fn agrees_with_scipy_references() {
             "refused: {refused:#?}"
         );
     }
-    assert!(problems.len() - refused.len() >= 27);
+    assert!(problems.len() - refused.len() >= 29);
 }
