@@ -4,6 +4,7 @@ use nalgebra::Vector4;
 
 /// sgn(x) regularized as tanh(x / width): smooth, odd, with slope 1/width at 0 and within 1 % of
 /// sgn(x) for |x| ≥ 2.65 width.
+#[inline]
 pub(crate) fn regularized_sign(x: f64, width: f64) -> f64 {
     (x / width).tanh()
 }

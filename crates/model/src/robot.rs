@@ -143,7 +143,19 @@ impl Robot {
         theta: f64,
         global_velocity: &Vector3<f64>,
     ) -> Vector4<f64> {
-        self.jacobian * (rotation(theta) * global_velocity)
+        self.wheel_speeds_from_global_with_heading(theta.sin_cos(), global_velocity)
+    }
+
+    /// [`wheel_speeds_from_global`](Self::wheel_speeds_from_global) given
+    /// `heading = θ.sin_cos()` instead of θ, for callers that already have sin θ and cos θ
+    /// (the simulator evaluates them once per state). Bit for bit the same result.
+    #[inline]
+    pub fn wheel_speeds_from_global_with_heading(
+        &self,
+        heading: (f64, f64),
+        global_velocity: &Vector3<f64>,
+    ) -> Vector4<f64> {
+        Vector4::from(self.wheel_speeds_of_body(rotate_to_body(heading, global_velocity)))
     }
 
     /// Forward kinematics in the body frame (equation 5): ν = J⁺ φ̇, the least-squares body
@@ -212,10 +224,62 @@ impl Robot {
         body_velocity: &Vector3<f64>,
         wheel_torques: &Vector4<f64>,
     ) -> Vector3<f64> {
-        let wheel_speeds = self.jacobian * body_velocity;
-        let net_torques = wheel_torques - self.friction_torques(&wheel_speeds);
-        let body_force = self.jacobian.transpose() * net_torques;
-        self.body_mass_inverse * (body_force - self.inertia.body_velocity_terms(body_velocity))
+        Vector3::from(self.body_accelerations(
+            [body_velocity[0], body_velocity[1], body_velocity[2]],
+            wheel_torques,
+        ))
+    }
+
+    /// J ν, written out for the structure of J (rows (k, −k, −kL), (k, k, kL), (k, k, −kL),
+    /// (k, −k, kL) with k = 1/r, see [`kinematics::jacobian`]): the same products, summed in the
+    /// same order (left to right) as nalgebra's matrix-vector product, so bit for bit
+    /// `self.jacobian * ν`; the partial sums k v_x ∓ k v_y are shared between rows.
+    #[inline(always)]
+    fn wheel_speeds_of_body(&self, [v_x, v_y, omega]: [f64; 3]) -> [f64; 4] {
+        let k = self.jacobian[(0, 0)];
+        let kl = self.jacobian[(1, 2)];
+        let (kx, ky, kw) = (k * v_x, k * v_y, kl * omega);
+        let (difference, sum) = (kx - ky, kx + ky);
+        [difference - kw, sum + kw, sum - kw, difference + kw]
+    }
+
+    /// ν̇ = M_b⁻¹ (Jᵀ (τ − τ_f(J ν)) − c(ν)), written out: every product and sum of the
+    /// matrix expression (nalgebra evaluates a matrix-vector product column by column, i.e. each
+    /// row's dot product left to right), in the same order, so the result is bit for bit that of
+    /// the matrix expression; the tests in this module check it against the matrix form.
+    #[inline(always)]
+    fn body_accelerations(&self, nu: [f64; 3], wheel_torques: &Vector4<f64>) -> [f64; 3] {
+        let [v_x, v_y, omega] = nu;
+        let k = self.jacobian[(0, 0)];
+        let kl = self.jacobian[(1, 2)];
+        let w = self.wheel_speeds_of_body(nu);
+        let (amplitude, width) = (self.friction_amplitude, self.params.friction_smoothing);
+        let n = [
+            wheel_torques[0] - amplitude * friction::regularized_sign(w[0], width),
+            wheel_torques[1] - amplitude * friction::regularized_sign(w[1], width),
+            wheel_torques[2] - amplitude * friction::regularized_sign(w[2], width),
+            wheel_torques[3] - amplitude * friction::regularized_sign(w[3], width),
+        ];
+        // Jᵀ n, the columns of J dotted with n (J_0j n_0 + J_1j n_1 + J_2j n_2 + J_3j n_3);
+        // (−a) b + c = c − a b exactly.
+        let f_x = ((k * n[0] + k * n[1]) + k * n[2]) + k * n[3];
+        let f_y = ((k * n[1] - k * n[0]) + k * n[2]) - k * n[3];
+        let f_w = ((kl * n[1] - kl * n[0]) - kl * n[2]) + kl * n[3];
+        // c(ν) (see `InertiaTerms::body_velocity_terms`), subtracted: F − (−ω p_y) = F + ω p_y.
+        let i = &self.inertia;
+        let p_x = i.momentum_mass * v_x - i.mr_h2 * omega;
+        let p_y = i.momentum_mass * v_y + i.mr_h1 * omega;
+        let d = [
+            f_x + omega * p_y,
+            f_y - omega * p_x,
+            f_w - (v_x * p_y - v_y * p_x),
+        ];
+        let m = &self.body_mass_inverse;
+        [
+            (m[(0, 0)] * d[0] + m[(0, 1)] * d[1]) + m[(0, 2)] * d[2],
+            (m[(1, 0)] * d[0] + m[(1, 1)] * d[1]) + m[(1, 2)] * d[2],
+            (m[(2, 0)] * d[0] + m[(2, 1)] * d[1]) + m[(2, 2)] * d[2],
+        ]
     }
 
     /// M(q) of equations 12–16 for the chosen variant (it depends on θ only):
@@ -295,17 +359,43 @@ impl Robot {
         q_dot: &Vector3<f64>,
         wheel_torques: &Vector4<f64>,
     ) -> Vector3<f64> {
+        self.forward_dynamics_with_heading(q[2].sin_cos(), q_dot, wheel_torques)
+    }
+
+    /// [`forward_dynamics`](Self::forward_dynamics) given `heading = θ.sin_cos()` instead of
+    /// the pose, for callers that already have sin θ and cos θ (the simulator shares them
+    /// between the wheel-speed measurement and the first RK4 stage). Bit for bit the same
+    /// result.
+    ///
+    /// The body-frame models are written out product by product in the order of the matrix
+    /// expressions R(θ) q̇, M_b⁻¹ (Jᵀ (τ − τ_f) − c) and R(θ)ᵀ ν̇ + θ̇ (−ẏ, ẋ, 0) as nalgebra
+    /// evaluates them (zero entries of R included), so that the hot path is a few dozen
+    /// scalar operations and the numbers do not move.
+    #[inline]
+    pub fn forward_dynamics_with_heading(
+        &self,
+        heading: (f64, f64),
+        q_dot: &Vector3<f64>,
+        wheel_torques: &Vector4<f64>,
+    ) -> Vector3<f64> {
         let variant = self.params.variant;
-        let sin_cos = q[2].sin_cos();
-        let r = rotation_from_sin_cos(sin_cos);
-        let nu = r * q_dot;
+        let sin_cos = heading;
         match variant {
             ModelVariant::Nonholonomic | ModelVariant::PaperLagrangian => {
-                let nu_dot = self.body_forward_dynamics(&nu, wheel_torques);
+                let (s, c) = sin_cos;
+                let nu = rotate_to_body(sin_cos, q_dot);
+                let nu_dot = self.body_accelerations(nu, wheel_torques);
                 let omega = q_dot[2];
-                r.transpose() * nu_dot + Vector3::new(-omega * q_dot[1], omega * q_dot[0], 0.0)
+                // Rᵀ = [[c, −s, 0], [s, c, 0], [0, 0, 1]]; (−ω) ẏ added as − ω ẏ.
+                Vector3::new(
+                    ((c * nu_dot[0] - s * nu_dot[1]) + 0.0 * nu_dot[2]) - omega * q_dot[1],
+                    ((s * nu_dot[0] + c * nu_dot[1]) + 0.0 * nu_dot[2]) + omega * q_dot[0],
+                    ((0.0 * nu_dot[0] + 0.0 * nu_dot[1]) + nu_dot[2]) + 0.0,
+                )
             }
             ModelVariant::AsPrinted => {
+                let r = rotation_from_sin_cos(sin_cos);
+                let nu = r * q_dot;
                 let net_torques = wheel_torques - self.friction_torques(&(self.jacobian * nu));
                 let force = r.transpose() * (self.jacobian.transpose() * net_torques);
                 let coriolis = self.inertia.coriolis_matrix(variant, sin_cos, q_dot[2]) * q_dot;
@@ -330,8 +420,19 @@ impl Robot {
         q_dot: &Vector3<f64>,
         q_ddot: &Vector3<f64>,
     ) -> Vector4<f64> {
+        self.inverse_dynamics_with_heading(q[2].sin_cos(), q_dot, q_ddot)
+    }
+
+    /// [`inverse_dynamics`](Self::inverse_dynamics) given `heading = θ.sin_cos()` instead of
+    /// the pose, for callers that already have sin θ and cos θ. Bit for bit the same result.
+    pub fn inverse_dynamics_with_heading(
+        &self,
+        heading: (f64, f64),
+        q_dot: &Vector3<f64>,
+        q_ddot: &Vector3<f64>,
+    ) -> Vector4<f64> {
         let variant = self.params.variant;
-        let sin_cos = q[2].sin_cos();
+        let sin_cos = heading;
         let r = rotation_from_sin_cos(sin_cos);
         let wanted_force = self.inertia.mass_matrix(variant, sin_cos) * q_ddot
             + self.inertia.coriolis_matrix(variant, sin_cos, q_dot[2]) * q_dot;
@@ -387,5 +488,139 @@ impl Robot {
     /// The model variant in use (shorthand for `self.params().variant`).
     pub fn variant(&self) -> ModelVariant {
         self.params.variant
+    }
+}
+
+/// ν = R(θ) q̇ given (sin θ, cos θ), written out with R = [[c, s, 0], [−s, c, 0], [0, 0, 1]]:
+/// the products and sums of nalgebra's `R * q̇` in its order, zero entries included (so that
+/// even non-finite input gives the same bits), (−s) ẋ + c ẏ as c ẏ − s ẋ.
+#[inline(always)]
+fn rotate_to_body((s, c): (f64, f64), q_dot: &Vector3<f64>) -> [f64; 3] {
+    let (x, y, w) = (q_dot[0], q_dot[1], q_dot[2]);
+    [
+        (c * x + s * y) + 0.0 * w,
+        (c * y - s * x) + 0.0 * w,
+        (0.0 * x + 0.0 * y) + w,
+    ]
+}
+
+#[cfg(test)]
+mod tests {
+    //! The written-out hot path against the matrix expressions it replaces, bit for bit.
+    use super::*;
+
+    /// The matrix form of `body_forward_dynamics` (the code it replaced).
+    fn body_forward_dynamics_matrix(
+        robot: &Robot,
+        nu: &Vector3<f64>,
+        tau: &Vector4<f64>,
+    ) -> Vector3<f64> {
+        let wheel_speeds = robot.jacobian * nu;
+        let net_torques = tau - robot.friction_torques(&wheel_speeds);
+        let body_force = robot.jacobian.transpose() * net_torques;
+        robot.body_mass_inverse * (body_force - robot.inertia.body_velocity_terms(nu))
+    }
+
+    /// The matrix form of `forward_dynamics` for the body-frame models (the code it replaced).
+    fn forward_dynamics_matrix(
+        robot: &Robot,
+        q: &Vector3<f64>,
+        q_dot: &Vector3<f64>,
+        tau: &Vector4<f64>,
+    ) -> Vector3<f64> {
+        let r = rotation_from_sin_cos(q[2].sin_cos());
+        let nu = r * q_dot;
+        let nu_dot = body_forward_dynamics_matrix(robot, &nu, tau);
+        let omega = q_dot[2];
+        r.transpose() * nu_dot + Vector3::new(-omega * q_dot[1], omega * q_dot[0], 0.0)
+    }
+
+    fn same_bits<const D: usize>(
+        a: &nalgebra::SVector<f64, D>,
+        b: &nalgebra::SVector<f64, D>,
+    ) -> bool {
+        a.iter()
+            .zip(b.iter())
+            .all(|(x, y)| x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan()))
+    }
+
+    fn robot(variant: ModelVariant, scale: f64, offset: [f64; 2]) -> Robot {
+        let params = RobotParams {
+            variant,
+            mass_center_offset: offset,
+            ..RobotParams::paper()
+        };
+        let params = RobotParams {
+            wheel_radius: params.wheel_radius * scale,
+            half_width: params.half_width * scale.sqrt(),
+            ..params
+        };
+        match Robot::new(params) {
+            Ok(robot) => robot,
+            Err(e) => panic!("{e}"),
+        }
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn written_out_dynamics_match_the_matrix_form_bit_for_bit(
+            theta in -20.0f64..20.0,
+            x_dot in -3.0f64..3.0, y_dot in -3.0f64..3.0, theta_dot in -5.0f64..5.0,
+            t1 in -5.0f64..5.0, t2 in -5.0f64..5.0, t3 in -5.0f64..5.0, t4 in -5.0f64..5.0,
+            scale in 0.5f64..2.0, h1 in -0.05f64..0.05, h2 in -0.05f64..0.05,
+            lagrangian in proptest::bool::ANY,
+        ) {
+            let variant = if lagrangian { ModelVariant::PaperLagrangian } else { ModelVariant::Nonholonomic };
+            let robot = robot(variant, scale, [h1, h2]);
+            let q = Vector3::new(0.3, -0.2, theta);
+            let q_dot = Vector3::new(x_dot, y_dot, theta_dot);
+            let tau = Vector4::new(t1, t2, t3, t4);
+            let nu = rotation(theta) * q_dot;
+            proptest::prop_assert!(same_bits(&robot.body_forward_dynamics(&nu, &tau), &body_forward_dynamics_matrix(&robot, &nu, &tau)));
+            proptest::prop_assert!(same_bits(&robot.forward_dynamics(&q, &q_dot, &tau), &forward_dynamics_matrix(&robot, &q, &q_dot, &tau)));
+            proptest::prop_assert!(same_bits(
+                &robot.forward_dynamics_with_heading(theta.sin_cos(), &q_dot, &tau),
+                &robot.forward_dynamics(&q, &q_dot, &tau)));
+            proptest::prop_assert!(same_bits(
+                &robot.wheel_speeds_from_global(theta, &q_dot),
+                &(robot.jacobian * (rotation(theta) * q_dot))));
+        }
+    }
+
+    #[test]
+    fn written_out_dynamics_match_on_special_values() {
+        let robot = Robot::paper();
+        let specials = [
+            0.0,
+            -0.0,
+            1e-300,
+            -1e300,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+            0.4,
+        ];
+        for &a in &specials {
+            for &b in &specials {
+                let q = Vector3::new(0.0, 0.0, 0.7);
+                let q_dot = Vector3::new(a, b, -0.0);
+                let tau = Vector4::new(b, 0.0, -0.0, a);
+                assert!(
+                    same_bits(
+                        &robot.forward_dynamics(&q, &q_dot, &tau),
+                        &forward_dynamics_matrix(&robot, &q, &q_dot, &tau)
+                    ),
+                    "{a} {b}"
+                );
+                let q_dot = Vector3::new(b, 0.0, a);
+                assert!(
+                    same_bits(
+                        &robot.forward_dynamics(&q, &q_dot, &tau),
+                        &forward_dynamics_matrix(&robot, &q, &q_dot, &tau)
+                    ),
+                    "{a} {b}"
+                );
+            }
+        }
     }
 }

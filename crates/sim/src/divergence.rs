@@ -53,9 +53,25 @@ impl At {
     }
 }
 
+/// True when every value is finite: one branch-free pass (the checks run at every step; only
+/// a failing check looks for the first offending value, in the documented order).
+#[inline(always)]
+fn all_finite<const N: usize>(values: [f64; N]) -> bool {
+    values.iter().fold(true, |ok, v| ok & v.is_finite())
+}
+
 /// Plant state: finite, and speeds within [`MAX_SPEED`].
 #[inline]
 pub(crate) fn check_state(state: &PlantState, at: At) -> Result<(), SimError> {
+    let (q, v) = (&state.q, &state.q_dot);
+    // Fast path: `|v| <= MAX_SPEED` is false for NaN, so with finite q this is the whole test.
+    if all_finite([q[0], q[1], q[2]])
+        & (v[0].abs() <= MAX_SPEED)
+        & (v[1].abs() <= MAX_SPEED)
+        & (v[2].abs() <= MAX_SPEED)
+    {
+        return Ok(());
+    }
     if let Some((name, value)) = state.first_non_finite() {
         return Err(at.diverged(name, value));
     }
@@ -76,6 +92,10 @@ pub(crate) fn check_reference(
     acceleration: &Vector3<f64>,
     at: At,
 ) -> Result<(), SimError> {
+    let (p, v, a) = (pose, velocity, acceleration);
+    if all_finite([p[0], p[1], p[2], v[0], v[1], v[2], a[0], a[1], a[2]]) {
+        return Ok(());
+    }
     let values = pose
         .iter()
         .chain(velocity.iter())
@@ -93,6 +113,9 @@ pub(crate) fn check_reference(
 /// Commanded torques: finite.
 #[inline]
 pub(crate) fn check_torques(torques: &Vector4<f64>, at: At) -> Result<(), SimError> {
+    if all_finite([torques[0], torques[1], torques[2], torques[3]]) {
+        return Ok(());
+    }
     match TORQUE_NAMES
         .iter()
         .zip(torques.iter())

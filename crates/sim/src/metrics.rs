@@ -170,17 +170,17 @@ impl MetricsAccumulator {
         let settled = t >= self.settling_time;
         for axis in 0..3 {
             let e = error[axis].abs();
-            self.max_abs_error[axis] = self.max_abs_error[axis].max(e);
+            self.max_abs_error[axis] = running_max(self.max_abs_error[axis], e);
             self.final_abs_error[axis] = e;
             if settled {
-                self.settled_max_abs_error[axis] = self.settled_max_abs_error[axis].max(e);
+                self.settled_max_abs_error[axis] = running_max(self.settled_max_abs_error[axis], e);
             }
         }
         for wheel in 0..4 {
-            self.torque_min = self.torque_min.min(torques[wheel]);
-            self.torque_max = self.torque_max.max(torques[wheel]);
-            self.wheel_speed_min = self.wheel_speed_min.min(wheel_speeds[wheel]);
-            self.wheel_speed_max = self.wheel_speed_max.max(wheel_speeds[wheel]);
+            self.torque_min = running_min(self.torque_min, torques[wheel]);
+            self.torque_max = running_max(self.torque_max, torques[wheel]);
+            self.wheel_speed_min = running_min(self.wheel_speed_min, wheel_speeds[wheel]);
+            self.wheel_speed_max = running_max(self.wheel_speed_max, wheel_speeds[wheel]);
         }
     }
 
@@ -224,6 +224,22 @@ impl MetricsAccumulator {
     }
 }
 
+/// `max.max(x)` for a running maximum that is never NaN (it starts at 0 or −∞ and only ever
+/// takes non-NaN values): a NaN `x` leaves it alone, as `f64::max` does, and so does an `x`
+/// equal to it (x86's `maxsd` order, which is what `f64::max` compiles to here), but without
+/// the NaN fix-up of the general `f64::max` (one compare-and-select instead of five
+/// instructions: the metrics are accumulated at every step).
+#[inline(always)]
+fn running_max(max: f64, x: f64) -> f64 {
+    if x > max { x } else { max }
+}
+
+/// `min.min(x)` for a running minimum that is never NaN (see [`running_max`]).
+#[inline(always)]
+fn running_min(min: f64, x: f64) -> f64 {
+    if x < min { x } else { min }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -233,6 +249,42 @@ mod tests {
         let m = MetricsAccumulator::new(1.0).finish();
         assert_eq!(m.objective, 0.0);
         assert_eq!(m.steps, 0);
+    }
+
+    #[test]
+    fn running_extrema_agree_with_f64_max_and_min() {
+        let values = [
+            0.0,
+            -0.0,
+            1.5,
+            -2.0,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            1e-300,
+        ];
+        for &m in values.iter().filter(|m| !m.is_nan()) {
+            for &x in &values {
+                assert_eq!(running_max(m, x), m.max(x), "{m} {x}");
+                assert_eq!(running_min(m, x), m.min(x), "{m} {x}");
+            }
+        }
+        // NaN rows leave the extrema alone.
+        let mut acc = MetricsAccumulator::new(0.0);
+        acc.push(
+            0.0,
+            &Vector3::new(f64::NAN, 1.0, 0.0),
+            &Vector4::new(f64::NAN, 1.0, -1.0, 0.0),
+            &Vector4::repeat(f64::NAN),
+        );
+        let m = acc.finish();
+        assert_eq!(m.max_abs_error[1], 1.0);
+        assert_eq!(m.max_abs_error[0], 0.0);
+        assert_eq!((m.torque_min, m.torque_max), (-1.0, 1.0));
+        assert_eq!(
+            (m.wheel_speed_min, m.wheel_speed_max),
+            (f64::INFINITY, f64::NEG_INFINITY)
+        );
     }
 
     #[test]

@@ -167,6 +167,8 @@ fn simulate_rk4(
     };
     let mut state = initial;
     let mut torques = Vector4::zeros();
+    // Rows until the next control instant (k % steps_per_sample == 0, without a division).
+    let mut until_sample = 0usize;
 
     for k in 0..=steps {
         let t = grid.time(k);
@@ -178,9 +180,14 @@ fn simulate_rk4(
             &reference.acceleration,
             at,
         )?;
-        let wheel_speeds = plant.wheel_speeds_from_global(state.q.z, &state.q_dot);
-        if k % steps_per_sample == 0 {
-            let commanded = controller.torques(t, &state, &wheel_speeds, &reference);
+        // sin θ and cos θ of the row's state, evaluated once: for the measurement, the
+        // controller and the first RK4 stage.
+        let heading = state.q.z.sin_cos();
+        let wheel_speeds = plant.wheel_speeds_from_global_with_heading(heading, &state.q_dot);
+        if until_sample == 0 {
+            until_sample = steps_per_sample;
+            let commanded =
+                controller.torques_with_heading(t, &state, heading, &wheel_speeds, &reference);
             check_torques(&commanded, at)?;
             torques = match limit {
                 Some(l) => commanded.map(|tau| tau.clamp(-l, l)),
@@ -200,18 +207,11 @@ fn simulate_rk4(
                 torques,
             });
         }
+        until_sample -= 1;
         if k == steps {
             break;
         }
-        state = rk4_step(
-            |_t, y: &PlantState| PlantState {
-                q: y.q_dot,
-                q_dot: plant.forward_dynamics(&y.q, &y.q_dot, &torques),
-            },
-            t,
-            &state,
-            grid.step_length(k),
-        );
+        state = plant_rk4_step(plant, &state, heading, &torques, t, grid.step_length(k));
         check_state(
             &state,
             At {
@@ -229,6 +229,34 @@ fn simulate_rk4(
             evaluations: 4 * steps,
         },
     })
+}
+
+/// One RK4 step of the plant under held `torques`: [`rk4_step`] on
+/// ẏ = (q̇, forward_dynamics(q, q̇, τ)), with the first stage (at `state` itself) given its
+/// `heading = state.q.z.sin_cos()`, which the loop has already evaluated. Bit for bit the same
+/// as the generic step (a test checks a lap of the paper's circle).
+#[inline]
+fn plant_rk4_step(
+    plant: &Robot,
+    state: &PlantState,
+    heading: (f64, f64),
+    torques: &Vector4<f64>,
+    t: f64,
+    h: f64,
+) -> PlantState {
+    let mut first_stage = Some(heading);
+    rk4_step(
+        |_t, y: &PlantState| {
+            let heading = first_stage.take().unwrap_or_else(|| y.q.z.sin_cos());
+            PlantState {
+                q: y.q_dot,
+                q_dot: plant.forward_dynamics_with_heading(heading, &y.q_dot, torques),
+            }
+        },
+        t,
+        state,
+        h,
+    )
 }
 
 /// The closed loop as the right-hand side of the adaptive integrator: every evaluation asks the
@@ -268,8 +296,13 @@ impl ClosedLoop<'_> {
             &reference.acceleration,
             at,
         )?;
-        let wheel_speeds = self.plant.wheel_speeds_from_global(y.q.z, &y.q_dot);
-        let commanded = self.controller.torques(t, y, &wheel_speeds, &reference);
+        let heading = y.q.z.sin_cos();
+        let wheel_speeds = self
+            .plant
+            .wheel_speeds_from_global_with_heading(heading, &y.q_dot);
+        let commanded =
+            self.controller
+                .torques_with_heading(t, y, heading, &wheel_speeds, &reference);
         check_torques(&commanded, at)?;
         let torques = match self.limit {
             Some(l) => commanded.map(|tau| tau.clamp(-l, l)),
@@ -280,7 +313,9 @@ impl ClosedLoop<'_> {
         self.torques = torques;
         Ok(PlantState {
             q: y.q_dot,
-            q_dot: self.plant.forward_dynamics(&y.q, &y.q_dot, &torques),
+            q_dot: self
+                .plant
+                .forward_dynamics_with_heading(heading, &y.q_dot, &torques),
         })
     }
 }

@@ -28,6 +28,23 @@ pub trait Controller: Send {
         reference: &Reference,
     ) -> Vector4<f64>;
 
+    /// [`torques`](Self::torques) for a caller that has already evaluated
+    /// `heading = state.q.z.sin_cos()` (the simulator does, for the wheel-speed measurement), so
+    /// that a controller that needs R(θ) can skip evaluating it again. It must return exactly
+    /// what [`torques`](Self::torques) returns; the default calls it and ignores `heading`.
+    #[inline]
+    fn torques_with_heading(
+        &mut self,
+        t: f64,
+        state: &PlantState,
+        heading: (f64, f64),
+        wheel_speeds: &Vector4<f64>,
+        reference: &Reference,
+    ) -> Vector4<f64> {
+        let _ = heading;
+        self.torques(t, state, wheel_speeds, reference)
+    }
+
     /// Clears internal state. The simulator calls it at the start of every run, so that two runs
     /// with the same controller are identical. The controllers of this crate have no internal
     /// state; delay lines or integrators would be cleared here.

@@ -123,15 +123,29 @@ impl Controller for HybridLqr {
     #[inline]
     fn torques(
         &mut self,
+        t: f64,
+        state: &PlantState,
+        wheel_speeds: &Vector4<f64>,
+        reference: &Reference,
+    ) -> Vector4<f64> {
+        self.torques_with_heading(t, state, state.q.z.sin_cos(), wheel_speeds, reference)
+    }
+
+    #[inline]
+    fn torques_with_heading(
+        &mut self,
         _t: f64,
         state: &PlantState,
+        heading: (f64, f64),
         wheel_speeds: &Vector4<f64>,
         reference: &Reference,
     ) -> Vector4<f64> {
         // Outer loop: e (equation 34, θ wrapped), q̇_cmd = q̇_d + K_p e, φ̇_ref = J R(θ) q̇_cmd (eq. 3).
         let e = pose_error(&reference.pose, &state.q);
         let q_dot_cmd = reference.velocity + self.kinematic_gain.component_mul(&e);
-        let wheel_speed_ref = self.model.wheel_speeds_from_global(state.q.z, &q_dot_cmd);
+        let wheel_speed_ref = self
+            .model
+            .wheel_speeds_from_global_with_heading(heading, &q_dot_cmd);
         // Inner loop: U = −K X + V Y_d (equation 28).
         let mut tau = self.v * wheel_speed_ref - self.k * wheel_speeds;
         if self.settings.feedforward {
@@ -141,7 +155,7 @@ impl Controller for HybridLqr {
                     .component_mul(&(reference.velocity - state.q_dot));
             tau += self
                 .model
-                .inverse_dynamics(&state.q, &state.q_dot, &q_ddot_cmd);
+                .inverse_dynamics_with_heading(heading, &state.q_dot, &q_ddot_cmd);
         }
         tau
     }

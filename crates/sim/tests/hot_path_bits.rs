@@ -1,0 +1,143 @@
+//! The simulator's hot path (the written-out body-frame dynamics, sin θ and cos θ shared between
+//! the wheel-speed measurement, the controller and the first RK4 stage, the sample counter, the
+//! fast divergence checks) against the generic path it replaced, bit for bit over a lap of the
+//! paper's circle: the generic `rk4_step` on the matrix form of the forward dynamics
+//! (R(θ)ᵀ M_b⁻¹ (Jᵀ (τ − τ_f(J R(θ) q̇)) − c(R(θ) q̇)) + θ̇ (−ẏ, ẋ, 0), as nalgebra evaluates it),
+//! the controller asked through `Controller::torques`, with and without feed-forward.
+
+// Test helpers outside #[test] functions unwrap too: a panic there is a failed test.
+#![allow(clippy::unwrap_used)]
+
+use mecanum_model::{Robot, rotation};
+use mecanum_sim::{
+    Controller, HybridLqr, HybridLqrSettings, PlantState, Recording, SimulationSettings,
+    pose_error, rk4_step, simulate,
+};
+use mecanum_trajectories::{Circle, Trajectory};
+use nalgebra::{Vector3, Vector4};
+
+/// The forward dynamics as matrix expressions (the code before the hot path was written out).
+fn forward_dynamics_matrix(
+    robot: &Robot,
+    q: &Vector3<f64>,
+    q_dot: &Vector3<f64>,
+    tau: &Vector4<f64>,
+) -> Vector3<f64> {
+    let r = rotation(q[2]);
+    let nu = r * q_dot;
+    let j = robot.jacobian();
+    let m_inv = robot.body_mass_matrix().cholesky().unwrap().inverse();
+    let net = tau - robot.friction_torques(&(j * nu));
+    let nu_dot = m_inv * (j.transpose() * net - robot.body_velocity_terms(&nu));
+    let omega = q_dot[2];
+    r.transpose() * nu_dot + Vector3::new(-omega * q_dot[1], omega * q_dot[0], 0.0)
+}
+
+fn bits<const D: usize>(v: &nalgebra::SVector<f64, D>) -> [u64; D] {
+    std::array::from_fn(|i| v[i].to_bits())
+}
+
+fn lap_matches_generic_path(feedforward: bool) {
+    let robot = Robot::paper();
+    let circle = Circle::paper();
+    let settings = SimulationSettings::paper_circle();
+    let design = HybridLqrSettings {
+        feedforward,
+        ..HybridLqrSettings::paper()
+    };
+    let mut controller = HybridLqr::design(&robot, &design).unwrap();
+    let start = PlantState::at_rest(circle.reference(0.0).pose);
+    let out = simulate(
+        &robot,
+        &mut controller,
+        &circle,
+        start,
+        &settings,
+        Recording::FullLog,
+    )
+    .unwrap();
+    assert_eq!(out.log.len(), 15_709);
+
+    // The generic loop (the paper's settings: a control instant at every step, no limit).
+    let steps = out.log.len() - 1;
+    let h = settings.step;
+    let mut state = start;
+    for (k, row) in out.log.iter().enumerate() {
+        let t = if k == steps {
+            settings.duration
+        } else {
+            k as f64 * h
+        };
+        let reference = circle.reference(t);
+        let wheel_speeds = robot.wheel_speeds_from_global(state.q.z, &state.q_dot);
+        let torques = controller.torques(t, &state, &wheel_speeds, &reference);
+        let error = pose_error(&reference.pose, &state.q);
+        assert_eq!(row.t.to_bits(), t.to_bits(), "t at row {k}");
+        assert_eq!(bits(&row.state.q), bits(&state.q), "q at row {k}");
+        assert_eq!(
+            bits(&row.state.q_dot),
+            bits(&state.q_dot),
+            "q_dot at row {k}"
+        );
+        assert_eq!(
+            bits(&row.wheel_speeds),
+            bits(&wheel_speeds),
+            "wheel speeds at row {k}"
+        );
+        assert_eq!(bits(&row.torques), bits(&torques), "torques at row {k}");
+        assert_eq!(bits(&row.error), bits(&error), "error at row {k}");
+        if k == steps {
+            break;
+        }
+        let step = if k + 1 == steps {
+            settings.duration - k as f64 * h
+        } else {
+            h
+        };
+        state = rk4_step(
+            |_t, y: &PlantState| PlantState {
+                q: y.q_dot,
+                q_dot: forward_dynamics_matrix(&robot, &y.q, &y.q_dot, &torques),
+            },
+            t,
+            &state,
+            step,
+        );
+    }
+}
+
+#[test]
+fn paper_lap_without_feedforward_is_bit_for_bit_the_generic_path() {
+    lap_matches_generic_path(false);
+}
+
+#[test]
+fn paper_lap_with_feedforward_is_bit_for_bit_the_generic_path() {
+    lap_matches_generic_path(true);
+}
+
+#[test]
+fn controller_with_heading_is_bit_for_bit_torques() {
+    let robot = Robot::paper();
+    let circle = Circle::paper();
+    for feedforward in [false, true] {
+        let design = HybridLqrSettings {
+            feedforward,
+            ..HybridLqrSettings::paper()
+        };
+        let mut controller = HybridLqr::design(&robot, &design).unwrap();
+        for i in 0..200 {
+            let t = 0.37 * i as f64;
+            let reference = circle.reference(t);
+            let state = PlantState {
+                q: reference.pose + Vector3::new(0.01, -0.02, 0.3 * (i as f64).sin()),
+                q_dot: reference.velocity * 0.9,
+            };
+            let heading = state.q.z.sin_cos();
+            let w = robot.wheel_speeds_from_global(state.q.z, &state.q_dot);
+            let a = controller.torques(t, &state, &w, &reference);
+            let b = controller.torques_with_heading(t, &state, heading, &w, &reference);
+            assert_eq!(bits(&a), bits(&b));
+        }
+    }
+}
