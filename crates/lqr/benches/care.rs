@@ -1,9 +1,10 @@
 //! Criterion benchmarks of the Riccati solvers at the paper's size (n = 4, m = 4) and at
-//! n = 8, m = 4. Run with `cargo bench -p mecanum-lqr --bench care`.
+//! n = 8, m = 4, the continuous one also in a reused `CareWorkspace`. Run with
+//! `cargo bench -p mecanum-lqr --bench care`.
 
 use criterion::{Criterion, criterion_main};
 use faer::Mat;
-use mecanum_lqr::{discretize_zoh, solve_care, solve_dare};
+use mecanum_lqr::{CareWorkspace, discretize_zoh, solve_care, solve_care_in, solve_dare};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::hint::black_box;
@@ -43,6 +44,20 @@ fn bench(c: &mut Criterion) {
     let (a, b, q, r) = paper_like();
     c.bench_function("care n=4 m=4 (paper-like)", |bench| {
         bench.iter(|| solve_care(black_box(a.as_ref()), b.as_ref(), q.as_ref(), r.as_ref()))
+    });
+    // The same solve in a reused workspace: no allocation after the first solve.
+    let mut workspace = CareWorkspace::new(4, 4);
+    c.bench_function("care n=4 m=4 (paper-like, workspace)", |bench| {
+        bench.iter(|| {
+            solve_care_in(
+                &mut workspace,
+                black_box(a.as_ref()),
+                b.as_ref(),
+                q.as_ref(),
+                r.as_ref(),
+            )
+            .map(|s| s.k[(0, 0)])
+        })
     });
     let (a8, b8, q8, r8) = random_system(8, 4, 7);
     c.bench_function("care n=8 m=4 (random)", |bench| {

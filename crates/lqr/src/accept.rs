@@ -3,9 +3,9 @@
 //! residual within its bound. Nothing leaves the solver unchecked.
 
 use crate::LqrError;
-use crate::care::eigenvalues_of;
+use crate::care::{EigenScratch, eigenvalues_into};
 use crate::dense::Dense;
-use crate::solution::RiccatiSolution;
+use crate::solution::{RiccatiSolution, copy_to_faer};
 use crate::stabilizable::explain;
 use crate::subspace::{Stability, Subspace};
 use crate::tolerance::{
@@ -61,17 +61,64 @@ impl Diagnostics {
 /// exceeds [`residual_bound_measured`] (the former when U₂₁U₁₁⁻¹ was more asymmetric than the
 /// conditioning of U₁₁ explains, see [`solution_symmetry_tolerance`]).
 pub(crate) fn accept(
-    (v, balanced): (&Validated, &Validated),
+    data: (&Validated, &Validated),
     region: Stability,
     p: Dense,
     (k, k_balanced): (Dense, &Dense),
     residual: f64,
     diagnostics: Diagnostics,
 ) -> Result<RiccatiSolution, LqrError> {
+    let mut out = RiccatiSolution::empty();
+    accept_into(
+        data,
+        region,
+        (&p, &k, k_balanced),
+        residual,
+        diagnostics,
+        &mut AcceptScratch::new(),
+        &mut out,
+    )?;
+    Ok(out)
+}
+
+/// Storage for [`accept_into`]: B_bK_b, the closed loop and its Schur form's scratch.
+#[derive(Debug)]
+pub(crate) struct AcceptScratch {
+    bk: Dense,
+    closed_loop: Dense,
+    eigen: EigenScratch,
+}
+
+impl AcceptScratch {
+    pub(crate) fn new() -> Self {
+        Self {
+            bk: Dense::zeros(0, 0),
+            closed_loop: Dense::zeros(0, 0),
+            eigen: EigenScratch::new(),
+        }
+    }
+}
+
+/// [`accept`] into `out` (whose storage is reused), with the caller's scratch; `out` holds
+/// the answer only when this returns `Ok`.
+pub(crate) fn accept_into(
+    (v, balanced): (&Validated, &Validated),
+    region: Stability,
+    (p, k, k_balanced): (&Dense, &Dense, &Dense),
+    residual: f64,
+    diagnostics: Diagnostics,
+    scratch: &mut AcceptScratch,
+    out: &mut RiccatiSolution,
+) -> Result<(), LqrError> {
     // The eigenvalues of A − BK are computed in balanced coordinates, E⁻¹(A − BK)E: the same
     // spectrum, but a QR iteration on the caller's matrix fails when its entries span 10^±300.
-    let closed_loop = balanced.a.add_scaled(-1.0, &balanced.b.mul(k_balanced));
-    let eigenvalues = eigenvalues_of(&closed_loop).map_err(|e| explain(balanced, region, e))?;
+    balanced.b.mul_into(k_balanced, &mut scratch.bk);
+    let closed_loop = &mut scratch.closed_loop;
+    closed_loop.copy_from(&balanced.a);
+    closed_loop.add_scaled_in_place(-1.0, &scratch.bk);
+    let eigenvalues = &mut out.closed_loop_eigenvalues;
+    eigenvalues_into(closed_loop, &mut scratch.eigen, eigenvalues)
+        .map_err(|e| explain(balanced, region, e))?;
     // The largest real part (continuous) or modulus (discrete); the comparisons are written
     // `!(x < bound)` so that NaN is refused too.
     let (worst, stable) = match region {
@@ -116,16 +163,14 @@ pub(crate) fn accept(
         }
         return Err(LqrError::ResidualTooLarge { residual, bound });
     }
-    Ok(RiccatiSolution {
-        p: p.to_faer(),
-        k: k.to_faer(),
-        closed_loop_eigenvalues: eigenvalues,
-        residual,
-        imaginary_axis_distance: diagnostics.boundary_distance,
-        u11_reciprocal_condition: diagnostics.u11_reciprocal_condition,
-        residual_bound: bound,
-        schur_sweeps: diagnostics.sweeps,
-        scaling: diagnostics.beta,
-        newton_steps: diagnostics.newton_steps,
-    })
+    copy_to_faer(p, &mut out.p);
+    copy_to_faer(k, &mut out.k);
+    out.residual = residual;
+    out.imaginary_axis_distance = diagnostics.boundary_distance;
+    out.u11_reciprocal_condition = diagnostics.u11_reciprocal_condition;
+    out.residual_bound = bound;
+    out.schur_sweeps = diagnostics.sweeps;
+    out.scaling = diagnostics.beta;
+    out.newton_steps = diagnostics.newton_steps;
+    Ok(())
 }

@@ -22,12 +22,37 @@ const MAX_EXPONENT: i32 = 510;
 /// R = I to the same size.
 const MAX_WEIGHT_EXPONENT: i32 = 250;
 
-/// The exponents t_i of the symplectic balancing factors e_i = 2^{t_i}.
-pub(crate) fn symplectic_balance(a: &Dense, g: &Dense, q: &Dense) -> Vec<i32> {
+/// Storage reused by [`Scaled::fill`].
+#[derive(Debug)]
+pub(crate) struct BalanceScratch {
+    m: Dense,
+    log_d: Vec<i32>,
+    e: Vec<f64>,
+}
+
+impl BalanceScratch {
+    pub(crate) fn new() -> Self {
+        Self {
+            m: Dense::zeros(0, 0),
+            log_d: Vec::new(),
+            e: Vec::new(),
+        }
+    }
+}
+
+/// The exponents t_i of the symplectic balancing factors e_i = 2^{t_i}, into `t`.
+fn symplectic_balance_into(
+    a: &Dense,
+    g: &Dense,
+    q: &Dense,
+    scratch: &mut BalanceScratch,
+    t: &mut Vec<i32>,
+) {
     let n = a.rows();
     let size = 2 * n;
     // |H| without its diagonal (the diagonal does not change under diagonal similarity).
-    let mut m = Dense::zeros(size, size);
+    let m = &mut scratch.m;
+    m.reset_zeros(size, size);
     for j in 0..n {
         for i in 0..n {
             if i != j {
@@ -38,7 +63,9 @@ pub(crate) fn symplectic_balance(a: &Dense, g: &Dense, q: &Dense) -> Vec<i32> {
             m.set(n + i, j, q.get(i, j).abs());
         }
     }
-    let mut log_d = vec![0i32; size];
+    let log_d = &mut scratch.log_d;
+    log_d.clear();
+    log_d.resize(size, 0);
     for _ in 0..MAX_SWEEPS {
         let mut changed = false;
         for i in 0..size {
@@ -83,28 +110,29 @@ pub(crate) fn symplectic_balance(a: &Dense, g: &Dense, q: &Dense) -> Vec<i32> {
             break;
         }
     }
-    (0..n)
-        .map(|i| {
-            let half = f64::from(log_d[i] - log_d[n + i]) / 2.0;
-            half.round()
-                .clamp(f64::from(-MAX_EXPONENT), f64::from(MAX_EXPONENT)) as i32
-        })
-        .collect()
+    t.clear();
+    t.extend((0..n).map(|i| {
+        let half = f64::from(log_d[i] - log_d[n + i]) / 2.0;
+        half.round()
+            .clamp(f64::from(-MAX_EXPONENT), f64::from(MAX_EXPONENT)) as i32
+    }));
 }
 
-/// The scaled data (A_b, B_b, Q_b, G_b) for exponents `t` (e_i = 2^{t_i}).
-pub(crate) fn scale_data(
+/// The scaled data (A_b, B_b, Q_b, G_b) for exponents `t` (e_i = 2^{t_i}), into
+/// `(ab, bb, qb, gb)`.
+#[allow(clippy::too_many_arguments)]
+fn scale_data_into(
     t: &[i32],
-    a: &Dense,
-    b: &Dense,
-    q: &Dense,
-    g: &Dense,
-) -> (Dense, Dense, Dense, Dense) {
+    (a, b, q, g): (&Dense, &Dense, &Dense, &Dense),
+    e: &mut Vec<f64>,
+    (ab, bb, qb, gb): (&mut Dense, &mut Dense, &mut Dense, &mut Dense),
+) {
     let n = a.rows();
-    let e: Vec<f64> = t.iter().map(|&k| 2.0_f64.powi(k)).collect();
-    let mut ab = a.clone();
-    let mut qb = q.clone();
-    let mut gb = g.clone();
+    e.clear();
+    e.extend(t.iter().map(|&k| 2.0_f64.powi(k)));
+    ab.copy_from(a);
+    qb.copy_from(q);
+    gb.copy_from(g);
     for j in 0..n {
         for i in 0..n {
             ab.set(i, j, a.get(i, j) / e[i] * e[j]);
@@ -112,13 +140,12 @@ pub(crate) fn scale_data(
             gb.set(i, j, g.get(i, j) / e[i] / e[j]);
         }
     }
-    let mut bb = b.clone();
+    bb.copy_from(b);
     for j in 0..b.cols() {
         for i in 0..n {
             bb.set(i, j, b.get(i, j) / e[i]);
         }
     }
-    (ab, bb, qb, gb)
 }
 
 /// p_ij·2^{e_ij}, in two exact halves so that 2^{e} itself need not be representable.
@@ -135,6 +162,7 @@ fn times_power_of_two(x: f64, e: i32) -> f64 {
 /// weights of any size (10⁻³⁰⁰ or 10¹⁸⁰) meet the Schur method, the refinement and the
 /// intermediate products at size one, neither underflowing nor overflowing. The gain K is
 /// invariant under σ: K = K_s·E⁻¹.
+#[derive(Debug)]
 pub(crate) struct Scaled {
     /// The scaled data (A_b, B_b, σQ_b, σR and its Cholesky factor).
     pub(crate) v: Validated,
@@ -149,8 +177,38 @@ pub(crate) struct Scaled {
 impl Scaled {
     /// Balances the state of `v` (whose G = BR⁻¹Bᵀ is `g`), then scales the weights.
     pub(crate) fn new(v: &Validated, g: &Dense) -> Self {
-        let t = symplectic_balance(&v.a, g, &v.q);
-        let (ab, bb, mut qb, mut gb) = scale_data(&t, &v.a, &v.b, &v.q, g);
+        let mut s = Self::empty();
+        s.fill(v, g, &mut BalanceScratch::new());
+        s
+    }
+
+    /// Empty storage for [`fill`](Self::fill).
+    pub(crate) fn empty() -> Self {
+        Self {
+            v: Validated::empty(),
+            g: Dense::zeros(0, 0),
+            t: Vec::new(),
+            sigma_exponent: 0,
+        }
+    }
+
+    /// [`new`](Self::new) into `self`, reusing its storage and `scratch`.
+    pub(crate) fn fill(&mut self, v: &Validated, g: &Dense, scratch: &mut BalanceScratch) {
+        symplectic_balance_into(&v.a, g, &v.q, scratch, &mut self.t);
+        let Validated {
+            a: ab,
+            b: bb,
+            q: qb,
+            r,
+            r_chol,
+        } = &mut self.v;
+        let gb = &mut self.g;
+        scale_data_into(
+            &self.t,
+            (&v.a, &v.b, &v.q, g),
+            &mut scratch.e,
+            (ab, bb, qb, gb),
+        );
         let (q_norm, g_norm) = (qb.norm_fro(), gb.norm_fro());
         // σ² ≈ ‖G_b‖/‖Q_b‖, σ = 4^k: k = round(log₂(‖G_b‖/‖Q_b‖)/4).
         let k = if q_norm > 0.0 && g_norm > 0.0 && q_norm.is_finite() && g_norm.is_finite() {
@@ -165,21 +223,10 @@ impl Scaled {
         let sigma = 2.0_f64.powi(2 * k);
         qb.scale(sigma);
         gb.scale(1.0 / sigma);
-        let mut r = v.r.clone();
+        r.copy_from(&v.r);
         r.scale(sigma);
-        let r_chol = v.r_chol.scaled(2.0_f64.powi(k));
-        Self {
-            v: Validated {
-                a: ab,
-                b: bb,
-                q: qb,
-                r,
-                r_chol,
-            },
-            g: gb,
-            t,
-            sigma_exponent: 2 * k,
-        }
+        r_chol.set_scaled(&v.r_chol, 2.0_f64.powi(k));
+        self.sigma_exponent = 2 * k;
     }
 
     /// σ.
@@ -190,13 +237,19 @@ impl Scaled {
     /// The gain in balanced coordinates, K_b = K·E (K is invariant under σ): A_b − B_bK_b is
     /// E⁻¹(A − BK)E, with the same eigenvalues, and balanced.
     pub(crate) fn balanced_gain(&self, k: &Dense) -> Dense {
-        let mut kb = k.clone();
+        let mut kb = Dense::zeros(0, 0);
+        self.balanced_gain_into(k, &mut kb);
+        kb
+    }
+
+    /// [`balanced_gain`](Self::balanced_gain) into `kb`.
+    pub(crate) fn balanced_gain_into(&self, k: &Dense, kb: &mut Dense) {
+        kb.copy_from(k);
         for j in 0..k.cols() {
             for i in 0..k.rows() {
                 kb.set(i, j, times_power_of_two(k.get(i, j), self.t[j]));
             }
         }
-        kb
     }
 
     /// P = E⁻¹·P_s·E⁻¹/σ in place (exact, barring underflow of the result).

@@ -5,25 +5,110 @@ use faer::MatRef;
 use num_complex::Complex64;
 
 use crate::LqrError;
-use crate::accept::{Diagnostics, accept};
-use crate::balance::Scaled;
+use crate::accept::{AcceptScratch, Diagnostics, accept_into};
+use crate::balance::{BalanceScratch, Scaled};
 use crate::dense::Dense;
 use crate::refine::{refine_care, refine_target};
 use crate::schur::{real_schur, schur_eigenvalues};
 use crate::solution::{
-    RiccatiSolution, care_residual_dense, care_rounding_amplification, sort_eigenvalues,
+    CareResidualScratch, RiccatiSolution, care_residual_with, care_rounding_amplification,
+    sort_eigenvalues,
 };
 use crate::stabilizable::explain;
-use crate::subspace::{Stability, off_diagonal_balance, stable_subspace};
-use crate::validate::{Validated, validate};
+use crate::subspace::{Stability, SubspaceScratch, off_diagonal_balance, stable_subspace_with};
+use crate::validate::{ValidateScratch, Validated, validate_into};
 
 /// G = BR⁻¹Bᵀ = WᵀW with W = L⁻¹Bᵀ, R = LLᵀ: symmetric positive semidefinite by construction.
 pub(crate) fn gain_matrix(v: &Validated) -> Dense {
-    let mut w = v.b.transpose();
-    v.r_chol.solve_lower_in_place(&mut w);
-    let mut g = w.tr_mul(&w);
-    g.symmetrize();
+    let (mut w, mut g) = (Dense::zeros(0, 0), Dense::zeros(0, 0));
+    gain_matrix_into(v, &mut w, &mut g);
     g
+}
+
+/// [`gain_matrix`] into `g`, with `w` as storage for W.
+pub(crate) fn gain_matrix_into(v: &Validated, w: &mut Dense, g: &mut Dense) {
+    v.b.transpose_into(w);
+    v.r_chol.solve_lower_in_place(w);
+    w.tr_mul_into(w, g);
+    g.symmetrize();
+}
+
+/// Reusable storage for [`solve_care_in`]: every matrix and vector the continuous-time solve
+/// works with, and the answer itself.
+///
+/// Once a workspace has solved one problem of a given size (n, m), further solves of that size
+/// do not allocate (unless Newton refinement is needed, which solves a Kronecker system with
+/// faer, or the solve fails: errors are built as usual). The results are bit for bit those of
+/// [`solve_care`], which is this solve with a fresh workspace.
+///
+/// ```
+/// use faer::mat;
+/// use mecanum_lqr::{CareWorkspace, solve_care, solve_care_in};
+/// let a = mat![[0.0, 1.0], [0.0, 0.0]];
+/// let b = mat![[0.0], [1.0]];
+/// let q = mat![[1.0, 0.0], [0.0, 1.0]];
+/// let r = mat![[1.0]];
+/// let mut workspace = CareWorkspace::new(2, 1);
+/// for _ in 0..3 {
+///     let sol = solve_care_in(&mut workspace, a.as_ref(), b.as_ref(), q.as_ref(), r.as_ref())?;
+///     assert!((sol.p[(0, 0)] - 3.0_f64.sqrt()).abs() < 1e-13);
+/// }
+/// let fresh = solve_care(a.as_ref(), b.as_ref(), q.as_ref(), r.as_ref())?;
+/// assert_eq!(workspace.solution(), Some(&fresh));
+/// # Ok::<(), mecanum_lqr::LqrError>(())
+/// ```
+#[derive(Debug)]
+pub struct CareWorkspace {
+    v: Validated,
+    validate: ValidateScratch,
+    w: Dense,
+    g: Dense,
+    scaled: Scaled,
+    balance: BalanceScratch,
+    h: Dense,
+    subspace: SubspaceScratch,
+    residual: CareResidualScratch,
+    k: Dense,
+    kb: Dense,
+    accept: AcceptScratch,
+    solution: RiccatiSolution,
+    /// Whether `solution` holds the answer of the last solve.
+    solved: bool,
+}
+
+impl CareWorkspace {
+    /// A workspace for problems with n states and m inputs. Any size can be solved with it;
+    /// the sizes given here only set the initial capacity of its largest buffers.
+    pub fn new(n: usize, m: usize) -> Self {
+        let size = 2 * n;
+        Self {
+            v: Validated::empty(),
+            validate: ValidateScratch::new(),
+            w: Dense::zeros(m, n),
+            g: Dense::zeros(n, n),
+            scaled: Scaled::empty(),
+            balance: BalanceScratch::new(),
+            h: Dense::zeros(size, size),
+            subspace: SubspaceScratch::new(),
+            residual: CareResidualScratch::new(),
+            k: Dense::zeros(m, n),
+            kb: Dense::zeros(m, n),
+            accept: AcceptScratch::new(),
+            solution: RiccatiSolution::empty(),
+            solved: false,
+        }
+    }
+
+    /// The answer of the last solve, if it succeeded.
+    pub fn solution(&self) -> Option<&RiccatiSolution> {
+        self.solved.then_some(&self.solution)
+    }
+
+    /// Takes the answer of the last solve out of the workspace (its storage goes with it).
+    pub fn take_solution(&mut self) -> Option<RiccatiSolution> {
+        let solved = std::mem::replace(&mut self.solved, false);
+        solved.then(|| std::mem::replace(&mut self.solution, RiccatiSolution::empty()))
+    }
 }
 
 /// Solves the continuous-time algebraic Riccati equation (equation 27 of the paper)
@@ -87,17 +172,59 @@ pub fn solve_care(
     q: MatRef<'_, f64>,
     r: MatRef<'_, f64>,
 ) -> Result<RiccatiSolution, LqrError> {
-    let v = validate(a, b, q, r)?;
+    let mut workspace = CareWorkspace::new(a.nrows(), b.ncols());
+    solve_care_in(&mut workspace, a, b, q, r)?;
+    Ok(std::mem::replace(
+        &mut workspace.solution,
+        RiccatiSolution::empty(),
+    ))
+}
+
+/// [`solve_care`] in a reusable [`CareWorkspace`]: the same method, the same checks and the
+/// same answer bit for bit, returned as a reference into the workspace (valid until its next
+/// solve); no allocation once the workspace has solved a problem of the same size (see
+/// [`CareWorkspace`]).
+///
+/// # Errors
+/// Those of [`solve_care`].
+pub fn solve_care_in<'w>(
+    workspace: &'w mut CareWorkspace,
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    q: MatRef<'_, f64>,
+    r: MatRef<'_, f64>,
+) -> Result<&'w RiccatiSolution, LqrError> {
+    let CareWorkspace {
+        v,
+        validate,
+        w,
+        g,
+        scaled,
+        balance,
+        h,
+        subspace: subspace_scratch,
+        residual: residual_scratch,
+        k,
+        kb,
+        accept: accept_scratch,
+        solution,
+        solved,
+    } = workspace;
+    *solved = false;
+    validate_into(v, validate, a, b, q, r)?;
+    let v = &*v;
     let n = v.a.rows();
-    let g = gain_matrix(&v);
+    gain_matrix_into(v, w, g);
+    let g = &*g;
 
     // Symplectic balancing (an exact power-of-two change of state coordinates) and the
     // power-of-four scaling σ of (Q, R), then the power-of-two balance β of the off-diagonal
     // blocks (≈ 1 after σ; it stays for the case of a zero block).
-    let s = Scaled::new(&v, &g);
+    scaled.fill(v, g, balance);
+    let s = &*scaled;
     let (ab, qb, gb) = (&s.v.a, &s.v.q, &s.g);
     let beta = off_diagonal_balance(gb.norm_fro(), qb.norm_fro());
-    let mut h = Dense::zeros(2 * n, 2 * n);
+    h.reset_zeros(2 * n, 2 * n);
     for j in 0..n {
         for i in 0..n {
             h.set(i, j, ab.get(i, j));
@@ -106,7 +233,7 @@ pub fn solve_care(
             h.set(n + i, n + j, -ab.get(j, i));
         }
     }
-    let subspace = match stable_subspace(&mut h, n, Stability::LeftHalfPlane) {
+    let subspace = match stable_subspace_with(h, n, Stability::LeftHalfPlane, subspace_scratch) {
         Ok(sub) => sub,
         Err(e) => return Err(explain(&s.v, Stability::LeftHalfPlane, e)),
     };
@@ -118,49 +245,169 @@ pub fn solve_care(
     // The rounding amplification (see `tolerance::residual_bound_measured`) is measured only
     // when the residual is above the plain target, i.e. when it matters.
     let base = refine_target(n, 1.0);
-    let mut scaled_residual = care_residual_dense(ab, gb, qb, &p);
+    let mut scaled_residual = care_residual_with(ab, gb, qb, &p, residual_scratch);
     let mut steps = 0;
     if scaled_residual > base {
         let target = refine_target(n, care_rounding_amplification(ab, gb, qb, &p));
         steps += refine_care(ab, gb, qb, &mut p, &mut scaled_residual, target);
     }
     s.unscale_solution(&mut p);
-    let mut residual = care_residual_dense(&v.a, &g, &v.q, &p);
+    let mut residual = care_residual_with(&v.a, g, &v.q, &p, residual_scratch);
     if residual > base {
-        let target = refine_target(n, care_rounding_amplification(&v.a, &g, &v.q, &p));
-        steps += refine_care(&v.a, &g, &v.q, &mut p, &mut residual, target);
-        diagnostics.amplification = care_rounding_amplification(&v.a, &g, &v.q, &p);
+        let target = refine_target(n, care_rounding_amplification(&v.a, g, &v.q, &p));
+        steps += refine_care(&v.a, g, &v.q, &mut p, &mut residual, target);
+        diagnostics.amplification = care_rounding_amplification(&v.a, g, &v.q, &p);
     }
     diagnostics.newton_steps = steps;
 
     // K = R⁻¹BᵀP (equation 26).
-    let mut k = v.b.tr_mul(&p);
-    v.r_chol.solve_in_place(&mut k);
+    v.b.tr_mul_into(&p, k);
+    v.r_chol.solve_in_place(k);
 
-    let kb = s.balanced_gain(&k);
-    accept(
-        (&v, &s.v),
+    s.balanced_gain_into(k, kb);
+    let accepted = accept_into(
+        (v, &s.v),
         Stability::LeftHalfPlane,
-        p,
-        (k, &kb),
+        (&p, k, kb),
         residual,
         diagnostics,
-    )
+        accept_scratch,
+        solution,
+    );
+    subspace_scratch.recycle(p);
+    accepted?;
+    *solved = true;
+    Ok(solution)
 }
 
-/// Eigenvalues of a small matrix through the real Schur form, sorted by (re, im).
-pub(crate) fn eigenvalues_of(m: &Dense) -> Result<Vec<Complex64>, LqrError> {
-    let mut t = m.clone();
-    let mut scratch = Vec::new();
-    real_schur(&mut t, None, &mut scratch).map_err(|e| LqrError::SchurDidNotConverge {
+/// Storage for [`eigenvalues_into`]: the Schur form, its scratch and the (re, im) pairs.
+#[derive(Debug)]
+pub(crate) struct EigenScratch {
+    t: Dense,
+    schur: Vec<f64>,
+    pairs: Vec<(f64, f64)>,
+}
+
+impl EigenScratch {
+    pub(crate) fn new() -> Self {
+        Self {
+            t: Dense::zeros(0, 0),
+            schur: Vec::new(),
+            pairs: Vec::new(),
+        }
+    }
+}
+
+/// The eigenvalues of a small matrix through the real Schur form, sorted by (re, im), into
+/// `values` (cleared first), with the caller's scratch.
+pub(crate) fn eigenvalues_into(
+    m: &Dense,
+    scratch: &mut EigenScratch,
+    values: &mut Vec<Complex64>,
+) -> Result<(), LqrError> {
+    let t = &mut scratch.t;
+    t.copy_from(m);
+    real_schur(t, None, &mut scratch.schur).map_err(|e| LqrError::SchurDidNotConverge {
         iterations: e.iterations,
     })?;
-    let mut pairs = Vec::with_capacity(m.rows());
-    schur_eigenvalues(&t, &mut pairs);
-    let mut values: Vec<Complex64> = pairs
-        .into_iter()
-        .map(|(re, im)| Complex64::new(re, im))
-        .collect();
-    sort_eigenvalues(&mut values);
-    Ok(values)
+    schur_eigenvalues(t, &mut scratch.pairs);
+    values.clear();
+    values.extend(scratch.pairs.iter().map(|&(re, im)| Complex64::new(re, im)));
+    sort_eigenvalues(values);
+    Ok(())
+}
+
+#[cfg(test)]
+mod workspace_tests {
+    use super::*;
+    use faer::Mat;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    fn bits(m: &Mat<f64>) -> Vec<u64> {
+        (0..m.ncols())
+            .flat_map(|j| (0..m.nrows()).map(move |i| (i, j)))
+            .map(|(i, j)| m[(i, j)].to_bits())
+            .collect()
+    }
+
+    fn same(x: &RiccatiSolution, y: &RiccatiSolution) -> bool {
+        let eig = |s: &RiccatiSolution| -> Vec<(u64, u64)> {
+            s.closed_loop_eigenvalues
+                .iter()
+                .map(|l| (l.re.to_bits(), l.im.to_bits()))
+                .collect()
+        };
+        bits(&x.p) == bits(&y.p)
+            && bits(&x.k) == bits(&y.k)
+            && eig(x) == eig(y)
+            && x.residual.to_bits() == y.residual.to_bits()
+            && x.imaginary_axis_distance.to_bits() == y.imaginary_axis_distance.to_bits()
+            && x.u11_reciprocal_condition.to_bits() == y.u11_reciprocal_condition.to_bits()
+            && x.residual_bound.to_bits() == y.residual_bound.to_bits()
+            && x.scaling.to_bits() == y.scaling.to_bits()
+            && (x.schur_sweeps, x.newton_steps) == (y.schur_sweeps, y.newton_steps)
+    }
+
+    /// One workspace, reused across random problems of changing sizes and weight scales (tiny
+    /// weights trigger Newton refinement, an unstabilizable system fails), gives bit for bit
+    /// the answers — and the errors — of `solve_care`.
+    #[test]
+    fn reused_workspace_equals_the_wrapper_bit_for_bit() {
+        let mut rng = ChaCha8Rng::seed_from_u64(16);
+        let mut workspace = CareWorkspace::new(4, 4);
+        let (mut solved, mut refined, mut failed) = (0, 0, 0);
+        for case in 0..300 {
+            let n = 1 + (case * 7) % 6;
+            let m = 1 + (case * 3) % 4;
+            let scale = 10f64.powi(rng.random_range(-12..12));
+            let mut draw =
+                |r: usize, c: usize| Mat::from_fn(r, c, |_, _| rng.random_range(-1.0..1.0));
+            let a = draw(n, n);
+            let mut b = draw(n, m);
+            if case % 37 == 0 {
+                // An unstable, uncontrollable first state: no stabilizing solution.
+                b.row_mut(0).fill(0.0);
+            }
+            let (mq, mr) = (draw(n, n), draw(m, m));
+            let sym = |x: Mat<f64>, s: f64| {
+                Mat::from_fn(x.nrows(), x.ncols(), |i, j| {
+                    s * 0.5 * (x[(i, j)] + x[(j, i)])
+                })
+            };
+            let mut a = a;
+            if case % 37 == 0 {
+                a.row_mut(0).fill(0.0);
+                a[(0, 0)] = 1.0;
+            }
+            let q = sym(mq.transpose() * &mq + Mat::<f64>::identity(n, n), scale);
+            let r = sym(mr.transpose() * &mr + Mat::<f64>::identity(m, m), 1.0);
+            let fresh = solve_care(a.as_ref(), b.as_ref(), q.as_ref(), r.as_ref());
+            let reused = solve_care_in(
+                &mut workspace,
+                a.as_ref(),
+                b.as_ref(),
+                q.as_ref(),
+                r.as_ref(),
+            );
+            match (&fresh, reused) {
+                (Ok(x), Ok(y)) => {
+                    assert!(same(x, y), "case {case}: {x:?} vs {y:?}");
+                    solved += 1;
+                    refined += usize::from(x.newton_steps > 0);
+                }
+                (Err(x), Err(y)) => {
+                    assert_eq!(format!("{x:?}"), format!("{y:?}"), "case {case}");
+                    assert!(workspace.solution().is_none());
+                    failed += 1;
+                }
+                (x, y) => panic!("case {case}: {x:?} vs {y:?}"),
+            }
+        }
+        // Both paths were exercised.
+        assert!(
+            solved > 200 && refined > 10 && failed > 3,
+            "{solved} {refined} {failed}"
+        );
+    }
 }

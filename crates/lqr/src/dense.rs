@@ -41,6 +41,22 @@ impl Dense {
         self.data.resize(rows * cols, 0.0);
     }
 
+    /// Overwrites `self` with a copy of `other`, reusing the allocation.
+    pub(crate) fn copy_from(&mut self, other: &Self) {
+        self.rows = other.rows;
+        self.cols = other.cols;
+        self.data.clear();
+        self.data.extend_from_slice(&other.data);
+    }
+
+    /// Overwrites `self` with the `n × n` identity, reusing the allocation.
+    pub(crate) fn set_identity(&mut self, n: usize) {
+        self.reset_zeros(n, n);
+        for i in 0..n {
+            self.set(i, i, 1.0);
+        }
+    }
+
     /// Copies a faer matrix.
     pub(crate) fn from_faer(m: MatRef<'_, f64>) -> Self {
         let mut d = Self::zeros(m.nrows(), m.ncols());
@@ -163,37 +179,58 @@ impl Dense {
 
     /// The transpose.
     pub(crate) fn transpose(&self) -> Self {
-        let mut t = Self::zeros(self.cols, self.rows);
+        let mut t = Self::zeros(0, 0);
+        self.transpose_into(&mut t);
+        t
+    }
+
+    /// The transpose, into `t` (its allocation reused).
+    pub(crate) fn transpose_into(&self, t: &mut Self) {
+        t.reset_zeros(self.cols, self.rows);
         for j in 0..self.cols {
             for i in 0..self.rows {
                 t.set(j, i, self.get(i, j));
             }
         }
-        t
     }
 
     /// `self · other`.
     pub(crate) fn mul(&self, other: &Self) -> Self {
+        let mut out = Self::zeros(0, 0);
+        self.mul_into(other, &mut out);
+        out
+    }
+
+    /// `self · other` into `out` (its allocation reused; the same operations as
+    /// [`mul`](Self::mul)).
+    pub(crate) fn mul_into(&self, other: &Self, out: &mut Self) {
         debug_assert_eq!(self.cols, other.rows);
-        let mut out = Self::zeros(self.rows, other.cols);
+        out.reset_zeros(self.rows, other.cols);
         for j in 0..other.cols {
             for k in 0..self.cols {
                 let b = other.get(k, j);
                 if b == 0.0 {
                     continue;
                 }
-                for i in 0..self.rows {
-                    *out.at(i, j) += self.get(i, k) * b;
+                let column = self.col(k);
+                for (o, x) in out.col_mut(j).iter_mut().zip(column) {
+                    *o += x * b;
                 }
             }
         }
-        out
     }
 
     /// `selfᵀ · other`.
     pub(crate) fn tr_mul(&self, other: &Self) -> Self {
+        let mut out = Self::zeros(0, 0);
+        self.tr_mul_into(other, &mut out);
+        out
+    }
+
+    /// `selfᵀ · other` into `out` (its allocation reused).
+    pub(crate) fn tr_mul_into(&self, other: &Self, out: &mut Self) {
         debug_assert_eq!(self.rows, other.rows);
-        let mut out = Self::zeros(self.cols, other.cols);
+        out.reset_zeros(self.cols, other.cols);
         for j in 0..other.cols {
             for i in 0..self.cols {
                 let s: f64 = self
@@ -205,26 +242,35 @@ impl Dense {
                 out.set(i, j, s);
             }
         }
-        out
     }
 
     /// `self + alpha · other`.
     pub(crate) fn add_scaled(&self, alpha: f64, other: &Self) -> Self {
-        debug_assert_eq!((self.rows, self.cols), (other.rows, other.cols));
         let mut out = self.clone();
-        for (x, y) in out.data.iter_mut().zip(&other.data) {
+        out.add_scaled_in_place(alpha, other);
+        out
+    }
+
+    /// `self ← self + alpha · other`.
+    pub(crate) fn add_scaled_in_place(&mut self, alpha: f64, other: &Self) {
+        debug_assert_eq!((self.rows, self.cols), (other.rows, other.cols));
+        for (x, y) in self.data.iter_mut().zip(&other.data) {
             *x += alpha * y;
         }
-        out
     }
 
     /// The matrix of absolute values |a_ij|.
     pub(crate) fn abs(&self) -> Self {
         let mut out = self.clone();
-        for x in &mut out.data {
+        out.abs_in_place();
+        out
+    }
+
+    /// `self ← |self|` entrywise.
+    pub(crate) fn abs_in_place(&mut self) {
+        for x in &mut self.data {
             *x = x.abs();
         }
-        out
     }
 
     /// Multiplies every entry by `alpha`.
@@ -271,10 +317,27 @@ pub(crate) struct Lu {
 impl Lu {
     /// Factors `a`; `None` when a pivot is exactly zero (the matrix is singular).
     pub(crate) fn new(a: &Dense) -> Option<Self> {
+        let mut lu = Self::empty();
+        lu.factor(a).then_some(lu)
+    }
+
+    /// An empty factorization, storage for [`factor`](Self::factor).
+    pub(crate) fn empty() -> Self {
+        Self {
+            lu: Dense::zeros(0, 0),
+            perm: Vec::new(),
+        }
+    }
+
+    /// Factors `a` into `self`, reusing its storage; false when a pivot is exactly zero (the
+    /// matrix is singular), as [`new`](Self::new) returns `None`.
+    pub(crate) fn factor(&mut self, a: &Dense) -> bool {
         let n = a.rows();
         debug_assert_eq!(n, a.cols());
-        let mut lu = a.clone();
-        let mut perm: Vec<usize> = (0..n).collect();
+        let Self { lu, perm } = self;
+        lu.copy_from(a);
+        perm.clear();
+        perm.extend(0..n);
         for k in 0..n {
             let mut p = k;
             let mut best = lu.get(k, k).abs();
@@ -286,7 +349,7 @@ impl Lu {
                 }
             }
             if best == 0.0 || !best.is_finite() {
-                return None;
+                return false;
             }
             if p != k {
                 perm.swap(p, k);
@@ -311,13 +374,19 @@ impl Lu {
                 }
             }
         }
-        Some(Self { lu, perm })
+        true
     }
 
     /// Solves A·X = B in place (B has n rows).
     pub(crate) fn solve_in_place(&self, b: &mut Dense) {
+        self.solve_in_place_with(b, &mut Vec::new());
+    }
+
+    /// [`solve_in_place`](Self::solve_in_place) with the caller's scratch vector.
+    pub(crate) fn solve_in_place_with(&self, b: &mut Dense, tmp: &mut Vec<f64>) {
         let n = self.lu.rows();
-        let mut tmp = vec![0.0; n];
+        tmp.clear();
+        tmp.resize(n, 0.0);
         for c in 0..b.cols() {
             for i in 0..n {
                 tmp[i] = b.get(self.perm[i], c);
@@ -344,15 +413,33 @@ impl Lu {
 
     /// The inverse A⁻¹.
     pub(crate) fn inverse(&self) -> Dense {
-        let mut inv = Dense::identity(self.lu.rows());
-        self.solve_in_place(&mut inv);
+        let mut inv = Dense::zeros(0, 0);
+        self.inverse_into(&mut inv, &mut Vec::new());
         inv
+    }
+
+    /// The inverse into `inv`, with the caller's scratch vector.
+    pub(crate) fn inverse_into(&self, inv: &mut Dense, tmp: &mut Vec<f64>) {
+        inv.set_identity(self.lu.rows());
+        self.solve_in_place_with(inv, tmp);
     }
 
     /// Reciprocal 1-norm condition number 1 / (‖A‖₁ ‖A⁻¹‖₁), with ‖A⁻¹‖₁ computed exactly
     /// from the explicit inverse (cheap at these sizes, and no estimator can be fooled).
     pub(crate) fn reciprocal_condition(&self, a_norm_one: f64) -> f64 {
-        let inv_norm = self.inverse().norm_one();
+        self.reciprocal_condition_with(a_norm_one, &mut Dense::zeros(0, 0), &mut Vec::new())
+    }
+
+    /// [`reciprocal_condition`](Self::reciprocal_condition) with the caller's storage for the
+    /// inverse and scratch vector.
+    pub(crate) fn reciprocal_condition_with(
+        &self,
+        a_norm_one: f64,
+        inv: &mut Dense,
+        tmp: &mut Vec<f64>,
+    ) -> f64 {
+        self.inverse_into(inv, tmp);
+        let inv_norm = inv.norm_one();
         if !(inv_norm.is_finite()) || a_norm_one == 0.0 {
             return 0.0;
         }
@@ -370,15 +457,30 @@ impl Cholesky {
     /// Factors `a` (only its lower triangle is read); `None` when a pivot is not larger than
     /// `pivot_floor` (the matrix is not numerically positive definite).
     pub(crate) fn new(a: &Dense, pivot_floor: f64) -> Option<Self> {
+        let mut c = Self::empty();
+        c.factor(a, pivot_floor).then_some(c)
+    }
+
+    /// An empty factor, storage for [`factor`](Self::factor).
+    pub(crate) fn empty() -> Self {
+        Self {
+            l: Dense::zeros(0, 0),
+        }
+    }
+
+    /// Factors `a` into `self`, reusing its storage; false where [`new`](Self::new) returns
+    /// `None`.
+    pub(crate) fn factor(&mut self, a: &Dense, pivot_floor: f64) -> bool {
         let n = a.rows();
-        let mut l = Dense::zeros(n, n);
+        let l = &mut self.l;
+        l.reset_zeros(n, n);
         for j in 0..n {
             let mut d = a.get(j, j);
             for k in 0..j {
                 d -= l.get(j, k) * l.get(j, k);
             }
             if !(d > pivot_floor) {
-                return None;
+                return false;
             }
             let d = d.sqrt();
             l.set(j, j, d);
@@ -390,14 +492,13 @@ impl Cholesky {
                 l.set(i, j, s / d);
             }
         }
-        Some(Self { l })
+        true
     }
 
-    /// The factor of f²·A, i.e. f·L (exact when f is a power of two).
-    pub(crate) fn scaled(&self, f: f64) -> Self {
-        let mut l = self.l.clone();
-        l.scale(f);
-        Self { l }
+    /// `self ←` the factor of f²·A, i.e. f·L (exact when f is a power of two), for `other` the factor of A (storage reused).
+    pub(crate) fn set_scaled(&mut self, other: &Self, f: f64) {
+        self.l.copy_from(&other.l);
+        self.l.scale(f);
     }
 
     /// Solves L·X = B in place.
@@ -438,11 +539,18 @@ impl Cholesky {
 /// Whether a symmetric matrix is positive semidefinite up to `tolerance` (absolute), by a
 /// Cholesky factorization with diagonal pivoting that stops when the remaining Schur complement
 /// is negligible. Only the lower triangle is read.
-pub(crate) fn is_positive_semidefinite(a: &Dense, tolerance: f64) -> bool {
+/// `s` and `done` are the caller's storage for the working copy and the flags.
+pub(crate) fn is_positive_semidefinite_with(
+    a: &Dense,
+    tolerance: f64,
+    s: &mut Dense,
+    done: &mut Vec<bool>,
+) -> bool {
     let n = a.rows();
-    let mut s = a.clone();
+    s.copy_from(a);
     s.symmetrize();
-    let mut done = vec![false; n];
+    done.clear();
+    done.resize(n, false);
     for _ in 0..n {
         // Largest remaining diagonal entry as pivot.
         let mut p = usize::MAX;

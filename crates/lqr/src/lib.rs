@@ -59,7 +59,7 @@ pub mod tolerance;
 mod validate;
 mod zoh;
 
-pub use care::solve_care;
+pub use care::{CareWorkspace, solve_care, solve_care_in};
 pub use dare::solve_dare;
 pub use error::LqrError;
 pub use gain::{steady_state_gain, steady_state_gain_discrete};

@@ -47,6 +47,36 @@ pub struct RiccatiSolution {
     pub newton_steps: usize,
 }
 
+impl RiccatiSolution {
+    /// An empty solution (0×0 matrices, no eigenvalues), storage for a workspace to fill.
+    pub(crate) fn empty() -> Self {
+        Self {
+            p: Mat::new(),
+            k: Mat::new(),
+            closed_loop_eigenvalues: Vec::new(),
+            residual: 0.0,
+            imaginary_axis_distance: 0.0,
+            u11_reciprocal_condition: 0.0,
+            residual_bound: 0.0,
+            schur_sweeps: 0,
+            scaling: 0.0,
+            newton_steps: 0,
+        }
+    }
+}
+
+/// Overwrites `out` with `d`, reallocating only when the shape changes.
+pub(crate) fn copy_to_faer(d: &Dense, out: &mut Mat<f64>) {
+    if (out.nrows(), out.ncols()) != (d.rows(), d.cols()) {
+        *out = Mat::zeros(d.rows(), d.cols());
+    }
+    for j in 0..d.cols() {
+        for i in 0..d.rows() {
+            out[(i, j)] = d.get(i, j);
+        }
+    }
+}
+
 /// Sorts eigenvalues by (re, im), the order documented on [`RiccatiSolution`].
 pub(crate) fn sort_eigenvalues(values: &mut [Complex64]) {
     values.sort_by(|x, y| x.re.total_cmp(&y.re).then(x.im.total_cmp(&y.im)));
@@ -66,16 +96,59 @@ fn scale_free(numerator: f64, denominator: f64) -> f64 {
 /// relative size ‖AᵀP + PA + Q − PGP‖_F / (‖AᵀP‖_F + ‖PA‖_F + ‖Q‖_F + ‖PGP‖_F), G = BR⁻¹Bᵀ:
 /// the residual relative to the terms of the equation (see [`crate::care_residual`]).
 pub(crate) fn care_residual_matrix(a: &Dense, g: &Dense, q: &Dense, p: &Dense) -> (Dense, f64) {
-    let ap = a.tr_mul(p);
-    let pa = p.mul(a);
-    let pgp = p.mul(&g.mul(p));
-    let res = ap
-        .add_scaled(1.0, &pa)
-        .add_scaled(1.0, q)
-        .add_scaled(-1.0, &pgp);
+    let mut scratch = CareResidualScratch::new();
+    let relative = care_residual_with(a, g, q, p, &mut scratch);
+    (scratch.res, relative)
+}
+
+/// Storage for [`care_residual_with`]: AᵀP, PA, GP, PGP and the residual matrix.
+#[derive(Debug)]
+pub(crate) struct CareResidualScratch {
+    ap: Dense,
+    pa: Dense,
+    gp: Dense,
+    pgp: Dense,
+    pub(crate) res: Dense,
+}
+
+impl CareResidualScratch {
+    pub(crate) fn new() -> Self {
+        Self {
+            ap: Dense::zeros(0, 0),
+            pa: Dense::zeros(0, 0),
+            gp: Dense::zeros(0, 0),
+            pgp: Dense::zeros(0, 0),
+            res: Dense::zeros(0, 0),
+        }
+    }
+}
+
+/// [`care_residual_matrix`] with the caller's storage: returns the relative residual and
+/// leaves the residual matrix in `scratch.res` (the same operations, in the same order).
+pub(crate) fn care_residual_with(
+    a: &Dense,
+    g: &Dense,
+    q: &Dense,
+    p: &Dense,
+    scratch: &mut CareResidualScratch,
+) -> f64 {
+    let CareResidualScratch {
+        ap,
+        pa,
+        gp,
+        pgp,
+        res,
+    } = scratch;
+    a.tr_mul_into(p, ap);
+    p.mul_into(a, pa);
+    g.mul_into(p, gp);
+    p.mul_into(gp, pgp);
+    res.copy_from(ap);
+    res.add_scaled_in_place(1.0, pa);
+    res.add_scaled_in_place(1.0, q);
+    res.add_scaled_in_place(-1.0, pgp);
     let denom = ap.norm_fro() + pa.norm_fro() + q.norm_fro() + pgp.norm_fro();
-    let relative = scale_free(res.norm_fro(), denom);
-    (res, relative)
+    scale_free(res.norm_fro(), denom)
 }
 
 /// How much rounding P to working precision alone raises the relative residual of the

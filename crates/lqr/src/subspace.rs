@@ -51,21 +51,70 @@ pub(crate) struct Subspace {
 /// checks stabilizability, which explains most of them).
 pub(crate) type SubspaceResult = Result<Subspace, LqrError>;
 
+/// Storage reused by [`stable_subspace_with`]: U, the Schur scratch, the eigenvalues, U₁₁ᵀ,
+/// Pᵀ, the LU factors and inverse of U₁₁, and the buffer P is built in.
+#[derive(Debug)]
+pub(crate) struct SubspaceScratch {
+    u: Dense,
+    schur: Vec<f64>,
+    eigenvalues: Vec<(f64, f64)>,
+    u11t: Dense,
+    pt: Dense,
+    lu: Lu,
+    inverse: Dense,
+    solve: Vec<f64>,
+    /// The buffer [`Subspace::p`] is built in; give it back with [`SubspaceScratch::recycle`].
+    p: Dense,
+}
+
+impl SubspaceScratch {
+    pub(crate) fn new() -> Self {
+        Self {
+            u: Dense::zeros(0, 0),
+            schur: Vec::new(),
+            eigenvalues: Vec::new(),
+            u11t: Dense::zeros(0, 0),
+            pt: Dense::zeros(0, 0),
+            lu: Lu::empty(),
+            inverse: Dense::zeros(0, 0),
+            solve: Vec::new(),
+            p: Dense::zeros(0, 0),
+        }
+    }
+
+    /// Returns the storage of a [`Subspace::p`] for the next solve.
+    pub(crate) fn recycle(&mut self, p: Dense) {
+        self.p = p;
+    }
+}
+
 /// Computes the stable invariant subspace of `h` (2n×2n, overwritten by its Schur form) and
 /// P = U₂₁U₁₁⁻¹.
 pub(crate) fn stable_subspace(h: &mut Dense, n: usize, stability: Stability) -> SubspaceResult {
+    stable_subspace_with(h, n, stability, &mut SubspaceScratch::new())
+}
+
+/// [`stable_subspace`] with the caller's storage (no allocation once `scratch` has grown to
+/// the size of the problem).
+pub(crate) fn stable_subspace_with(
+    h: &mut Dense,
+    n: usize,
+    stability: Stability,
+    scratch: &mut SubspaceScratch,
+) -> SubspaceResult {
     let size = 2 * n;
     debug_assert_eq!(h.rows(), size);
     let h_norm = h.norm_fro();
-    let mut u = Dense::identity(size);
-    let mut scratch = Vec::new();
-    let sweeps =
-        real_schur(h, Some(&mut u), &mut scratch).map_err(|e| LqrError::SchurDidNotConverge {
+    let u = &mut scratch.u;
+    u.set_identity(size);
+    let sweeps = real_schur(h, Some(&mut *u), &mut scratch.schur).map_err(|e| {
+        LqrError::SchurDidNotConverge {
             iterations: e.iterations,
-        })?;
+        }
+    })?;
 
-    let mut eigenvalues = Vec::with_capacity(size);
-    schur_eigenvalues(h, &mut eigenvalues);
+    let eigenvalues = &mut scratch.eigenvalues;
+    schur_eigenvalues(h, eigenvalues);
     let tolerance = boundary_tolerance(n);
     let boundary_distance = match stability {
         Stability::LeftHalfPlane => {
@@ -103,7 +152,7 @@ pub(crate) fn stable_subspace(h: &mut Dense, n: usize, stability: Stability) -> 
         });
     }
 
-    let stable = reorder_schur(h, &mut u, |re, im| stability.is_stable(re, im)).map_err(|e| {
+    let stable = reorder_schur(h, u, |re, im| stability.is_stable(re, im)).map_err(|e| {
         LqrError::ReorderingFailed {
             position: e.position,
         }
@@ -116,8 +165,9 @@ pub(crate) fn stable_subspace(h: &mut Dense, n: usize, stability: Stability) -> 
     }
 
     // P U₁₁ = U₂₁  ⇔  U₁₁ᵀ Pᵀ = U₂₁ᵀ.
-    let mut u11t = Dense::zeros(n, n);
-    let mut pt = Dense::zeros(n, n);
+    let (u11t, pt) = (&mut scratch.u11t, &mut scratch.pt);
+    u11t.reset_zeros(n, n);
+    pt.reset_zeros(n, n);
     for j in 0..n {
         for i in 0..n {
             u11t.set(j, i, u.get(i, j));
@@ -129,13 +179,14 @@ pub(crate) fn stable_subspace(h: &mut Dense, n: usize, stability: Stability) -> 
     // refinement recovers the lost digits when the problem itself is well posed. The caller
     // refuses with `IllConditioned` only if the refined answer then fails its checks. An
     // exactly singular (or non-finite) U₁₁ is refused at once.
-    let u11_reciprocal_condition = match Lu::new(&u11t) {
-        Some(lu) => {
-            let rcond = lu.reciprocal_condition(u11t.norm_one());
-            lu.solve_in_place(&mut pt);
-            rcond
-        }
-        None => 0.0,
+    let lu = &mut scratch.lu;
+    let u11_reciprocal_condition = if lu.factor(u11t) {
+        let rcond =
+            lu.reciprocal_condition_with(u11t.norm_one(), &mut scratch.inverse, &mut scratch.solve);
+        lu.solve_in_place_with(pt, &mut scratch.solve);
+        rcond
+    } else {
+        0.0
     };
     if !(u11_reciprocal_condition > 0.0) {
         return Err(LqrError::IllConditioned {
@@ -144,7 +195,8 @@ pub(crate) fn stable_subspace(h: &mut Dense, n: usize, stability: Stability) -> 
             tolerance: MIN_RECIPROCAL_CONDITION,
         });
     }
-    let mut p = pt.transpose();
+    let mut p = std::mem::replace(&mut scratch.p, Dense::zeros(0, 0));
+    pt.transpose_into(&mut p);
     // Judged only after refinement (see `tolerance::solution_symmetry_tolerance`).
     let asymmetry = p.relative_asymmetry();
     p.symmetrize();

@@ -3,10 +3,11 @@
 use faer::{MatRef, Side};
 
 use crate::LqrError;
-use crate::dense::{Cholesky, Dense, is_positive_semidefinite};
+use crate::dense::{Cholesky, Dense, is_positive_semidefinite_with};
 use crate::tolerance::{INPUT_SYMMETRY, PD_FACTOR, PSD_FACTOR};
 
 /// The validated data of a Riccati equation, copied into the solver's own storage.
+#[derive(Debug)]
 pub(crate) struct Validated {
     pub(crate) a: Dense,
     pub(crate) b: Dense,
@@ -64,9 +65,13 @@ pub(crate) fn check_finite(m: MatRef<'_, f64>, name: &'static str) -> Result<(),
     Ok(())
 }
 
-/// Checks symmetry with a tolerance relative to the largest entry, then symmetrizes.
-fn symmetric_part(m: MatRef<'_, f64>, name: &'static str) -> Result<Dense, LqrError> {
-    let mut d = Dense::from_faer(m);
+/// Checks symmetry with a tolerance relative to the largest entry, then symmetrizes, into `d`.
+fn symmetric_part_into(
+    d: &mut Dense,
+    m: MatRef<'_, f64>,
+    name: &'static str,
+) -> Result<(), LqrError> {
+    d.copy_from_faer(m);
     let tolerance = INPUT_SYMMETRY * d.norm_max();
     let n = d.rows();
     let (mut worst, mut at) = (0.0_f64, (0, 0));
@@ -89,7 +94,7 @@ fn symmetric_part(m: MatRef<'_, f64>, name: &'static str) -> Result<Dense, LqrEr
         });
     }
     d.symmetrize();
-    Ok(d)
+    Ok(())
 }
 
 /// Smallest eigenvalue of a symmetric matrix (for error messages only).
@@ -101,6 +106,35 @@ fn min_eigenvalue(d: &Dense) -> f64 {
         .unwrap_or(f64::NAN)
 }
 
+impl Validated {
+    /// Empty storage for [`validate_into`].
+    pub(crate) fn empty() -> Self {
+        Self {
+            a: Dense::zeros(0, 0),
+            b: Dense::zeros(0, 0),
+            q: Dense::zeros(0, 0),
+            r: Dense::zeros(0, 0),
+            r_chol: Cholesky::empty(),
+        }
+    }
+}
+
+/// Storage for the positive-semidefiniteness test of Q.
+#[derive(Debug)]
+pub(crate) struct ValidateScratch {
+    s: Dense,
+    done: Vec<bool>,
+}
+
+impl ValidateScratch {
+    pub(crate) fn new() -> Self {
+        Self {
+            s: Dense::zeros(0, 0),
+            done: Vec::new(),
+        }
+    }
+}
+
 /// Validates A (n×n), B (n×m), Q (n×n, symmetric PSD), R (m×m, symmetric PD).
 pub(crate) fn validate(
     a: MatRef<'_, f64>,
@@ -108,6 +142,20 @@ pub(crate) fn validate(
     q: MatRef<'_, f64>,
     r: MatRef<'_, f64>,
 ) -> Result<Validated, LqrError> {
+    let mut v = Validated::empty();
+    validate_into(&mut v, &mut ValidateScratch::new(), a, b, q, r)?;
+    Ok(v)
+}
+
+/// [`validate`] into the caller's storage `v` (allocations reused).
+pub(crate) fn validate_into(
+    v: &mut Validated,
+    scratch: &mut ValidateScratch,
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    q: MatRef<'_, f64>,
+    r: MatRef<'_, f64>,
+) -> Result<(), LqrError> {
     check_nonempty(a, "a")?;
     let n = a.nrows();
     check_shape(a, "a", n, n)?;
@@ -120,27 +168,23 @@ pub(crate) fn validate(
     check_finite(b, "b")?;
     check_finite(q, "q")?;
     check_finite(r, "r")?;
-    let q = symmetric_part(q, "q")?;
-    let r = symmetric_part(r, "r")?;
-    let q_tol = PSD_FACTOR * n as f64 * f64::EPSILON * q.norm_max();
-    if !is_positive_semidefinite(&q, q_tol) {
+    symmetric_part_into(&mut v.q, q, "q")?;
+    symmetric_part_into(&mut v.r, r, "r")?;
+    let q_tol = PSD_FACTOR * n as f64 * f64::EPSILON * v.q.norm_max();
+    if !is_positive_semidefinite_with(&v.q, q_tol, &mut scratch.s, &mut scratch.done) {
         return Err(LqrError::NotPositiveSemidefinite {
             matrix: "q",
-            min_eigenvalue: min_eigenvalue(&q),
+            min_eigenvalue: min_eigenvalue(&v.q),
         });
     }
-    let r_floor = PD_FACTOR * m as f64 * f64::EPSILON * r.norm_max();
-    let Some(r_chol) = Cholesky::new(&r, r_floor) else {
+    let r_floor = PD_FACTOR * m as f64 * f64::EPSILON * v.r.norm_max();
+    if !v.r_chol.factor(&v.r, r_floor) {
         return Err(LqrError::NotPositiveDefinite {
             matrix: "r",
-            min_eigenvalue: min_eigenvalue(&r),
+            min_eigenvalue: min_eigenvalue(&v.r),
         });
-    };
-    Ok(Validated {
-        a: Dense::from_faer(a),
-        b: Dense::from_faer(b),
-        q,
-        r,
-        r_chol,
-    })
+    }
+    v.a.copy_from_faer(a);
+    v.b.copy_from_faer(b);
+    Ok(())
 }
