@@ -6,7 +6,25 @@ use nalgebra::Vector4;
 /// sgn(x) for |x| ≥ 2.65 width.
 #[inline]
 pub(crate) fn regularized_sign(x: f64, width: f64) -> f64 {
-    (x / width).tanh()
+    tanh(x / width)
+}
+
+/// |x| from which tanh(x) is ±1 exactly: fdlibm's tanh (glibc's, musl's) returns ±(1 − tiny),
+/// i.e. ±1, for |x| ≥ 22, and so does any correctly rounded one (1 − tanh|x| < 2⁻⁵⁴ already
+/// beyond 19.06).
+const TANH_SATURATION: f64 = 22.0;
+
+/// `x.tanh()`, bit for bit (a test checks it around the threshold, at ±∞, NaN and ±0), with
+/// the saturated range |x| ≥ 22 answered inline instead of by a library call. Wheel speeds of a
+/// moving robot are hundreds of ε, so nearly every friction evaluation is saturated, and the
+/// dynamics' hot path calls tanh four times per evaluation.
+#[inline(always)]
+fn tanh(x: f64) -> f64 {
+    if x.abs() >= TANH_SATURATION {
+        1.0_f64.copysign(x)
+    } else {
+        x.tanh()
+    }
 }
 
 /// The friction torque each wheel loses, τ_f,i = amplitude · tanh(φ̇_i / width), N m, where
@@ -17,4 +35,42 @@ pub(crate) fn friction_torques(
     width: f64,
 ) -> Vector4<f64> {
     wheel_speeds.map(|phi_dot| amplitude * regularized_sign(phi_dot, width))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn inline_saturation_is_the_library_tanh_bit_for_bit() {
+        let mut values = vec![
+            0.0,
+            -0.0,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+            f64::MAX,
+            f64::MIN_POSITIVE,
+            5e-324,
+            1e300,
+            19.0,
+            19.06,
+            19.1,
+            21.999_999_999_999_996,
+            22.0,
+            22.000_000_000_000_004,
+        ];
+        // A fine grid through the threshold and a coarse one beyond.
+        values.extend((0..20_000).map(|i| 18.0 + i as f64 * 3e-4));
+        values.extend((0..2_000).map(|i| 1.1f64.powi(i - 1_000)));
+        for x in values {
+            for x in [x, -x] {
+                let (fast, library) = (tanh(x), x.tanh());
+                assert!(
+                    fast.to_bits() == library.to_bits() || (fast.is_nan() && library.is_nan()),
+                    "tanh({x:e}): {fast:e} vs {library:e}"
+                );
+            }
+        }
+    }
 }
