@@ -9,6 +9,30 @@ pub(crate) fn regularized_sign(x: f64, width: f64) -> f64 {
     tanh(x / width)
 }
 
+/// [`regularized_sign`] of four wheel speeds. When all four are saturated (the common case for
+/// a moving robot) the answer is four sign copies, with no call at all; otherwise the
+/// out-of-line [`tanh4`], so that the register spills its library calls need stay off the hot
+/// path. Bit for bit `regularized_sign` of each.
+#[inline(always)]
+pub(crate) fn regularized_signs(wheel_speeds: [f64; 4], width: f64) -> [f64; 4] {
+    let x = wheel_speeds.map(|w| w / width);
+    let saturated = x
+        .iter()
+        .fold(true, |all, x| all & (x.abs() >= TANH_SATURATION));
+    if saturated {
+        x.map(|x| 1.0_f64.copysign(x))
+    } else {
+        tanh4(x)
+    }
+}
+
+/// [`tanh`] of four values, out of line (see [`regularized_signs`]).
+#[cold]
+#[inline(never)]
+fn tanh4(x: [f64; 4]) -> [f64; 4] {
+    x.map(tanh)
+}
+
 /// |x| from which tanh(x) is ±1 exactly: fdlibm's tanh (glibc's, musl's) returns ±(1 − tiny),
 /// i.e. ±1, for |x| ≥ 22, and so does any correctly rounded one (1 − tanh|x| < 2⁻⁵⁴ already
 /// beyond 19.06).
@@ -63,6 +87,14 @@ mod tests {
         // A fine grid through the threshold and a coarse one beyond.
         values.extend((0..20_000).map(|i| 18.0 + i as f64 * 3e-4));
         values.extend((0..2_000).map(|i| 1.1f64.powi(i - 1_000)));
+        for pair in values.windows(2) {
+            let w = [pair[0], -pair[1], pair[1], -pair[0]];
+            let signs = regularized_signs(w, 0.01);
+            for (wheel, sign) in w.iter().zip(signs) {
+                let library = (wheel / 0.01).tanh();
+                assert!(sign.to_bits() == library.to_bits() || (sign.is_nan() && library.is_nan()));
+            }
+        }
         for x in values {
             for x in [x, -x] {
                 let (fast, library) = (tanh(x), x.tanh());

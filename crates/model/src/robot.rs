@@ -254,11 +254,12 @@ impl Robot {
         let kl = self.jacobian[(1, 2)];
         let w = self.wheel_speeds_of_body(nu);
         let (amplitude, width) = (self.friction_amplitude, self.params.friction_smoothing);
+        let signs = friction::regularized_signs(w, width);
         let n = [
-            wheel_torques[0] - amplitude * friction::regularized_sign(w[0], width),
-            wheel_torques[1] - amplitude * friction::regularized_sign(w[1], width),
-            wheel_torques[2] - amplitude * friction::regularized_sign(w[2], width),
-            wheel_torques[3] - amplitude * friction::regularized_sign(w[3], width),
+            wheel_torques[0] - amplitude * signs[0],
+            wheel_torques[1] - amplitude * signs[1],
+            wheel_torques[2] - amplitude * signs[2],
+            wheel_torques[3] - amplitude * signs[3],
         ];
         // Jᵀ n, the columns of J dotted with n (J_0j n_0 + J_1j n_1 + J_2j n_2 + J_3j n_3);
         // (−a) b + c = c − a b exactly.
@@ -394,15 +395,28 @@ impl Robot {
                 )
             }
             ModelVariant::AsPrinted => {
-                let r = rotation_from_sin_cos(sin_cos);
-                let nu = r * q_dot;
-                let net_torques = wheel_torques - self.friction_torques(&(self.jacobian * nu));
-                let force = r.transpose() * (self.jacobian.transpose() * net_torques);
-                let coriolis = self.inertia.coriolis_matrix(variant, sin_cos, q_dot[2]) * q_dot;
-                Cholesky::new_unchecked(self.inertia.mass_matrix(variant, sin_cos))
-                    .solve(&(force - coriolis))
+                self.as_printed_forward_dynamics(sin_cos, q_dot, wheel_torques)
             }
         }
+    }
+
+    /// The as-printed model's forward dynamics (no body-frame form: a Cholesky solve with
+    /// M(θ)), out of line so that the body-frame hot path stays small enough to inline.
+    #[inline(never)]
+    fn as_printed_forward_dynamics(
+        &self,
+        sin_cos: (f64, f64),
+        q_dot: &Vector3<f64>,
+        wheel_torques: &Vector4<f64>,
+    ) -> Vector3<f64> {
+        let variant = self.params.variant;
+        let r = rotation_from_sin_cos(sin_cos);
+        let nu = r * q_dot;
+        let net_torques = wheel_torques - self.friction_torques(&(self.jacobian * nu));
+        let force = r.transpose() * (self.jacobian.transpose() * net_torques);
+        let coriolis = self.inertia.coriolis_matrix(variant, sin_cos, q_dot[2]) * q_dot;
+        Cholesky::new_unchecked(self.inertia.mass_matrix(variant, sin_cos))
+            .solve(&(force - coriolis))
     }
 
     /// Inverse dynamics: the minimum-norm wheel torques τ, N m, for which

@@ -12,7 +12,6 @@ use crate::divergence::{At, check_error, check_reference, check_state, check_tor
 use crate::dopri::{Adaptive, IntegrationStats};
 use crate::error::SimError;
 use crate::metrics::{Metrics, MetricsAccumulator};
-use crate::rk4::rk4_step;
 use crate::settings::{DormandPrinceSettings, Integrator, SimulationSettings};
 use crate::state::PlantState;
 use crate::time_grid::TimeGrid;
@@ -232,31 +231,53 @@ fn simulate_rk4(
 }
 
 /// One RK4 step of the plant under held `torques`: [`rk4_step`] on
-/// ẏ = (q̇, forward_dynamics(q, q̇, τ)), with the first stage (at `state` itself) given its
-/// `heading = state.q.z.sin_cos()`, which the loop has already evaluated. Bit for bit the same
-/// as the generic step (a test checks a lap of the paper's circle).
+/// ẏ = (q̇, forward_dynamics(q, q̇, τ)), written out so that sin and cos of each stage's heading
+/// are evaluated one stage ahead, with `heading = state.q.z.sin_cos()` for the first stage
+/// (the loop has already evaluated it).
+///
+/// The heading of stage s + 1 depends only on the velocity of stage s (θ₂ = θ + h/2 θ̇,
+/// θ₃ = θ + h/2 θ̇₂, θ₄ = θ + h θ̇₃ with θ̇_s the stage's own velocity, known before its
+/// dynamics), so issuing its sin_cos before the dynamics of stage s takes the libm call off the
+/// chain of dependent stages: the processor evaluates both at once. Every value is computed
+/// by the same operations as `rk4_step` (`y + h·k` componentwise, the same combination), so
+/// the result is bit for bit the generic step's (tests/hot_path_bits.rs checks a lap).
 #[inline]
 fn plant_rk4_step(
     plant: &Robot,
-    state: &PlantState,
+    y: &PlantState,
     heading: (f64, f64),
     torques: &Vector4<f64>,
-    t: f64,
+    _t: f64,
     h: f64,
 ) -> PlantState {
-    let mut first_stage = Some(heading);
-    rk4_step(
-        |_t, y: &PlantState| {
-            let heading = first_stage.take().unwrap_or_else(|| y.q.z.sin_cos());
-            PlantState {
-                q: y.q_dot,
-                q_dot: plant.forward_dynamics_with_heading(heading, &y.q_dot, torques),
-            }
-        },
-        t,
-        state,
-        h,
-    )
+    let f = |heading, q_dot: &Vector3<f64>| {
+        plant.forward_dynamics_with_heading(heading, q_dot, torques)
+    };
+    let half = 0.5 * h;
+    // k₁ = (q̇, a₁); y₂ = y + h/2 k₁, so θ₂ = θ + h/2 θ̇.
+    let k1_q = y.q_dot;
+    let y2_q = y.q + k1_q * half;
+    let heading2 = y2_q.z.sin_cos();
+    let k1_q_dot = f(heading, &y.q_dot);
+    // k₂ = (q̇₂, a₂) with q̇₂ = q̇ + h/2 a₁; y₃ = y + h/2 k₂.
+    let k2_q = y.q_dot + k1_q_dot * half;
+    let y3_q = y.q + k2_q * half;
+    let heading3 = y3_q.z.sin_cos();
+    let k2_q_dot = f(heading2, &k2_q);
+    // k₃ = (q̇₃, a₃) with q̇₃ = q̇ + h/2 a₂; y₄ = y + h k₃.
+    let k3_q = y.q_dot + k2_q_dot * half;
+    let y4_q = y.q + k3_q * h;
+    let heading4 = y4_q.z.sin_cos();
+    let k3_q_dot = f(heading3, &k3_q);
+    // k₄ = (q̇₄, a₄) with q̇₄ = q̇ + h a₃.
+    let k4_q = y.q_dot + k3_q_dot * h;
+    let k4_q_dot = f(heading4, &k4_q);
+    let sixth = h / 6.0;
+    let third = h / 3.0;
+    PlantState {
+        q: y.q + k1_q * sixth + k2_q * third + k3_q * third + k4_q * sixth,
+        q_dot: y.q_dot + k1_q_dot * sixth + k2_q_dot * third + k3_q_dot * third + k4_q_dot * sixth,
+    }
 }
 
 /// The closed loop as the right-hand side of the adaptive integrator: every evaluation asks the
