@@ -122,6 +122,16 @@ impl Dense {
         &mut self.data[j * r..(j + 1) * r]
     }
 
+    /// The columns in `range` as mutable slices, in order (no per-column bounds check).
+    #[inline(always)]
+    pub(crate) fn columns_mut(
+        &mut self,
+        range: std::ops::Range<usize>,
+    ) -> std::slice::ChunksExactMut<'_, f64> {
+        let r = self.rows;
+        self.data[range.start * r..range.end * r].chunks_exact_mut(r.max(1))
+    }
+
     /// Two adjacent columns j, j + 1 as mutable slices.
     #[inline(always)]
     pub(crate) fn cols2_mut(&mut self, j: usize) -> (&mut [f64], &mut [f64]) {

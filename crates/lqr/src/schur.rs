@@ -498,12 +498,13 @@ pub(crate) fn hessenberg_to_schur(
                 if nr == 3 {
                     let v3 = v[2];
                     let t3 = t1 * v3;
-                    for j in k..n {
-                        let c = &mut h.col_mut(j)[k..k + 3];
-                        let sum = c[0] + v2 * c[1] + v3 * c[2];
-                        c[0] -= sum * t1;
-                        c[1] -= sum * t2;
-                        c[2] -= sum * t3;
+                    for column in h.columns_mut(k..n) {
+                        if let [c0, c1, c2] = &mut column[k..k + 3] {
+                            let sum = *c0 + v2 * *c1 + v3 * *c2;
+                            *c0 -= sum * t1;
+                            *c1 -= sum * t2;
+                            *c2 -= sum * t3;
+                        }
                     }
                     let rows = (k + 3).min(i) + 1;
                     reflect3(h.cols3_mut(k), rows, v2, v3, t1, t2, t3);
@@ -512,11 +513,12 @@ pub(crate) fn hessenberg_to_schur(
                         reflect3(u.cols3_mut(k), rows, v2, v3, t1, t2, t3);
                     }
                 } else {
-                    for j in k..n {
-                        let c = &mut h.col_mut(j)[k..k + 2];
-                        let sum = c[0] + v2 * c[1];
-                        c[0] -= sum * t1;
-                        c[1] -= sum * t2;
+                    for column in h.columns_mut(k..n) {
+                        if let [c0, c1] = &mut column[k..k + 2] {
+                            let sum = *c0 + v2 * *c1;
+                            *c0 -= sum * t1;
+                            *c1 -= sum * t2;
+                        }
                     }
                     reflect2(h.cols2_mut(k), i + 1, v2, t1, t2);
                     if let Some(u) = u.as_deref_mut() {
