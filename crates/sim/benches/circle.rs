@@ -1,7 +1,8 @@
 //! One full lap of the paper's circle (2π/0.4 s ≈ 15.7 s, 15 708 RK4 steps of 1 ms) under the
-//! paper's hybrid LQR controller with feed-forward, starting from rest: the cost of one
-//! evaluation of the tuning objective. Target: ≥ 2 million RK4 steps per second on one core,
-//! i.e. a lap in under 8 ms.
+//! paper's hybrid LQR controller (the paper's method, without feed-forward; `feedforward` adds
+//! the model-based feed-forward), starting from rest: the cost of one evaluation of the tuning
+//! objective. Target (issue 16): ≤ 200 ns per step including the controller, i.e. a lap in
+//! about 3.1 ms.
 //!
 //! The same lap with the adaptive Dormand–Prince integrator and continuous-time control, at
 //! `ode45`'s default tolerances (rel 1e-3, abs 1e-6, max step T/10) and at tight ones
@@ -26,6 +27,13 @@ fn circle_lap(c: &mut Criterion) {
     let settings = SimulationSettings::paper_circle();
     let initial = PlantState::at_rest(circle.reference(0.0).pose);
     let Ok(mut controller) = HybridLqr::design(&robot, &HybridLqrSettings::paper()) else {
+        panic!("the paper's design must succeed");
+    };
+    let feedforward_settings = HybridLqrSettings {
+        feedforward: true,
+        ..HybridLqrSettings::paper()
+    };
+    let Ok(mut feedforward) = HybridLqr::design(&robot, &feedforward_settings) else {
         panic!("the paper's design must succeed");
     };
     let steps = 15_708;
@@ -53,6 +61,22 @@ fn circle_lap(c: &mut Criterion) {
             })
         });
     }
+    group.bench_function("feedforward", |b| {
+        b.iter(|| {
+            let out = simulate(
+                &robot,
+                &mut feedforward,
+                &circle,
+                black_box(initial),
+                &settings,
+                Recording::MetricsOnly,
+            );
+            match out {
+                Ok(out) => out.metrics.objective,
+                Err(e) => panic!("{e}"),
+            }
+        })
+    });
     group.finish();
 
     // The same lap with Dormand–Prince (metrics only; the step count depends on the tolerance).
