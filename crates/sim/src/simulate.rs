@@ -12,7 +12,6 @@ use crate::divergence::{At, check_error, check_reference, check_state, check_tor
 use crate::dopri::{Adaptive, IntegrationStats};
 use crate::error::SimError;
 use crate::metrics::{Metrics, MetricsAccumulator};
-use crate::rk4::rk4_step;
 use crate::settings::{DormandPrinceSettings, Integrator, SimulationSettings};
 use crate::state::PlantState;
 use crate::time_grid::TimeGrid;
@@ -167,6 +166,8 @@ fn simulate_rk4(
     };
     let mut state = initial;
     let mut torques = Vector4::zeros();
+    // Rows until the next control instant (k % steps_per_sample == 0, without a division).
+    let mut until_sample = 0usize;
 
     for k in 0..=steps {
         let t = grid.time(k);
@@ -178,9 +179,14 @@ fn simulate_rk4(
             &reference.acceleration,
             at,
         )?;
-        let wheel_speeds = plant.wheel_speeds_from_global(state.q.z, &state.q_dot);
-        if k % steps_per_sample == 0 {
-            let commanded = controller.torques(t, &state, &wheel_speeds, &reference);
+        // sin θ and cos θ of the row's state, evaluated once: for the measurement, the
+        // controller and the first RK4 stage.
+        let heading = state.q.z.sin_cos();
+        let wheel_speeds = plant.wheel_speeds_from_global_with_heading(heading, &state.q_dot);
+        if until_sample == 0 {
+            until_sample = steps_per_sample;
+            let commanded =
+                controller.torques_with_heading(t, &state, heading, &wheel_speeds, &reference);
             check_torques(&commanded, at)?;
             torques = match limit {
                 Some(l) => commanded.map(|tau| tau.clamp(-l, l)),
@@ -200,18 +206,11 @@ fn simulate_rk4(
                 torques,
             });
         }
+        until_sample -= 1;
         if k == steps {
             break;
         }
-        state = rk4_step(
-            |_t, y: &PlantState| PlantState {
-                q: y.q_dot,
-                q_dot: plant.forward_dynamics(&y.q, &y.q_dot, &torques),
-            },
-            t,
-            &state,
-            grid.step_length(k),
-        );
+        state = plant_rk4_step(plant, &state, heading, &torques, t, grid.step_length(k));
         check_state(
             &state,
             At {
@@ -229,6 +228,56 @@ fn simulate_rk4(
             evaluations: 4 * steps,
         },
     })
+}
+
+/// One RK4 step of the plant under held `torques`: [`rk4_step`] on
+/// ẏ = (q̇, forward_dynamics(q, q̇, τ)), written out so that sin and cos of each stage's heading
+/// are evaluated one stage ahead, with `heading = state.q.z.sin_cos()` for the first stage
+/// (the loop has already evaluated it).
+///
+/// The heading of stage s + 1 depends only on the velocity of stage s (θ₂ = θ + h/2 θ̇,
+/// θ₃ = θ + h/2 θ̇₂, θ₄ = θ + h θ̇₃ with θ̇_s the stage's own velocity, known before its
+/// dynamics), so issuing its sin_cos before the dynamics of stage s takes the libm call off the
+/// chain of dependent stages: the processor evaluates both at once. Every value is computed
+/// by the same operations as `rk4_step` (`y + h·k` componentwise, the same combination), so
+/// the result is bit for bit the generic step's (tests/hot_path_bits.rs checks a lap).
+#[inline]
+fn plant_rk4_step(
+    plant: &Robot,
+    y: &PlantState,
+    heading: (f64, f64),
+    torques: &Vector4<f64>,
+    _t: f64,
+    h: f64,
+) -> PlantState {
+    let f = |heading, q_dot: &Vector3<f64>| {
+        plant.forward_dynamics_with_heading(heading, q_dot, torques)
+    };
+    let half = 0.5 * h;
+    // k₁ = (q̇, a₁); y₂ = y + h/2 k₁, so θ₂ = θ + h/2 θ̇.
+    let k1_q = y.q_dot;
+    let y2_q = y.q + k1_q * half;
+    let heading2 = y2_q.z.sin_cos();
+    let k1_q_dot = f(heading, &y.q_dot);
+    // k₂ = (q̇₂, a₂) with q̇₂ = q̇ + h/2 a₁; y₃ = y + h/2 k₂.
+    let k2_q = y.q_dot + k1_q_dot * half;
+    let y3_q = y.q + k2_q * half;
+    let heading3 = y3_q.z.sin_cos();
+    let k2_q_dot = f(heading2, &k2_q);
+    // k₃ = (q̇₃, a₃) with q̇₃ = q̇ + h/2 a₂; y₄ = y + h k₃.
+    let k3_q = y.q_dot + k2_q_dot * half;
+    let y4_q = y.q + k3_q * h;
+    let heading4 = y4_q.z.sin_cos();
+    let k3_q_dot = f(heading3, &k3_q);
+    // k₄ = (q̇₄, a₄) with q̇₄ = q̇ + h a₃.
+    let k4_q = y.q_dot + k3_q_dot * h;
+    let k4_q_dot = f(heading4, &k4_q);
+    let sixth = h / 6.0;
+    let third = h / 3.0;
+    PlantState {
+        q: y.q + k1_q * sixth + k2_q * third + k3_q * third + k4_q * sixth,
+        q_dot: y.q_dot + k1_q_dot * sixth + k2_q_dot * third + k3_q_dot * third + k4_q_dot * sixth,
+    }
 }
 
 /// The closed loop as the right-hand side of the adaptive integrator: every evaluation asks the
@@ -268,8 +317,13 @@ impl ClosedLoop<'_> {
             &reference.acceleration,
             at,
         )?;
-        let wheel_speeds = self.plant.wheel_speeds_from_global(y.q.z, &y.q_dot);
-        let commanded = self.controller.torques(t, y, &wheel_speeds, &reference);
+        let heading = y.q.z.sin_cos();
+        let wheel_speeds = self
+            .plant
+            .wheel_speeds_from_global_with_heading(heading, &y.q_dot);
+        let commanded =
+            self.controller
+                .torques_with_heading(t, y, heading, &wheel_speeds, &reference);
         check_torques(&commanded, at)?;
         let torques = match self.limit {
             Some(l) => commanded.map(|tau| tau.clamp(-l, l)),
@@ -280,7 +334,9 @@ impl ClosedLoop<'_> {
         self.torques = torques;
         Ok(PlantState {
             q: y.q_dot,
-            q_dot: self.plant.forward_dynamics(&y.q, &y.q_dot, &torques),
+            q_dot: self
+                .plant
+                .forward_dynamics_with_heading(heading, &y.q_dot, &torques),
         })
     }
 }
