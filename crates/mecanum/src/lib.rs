@@ -22,3 +22,8 @@ pub use cli_error::CliError;
 #[cfg(doctest)]
 #[doc = include_str!("../../../README.md")]
 pub struct ReadmeDoctests;
+
+/// docs/embedding.md's Rust examples, compiled and run as doc tests too.
+#[cfg(doctest)]
+#[doc = include_str!("../../../docs/embedding.md")]
+pub struct EmbeddingDoctests;

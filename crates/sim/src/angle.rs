@@ -1,6 +1,8 @@
-//! Wrapping of heading errors.
+//! Wrapping of heading errors, and the pose error of equation 34 (`no_std`).
 
-use std::f64::consts::{PI, TAU};
+use core::f64::consts::{PI, TAU};
+
+use nalgebra::{ComplexField, Vector3};
 
 /// Wraps an angle (rad) to the half-open interval (−π, π].
 ///
@@ -20,7 +22,8 @@ pub fn wrap_angle(angle: f64) -> f64 {
     if angle > -PI && angle <= PI {
         return angle;
     }
-    let wrapped = angle - TAU * ((angle + PI) / TAU).floor();
+    // `ComplexField::floor` is f64's floor (libm's under `no_std`); floor is exact either way.
+    let wrapped = angle - TAU * ComplexField::floor((angle + PI) / TAU);
     // `floor` of a rounded quotient can land one period off at the interval ends.
     if wrapped <= -PI {
         wrapped + TAU
@@ -29,6 +32,14 @@ pub fn wrap_angle(angle: f64) -> f64 {
     } else {
         wrapped
     }
+}
+
+/// The pose error e = q_d − q of equation 34, heading error wrapped to (−π, π].
+#[inline]
+pub fn pose_error(desired: &Vector3<f64>, actual: &Vector3<f64>) -> Vector3<f64> {
+    let mut e = desired - actual;
+    e.z = wrap_angle(e.z);
+    e
 }
 
 #[cfg(test)]

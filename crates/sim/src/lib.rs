@@ -43,30 +43,55 @@
 //! # Ok::<(), mecanum_sim::SimError>(())
 //! ```
 
+// Without the default `std` feature only the control step builds (`no_std`, float functions
+// from libm through nalgebra): what a robot's controller runs. Everything that designs,
+// simulates or allocates needs `std`.
+#![cfg_attr(not(feature = "std"), no_std)]
+
 mod angle;
+mod control_step;
+#[cfg(feature = "std")]
 mod controller;
+#[cfg(feature = "std")]
 pub mod divergence;
+#[cfg(feature = "std")]
 mod dopri;
+#[cfg(feature = "std")]
 mod error;
+#[cfg(feature = "std")]
 mod metrics;
+#[cfg(feature = "std")]
 mod rk4;
+#[cfg(feature = "std")]
 mod settings;
+#[cfg(feature = "std")]
 mod simulate;
+#[cfg(feature = "std")]
 mod state;
+#[cfg(feature = "std")]
 mod time_grid;
 
-pub use angle::wrap_angle;
+pub use angle::{pose_error, wrap_angle};
+pub use control_step::ControlStep;
+#[cfg(feature = "std")]
 pub use controller::{
     Controller, FixedGainLqr, Gains, HybridLqr, HybridLqrSettings, LqrDesign, OpenLoop,
     wheel_space_design_model,
 };
+#[cfg(feature = "std")]
 pub use dopri::{Dopri5Step, IntegrationStats, OdeVector, dopri5_integrate, dopri5_step};
+#[cfg(feature = "std")]
 pub use error::SimError;
+#[cfg(feature = "std")]
 pub use metrics::{Metrics, MetricsAccumulator};
+#[cfg(feature = "std")]
 pub use rk4::{OdeState, rk4_integrate, rk4_step};
+#[cfg(feature = "std")]
 pub use settings::{
     DEFAULT_MAX_DP_STEPS, DormandPrinceSettings, Integrator, MAX_STEPS, MULTIPLE_TOLERANCE,
     SimulationSettings,
 };
-pub use simulate::{LogRow, Recording, SimulationOutput, pose_error, simulate};
+#[cfg(feature = "std")]
+pub use simulate::{LogRow, Recording, SimulationOutput, simulate};
+#[cfg(feature = "std")]
 pub use state::PlantState;

@@ -6,7 +6,7 @@ use mecanum_model::Robot;
 use mecanum_trajectories::{Reference, Trajectory};
 use nalgebra::{Vector3, Vector4};
 
-use crate::angle::wrap_angle;
+use crate::angle::pose_error;
 use crate::controller::Controller;
 use crate::divergence::{At, check_error, check_reference, check_state, check_torques};
 use crate::dopri::{Adaptive, IntegrationStats};
@@ -60,14 +60,6 @@ pub struct SimulationOutput {
     /// Steps and right-hand-side evaluations (RK4: N accepted steps, none rejected, 4N
     /// evaluations).
     pub stats: IntegrationStats,
-}
-
-/// The pose error e = q_d − q of equation 34, heading error wrapped to (−π, π].
-#[inline]
-pub fn pose_error(desired: &Vector3<f64>, actual: &Vector3<f64>) -> Vector3<f64> {
-    let mut e = desired - actual;
-    e.z = wrap_angle(e.z);
-    e
 }
 
 /// Simulates `plant` (the model's forward dynamics, equation 11) under `controller` along

@@ -11,11 +11,11 @@
 
 use mecanum_model::{Robot, RobotParams};
 use mecanum_trajectories::Reference;
-use nalgebra::{Matrix4, Vector3, Vector4};
+use nalgebra::{Matrix4, Vector4};
 
+use crate::control_step::ControlStep;
 use crate::controller::{Controller, HybridLqr, HybridLqrSettings, LqrDesign};
 use crate::error::SimError;
-use crate::simulate::pose_error;
 use crate::state::PlantState;
 
 /// The data of the hybrid controller's control step, as designed by [`HybridLqr::design`].
@@ -160,11 +160,7 @@ impl Gains {
 /// ```
 #[derive(Debug, Clone)]
 pub struct FixedGainLqr {
-    model: Robot,
-    kinematic_gain: Vector3<f64>,
-    k: Matrix4<f64>,
-    v: Matrix4<f64>,
-    feedforward: bool,
+    step: ControlStep,
     sample_period: Option<f64>,
 }
 
@@ -180,55 +176,71 @@ impl FixedGainLqr {
         let model = Robot::new(gains.design_model)?;
         let matrix = |rows: &[[f64; 4]; 4]| Matrix4::from_fn(|i, j| rows[i][j]);
         Ok(Self {
-            model,
-            kinematic_gain: gains.kinematic_gain.into(),
-            k: matrix(&gains.k),
-            v: matrix(&gains.v),
-            feedforward: gains.feedforward,
+            step: ControlStep::new(
+                model,
+                matrix(&gains.k),
+                matrix(&gains.v),
+                gains.kinematic_gain.into(),
+                gains.feedforward,
+            ),
             sample_period: gains.sample_period,
         })
     }
 
     /// The design model (its kinematics map pose-rate commands to wheel speeds).
     pub fn model(&self) -> &Robot {
-        &self.model
+        self.step.model()
     }
 
     /// K, N m s/rad.
     pub fn gain(&self) -> &Matrix4<f64> {
-        &self.k
+        self.step.gain()
     }
 
     /// V, N m s/rad.
     pub fn steady_state_gain(&self) -> &Matrix4<f64> {
-        &self.v
+        self.step.steady_state_gain()
+    }
+
+    /// The control step itself (`no_std`-capable).
+    pub fn control_step(&self) -> &ControlStep {
+        &self.step
     }
 }
 
 impl Controller for FixedGainLqr {
-    /// The hybrid control step of [`HybridLqr`], operation for operation.
+    /// The hybrid control step of [`HybridLqr`]: the same [`ControlStep`].
     #[inline]
     fn torques(
         &mut self,
-        _t: f64,
+        t: f64,
         state: &PlantState,
         wheel_speeds: &Vector4<f64>,
         reference: &Reference,
     ) -> Vector4<f64> {
-        let e = pose_error(&reference.pose, &state.q);
-        let q_dot_cmd = reference.velocity + self.kinematic_gain.component_mul(&e);
-        let wheel_speed_ref = self.model.wheel_speeds_from_global(state.q.z, &q_dot_cmd);
-        let mut tau = self.v * wheel_speed_ref - self.k * wheel_speeds;
-        if self.feedforward {
-            let q_ddot_cmd = reference.acceleration
-                + self
-                    .kinematic_gain
-                    .component_mul(&(reference.velocity - state.q_dot));
-            tau += self
-                .model
-                .inverse_dynamics(&state.q, &state.q_dot, &q_ddot_cmd);
-        }
-        tau
+        self.torques_with_heading(t, state, state.q.z.sin_cos(), wheel_speeds, reference)
+    }
+
+    #[inline]
+    fn torques_with_heading(
+        &mut self,
+        _t: f64,
+        state: &PlantState,
+        heading: (f64, f64),
+        wheel_speeds: &Vector4<f64>,
+        reference: &Reference,
+    ) -> Vector4<f64> {
+        self.step.torques(
+            &state.q,
+            &state.q_dot,
+            heading,
+            wheel_speeds,
+            (
+                &reference.pose,
+                &reference.velocity,
+                &reference.acceleration,
+            ),
+        )
     }
 
     fn design_sample_period(&self) -> Option<f64> {
@@ -242,6 +254,7 @@ mod tests {
 
     use super::*;
     use mecanum_model::ModelVariant;
+    use nalgebra::Vector3;
 
     /// A small deterministic generator (splitmix64), uniform in [−1, 1).
     struct Uniform(u64);

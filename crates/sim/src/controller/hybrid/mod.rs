@@ -10,11 +10,11 @@ pub use settings::{HybridLqrSettings, LqrDesign};
 
 use mecanum_model::Robot;
 use mecanum_trajectories::Reference;
-use nalgebra::{Matrix4, Vector3, Vector4};
+use nalgebra::{Matrix4, Vector4};
 
+use crate::control_step::ControlStep;
 use crate::controller::Controller;
 use crate::error::SimError;
-use crate::simulate::pose_error;
 use crate::state::PlantState;
 
 /// The hybrid kinematic/LQR controller.
@@ -50,12 +50,10 @@ use crate::state::PlantState;
 /// ```
 #[derive(Debug, Clone)]
 pub struct HybridLqr {
-    /// The design model, used by the feed-forward.
-    model: Robot,
+    /// The control step: the design model (used by the outer loop and the feed-forward), K,
+    /// V, K_p and the feed-forward flag.
+    step: ControlStep,
     settings: HybridLqrSettings,
-    kinematic_gain: Vector3<f64>,
-    k: Matrix4<f64>,
-    v: Matrix4<f64>,
     p: Matrix4<f64>,
     riccati_residual: f64,
     slowest_closed_loop_rate: f64,
@@ -74,11 +72,14 @@ impl HybridLqr {
         settings.validate()?;
         let gains = design::design_gains(design_model, settings)?;
         Ok(Self {
-            model: design_model.clone(),
+            step: ControlStep::new(
+                design_model.clone(),
+                gains.k,
+                gains.v,
+                settings.kinematic_gain.into(),
+                settings.feedforward,
+            ),
             settings: *settings,
-            kinematic_gain: settings.kinematic_gain.into(),
-            k: gains.k,
-            v: gains.v,
             p: gains.p,
             riccati_residual: gains.residual,
             slowest_closed_loop_rate: gains.slowest_closed_loop_rate,
@@ -88,13 +89,19 @@ impl HybridLqr {
     /// K (4×4, N m s/rad): the state-feedback gain of equation 26 (continuous design) or of the
     /// discrete Riccati equation.
     pub fn gain(&self) -> &Matrix4<f64> {
-        &self.k
+        self.step.gain()
     }
 
     /// V (4×4, N m s/rad): the steady-state gain of equation 28. With A = 0 it equals K (see
     /// `docs/controller.md`); it is computed by `mecanum_lqr` all the same.
     pub fn steady_state_gain(&self) -> &Matrix4<f64> {
-        &self.v
+        self.step.steady_state_gain()
+    }
+
+    /// The control step (what [`FixedGainLqr`](crate::FixedGainLqr) rebuilds from stored
+    /// gains, and what a `no_std` build runs).
+    pub fn control_step(&self) -> &ControlStep {
+        &self.step
     }
 
     /// P, the stabilizing solution of the Riccati equation (27, or its discrete counterpart).
@@ -140,24 +147,17 @@ impl Controller for HybridLqr {
         wheel_speeds: &Vector4<f64>,
         reference: &Reference,
     ) -> Vector4<f64> {
-        // Outer loop: e (equation 34, θ wrapped), q̇_cmd = q̇_d + K_p e, φ̇_ref = J R(θ) q̇_cmd (eq. 3).
-        let e = pose_error(&reference.pose, &state.q);
-        let q_dot_cmd = reference.velocity + self.kinematic_gain.component_mul(&e);
-        let wheel_speed_ref = self
-            .model
-            .wheel_speeds_from_global_with_heading(heading, &q_dot_cmd);
-        // Inner loop: U = −K X + V Y_d (equation 28).
-        let mut tau = self.v * wheel_speed_ref - self.k * wheel_speeds;
-        if self.settings.feedforward {
-            let q_ddot_cmd = reference.acceleration
-                + self
-                    .kinematic_gain
-                    .component_mul(&(reference.velocity - state.q_dot));
-            tau += self
-                .model
-                .inverse_dynamics_with_heading(heading, &state.q_dot, &q_ddot_cmd);
-        }
-        tau
+        self.step.torques(
+            &state.q,
+            &state.q_dot,
+            heading,
+            wheel_speeds,
+            (
+                &reference.pose,
+                &reference.velocity,
+                &reference.acceleration,
+            ),
+        )
     }
 
     /// The period of a [`LqrDesign::Discrete`] design, `None` for the continuous one.
