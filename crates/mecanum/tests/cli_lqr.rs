@@ -180,3 +180,15 @@ fn solver_refusals_are_bad_input() {
     );
     assert_bad_input(&out, &["key `c`", "matrix `c` is 2×2, expected 1×2"]);
 }
+
+/// A repeated key is refused (serde_json would keep the last one silently), and the CARE of
+/// the issue's tiny-weight example is solved to its closed form instead of returning P = 0.
+#[test]
+fn duplicate_keys_are_refused_and_tiny_weights_are_solved() {
+    let out = run_with(r#"{"a": [[-1]], "b": [[1]], "q": [[1]], "q": [[2]], "r": [[1]]}"#);
+    assert_bad_input(&out, &["not valid JSON", "key `q` appears twice"]);
+    // a = −1, b = r = 1, q = 1e-40: p² + 2p − q = 0, p = √(1 + q) − 1 ≈ q/2 = 5e-41.
+    let out = run_with(r#"{"a": [[-1]], "b": [[1]], "q": [[1e-40]], "r": [[1]]}"#);
+    let p = entry(&stdout_json(&out)["p"], 0, 0);
+    assert!((p / 5e-41 - 1.0).abs() < 1e-14, "p = {p:e}");
+}

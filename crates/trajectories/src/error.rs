@@ -67,6 +67,14 @@ pub enum TrajectoryError {
         /// The operating-system error.
         source: std::io::Error,
     },
+    /// A CSV file is larger than [`crate::MAX_CSV_BYTES`].
+    #[error("{} is larger than {limit} bytes, the largest CSV file accepted", path.display())]
+    TooLarge {
+        /// The file.
+        path: PathBuf,
+        /// The bound, bytes.
+        limit: u64,
+    },
     /// [`crate::Heading::Tangent`] was asked for a path that stops (zero speed) on its way, where
     /// the direction of motion, and so the tangent heading, is undefined.
     #[error(

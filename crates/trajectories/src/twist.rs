@@ -131,10 +131,7 @@ impl TwistTrajectory {
     /// [`TrajectoryError::Io`] when the file cannot be read, otherwise as
     /// [`TwistTrajectory::from_csv_str`] (with the path in the message).
     pub fn from_csv_path(path: &Path, start: [f64; 3]) -> Result<Self, TrajectoryError> {
-        let text = std::fs::read_to_string(path).map_err(|source| TrajectoryError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let text = crate::read::read_bounded(path)?;
         Self::new(&parse(&text, Some(path))?, start)
     }
 

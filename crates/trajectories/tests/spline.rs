@@ -263,3 +263,22 @@ fn waypoint_validation() {
         })
     ));
 }
+
+/// An endless file (a device) is refused at the size bound instead of filling memory.
+#[cfg(target_os = "linux")]
+#[test]
+fn endless_csv_file_is_refused_at_the_size_bound() {
+    let error = mecanum_trajectories::Spline::from_csv_path(
+        std::path::Path::new("/dev/zero"),
+        mecanum_trajectories::Heading::Fixed(0.0),
+    )
+    .expect_err("refused");
+    assert!(
+        matches!(error, mecanum_trajectories::TrajectoryError::TooLarge { limit, .. } if limit == mecanum_trajectories::MAX_CSV_BYTES),
+        "{error}"
+    );
+    assert!(
+        error.to_string().contains("/dev/zero is larger than"),
+        "{error}"
+    );
+}

@@ -22,6 +22,68 @@ use crate::CliError;
 /// The keys `mecanum lqr` accepts, in the order they are documented.
 const KEYS: [&str; 6] = ["a", "b", "q", "r", "c", "discrete"];
 
+/// A JSON value whose top-level object may not repeat a key: serde_json keeps the last of
+/// duplicate keys silently, and a problem file with two `"q"` would be solved for the one the
+/// user may not have meant. (The matrices below the top level are arrays, without keys.)
+struct UniqueKeys(Value);
+
+impl<'de> serde::Deserialize<'de> for UniqueKeys {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct Visitor;
+        impl<'de> serde::de::Visitor<'de> for Visitor {
+            type Value = UniqueKeys;
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str("a JSON value")
+            }
+            fn visit_map<M: serde::de::MapAccess<'de>>(
+                self,
+                mut map: M,
+            ) -> Result<UniqueKeys, M::Error> {
+                let mut object = serde_json::Map::new();
+                while let Some((key, value)) = map.next_entry::<String, Value>()? {
+                    if object.contains_key(&key) {
+                        return Err(serde::de::Error::custom(format!(
+                            "key `{key}` appears twice (expected each of a, b, q, r, c, discrete at most once)"
+                        )));
+                    }
+                    object.insert(key, value);
+                }
+                Ok(UniqueKeys(Value::Object(object)))
+            }
+            // Anything else is not an object: kept as it is, refused below with its kind.
+            fn visit_bool<E>(self, v: bool) -> Result<UniqueKeys, E> {
+                Ok(UniqueKeys(Value::Bool(v)))
+            }
+            fn visit_i64<E>(self, v: i64) -> Result<UniqueKeys, E> {
+                Ok(UniqueKeys(Value::from(v)))
+            }
+            fn visit_u64<E>(self, v: u64) -> Result<UniqueKeys, E> {
+                Ok(UniqueKeys(Value::from(v)))
+            }
+            fn visit_f64<E>(self, v: f64) -> Result<UniqueKeys, E> {
+                Ok(UniqueKeys(Value::from(v)))
+            }
+            fn visit_str<E>(self, v: &str) -> Result<UniqueKeys, E> {
+                Ok(UniqueKeys(Value::from(v)))
+            }
+            fn visit_unit<E>(self) -> Result<UniqueKeys, E> {
+                Ok(UniqueKeys(Value::Null))
+            }
+            fn visit_seq<S: serde::de::SeqAccess<'de>>(
+                self,
+                mut seq: S,
+            ) -> Result<UniqueKeys, S::Error> {
+                let mut items = Vec::new();
+                while let Some(item) = seq.next_element::<Value>()? {
+                    items.push(item);
+                }
+                Ok(UniqueKeys(Value::Array(items)))
+            }
+        }
+        deserializer.deserialize_any(Visitor)
+    }
+}
+
 /// Arguments of `mecanum lqr`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -150,8 +212,9 @@ fn read_input(path: &Path) -> Result<Input, CliError> {
     let name = path.display();
     let text = std::fs::read_to_string(path)
         .map_err(|e| CliError::input(format!("{name}: cannot read the file: {e}")))?;
-    let value: Value = serde_json::from_str(&text)
-        .map_err(|e| CliError::input(format!("{name}: not valid JSON: {e}")))?;
+    let value: Value = serde_json::from_str::<UniqueKeys>(&text)
+        .map_err(|e| CliError::input(format!("{name}: not valid JSON: {e}")))?
+        .0;
     let Value::Object(object) = value else {
         return Err(CliError::input(format!(
             "{name}: expected a JSON object with keys a, b, q, r (and optionally c, discrete), \

@@ -114,10 +114,7 @@ impl Spline {
 
     /// A natural spline through the waypoints of the CSV file at `path`; errors name the file.
     pub fn from_csv_path(path: &Path, heading: Heading) -> Result<Self, TrajectoryError> {
-        let text = std::fs::read_to_string(path).map_err(|source| TrajectoryError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let text = crate::read::read_bounded(path)?;
         Self::from_waypoints(&csv::parse(&text, Some(path))?, heading)
     }
 
