@@ -209,37 +209,33 @@ pub fn compare_cost(
     })
 }
 
-/// `scenario` simulated over its first `horizon` seconds only: `simulation.duration` becomes
-/// `horizon`, and `simulation.settling_time`, if not below it, becomes `horizon / 2` (the
-/// settled metrics are not part of the objective, so this changes nothing the tuners see).
+/// `scenario` simulated over its first `horizon` seconds only: [`crate::tuning::with_horizon`]
+/// (`simulation.duration` becomes `horizon`, and `simulation.settling_time`, if not below it,
+/// becomes `horizon / 2`; the settled metrics are not part of the objective, so this changes
+/// nothing the tuners see).
 ///
 /// # Errors
 /// [`ComparisonError::InvalidSetting`] naming `horizon` when it is not a finite number at
-/// least one step long, or the shortened settings are invalid (e.g. shorter than the control
-/// period).
+/// least one step long and at most the scenario's duration, or the shortened settings are
+/// invalid (e.g. shorter than the control period).
 pub fn with_horizon(scenario: &Scenario, horizon: f64) -> Result<Scenario, ComparisonError> {
-    let sim = &scenario.simulation;
-    let invalid = |expected: String| ComparisonError::InvalidSetting {
-        name: "horizon",
-        value: horizon.to_string(),
-        expected,
-    };
-    if !(horizon.is_finite() && horizon >= sim.step) {
-        return Err(invalid(format!(
-            "a time in s at least one step ({} s) of {}",
-            sim.step, scenario.source
-        )));
-    }
-    let mut shortened = scenario.clone();
-    shortened.simulation.duration = horizon;
-    if shortened.simulation.settling_time >= horizon {
-        shortened.simulation.settling_time = 0.5 * horizon;
-    }
-    shortened
-        .simulation
-        .validate()
-        .map_err(|e| invalid(format!("a horizon valid for {}: {e}", scenario.source)))?;
-    Ok(shortened)
+    // The rule is `mecanum tune --horizon`'s: one definition of "the first S seconds".
+    crate::tuning::with_horizon(scenario, horizon).map_err(|e| match e {
+        crate::tuning::TuningError::InvalidSetting {
+            name,
+            value,
+            expected,
+        } => ComparisonError::InvalidSetting {
+            name,
+            value,
+            expected,
+        },
+        other => ComparisonError::InvalidSetting {
+            name: "horizon",
+            value: horizon.to_string(),
+            expected: other.to_string(),
+        },
+    })
 }
 
 #[cfg(test)]
