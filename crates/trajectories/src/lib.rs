@@ -71,6 +71,7 @@ mod ratio;
 mod read;
 mod reference;
 mod spline;
+mod table;
 mod twist;
 
 pub use circle::Circle;

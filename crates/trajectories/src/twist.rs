@@ -209,93 +209,22 @@ fn se2_exp(pose: &Vector3<f64>, body: &Vector3<f64>) -> Vector3<f64> {
 
 /// Parses twist CSV `text`; `path` only labels the errors.
 fn parse(text: &str, path: Option<&Path>) -> Result<Vec<TwistSample>, TrajectoryError> {
-    let error = |line: usize, message: String| TrajectoryError::Csv {
-        path: path.map(Path::to_path_buf),
-        line,
-        message,
-    };
-    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let mut rows = text
-        .lines()
-        .enumerate()
-        .map(|(index, line)| (index + 1, line.trim()))
-        .filter(|(_, line)| !line.is_empty() && !line.starts_with('#'));
-    let last_line = text.lines().count().max(1);
-    let header = COLUMNS.join(",");
-    match rows.next() {
-        None => {
-            return Err(error(
-                last_line,
-                format!("expected the header `{header}`, found no data"),
-            ));
-        }
-        Some((line, found)) => {
-            let names: Vec<&str> = found.split(',').map(str::trim).collect();
-            if names != COLUMNS {
-                return Err(error(
-                    line,
-                    format!("expected the header `{header}`, found `{found}`"),
-                ));
-            }
-        }
+    let table = crate::table::parse(text, path, COLUMNS)?;
+    if table.rows.is_empty() {
+        return Err(TrajectoryError::Csv {
+            path: path.map(Path::to_path_buf),
+            line: table.last_line,
+            message: "found no twist row, at least 1 is needed".to_owned(),
+        });
     }
-    let mut samples: Vec<TwistSample> = Vec::new();
-    let mut previous_line = 0;
-    for (line, row) in rows {
-        let fields: Vec<&str> = row.split(',').map(str::trim).collect();
-        if fields.len() != COLUMNS.len() {
-            return Err(error(
-                line,
-                format!(
-                    "expected 4 columns `{header}`, found {} in `{row}`",
-                    fields.len()
-                ),
-            ));
-        }
-        let mut values = [0.0; 4];
-        for ((value, field), name) in values.iter_mut().zip(&fields).zip(COLUMNS) {
-            *value = match field.parse::<f64>() {
-                Ok(number) if number.is_finite() => number,
-                Ok(_) => {
-                    return Err(error(
-                        line,
-                        format!("column `{name}`: `{field}` is not a finite number"),
-                    ));
-                }
-                Err(_) => {
-                    return Err(error(
-                        line,
-                        format!("column `{name}`: `{field}` is not a number"),
-                    ));
-                }
-            };
-        }
-        let [t, vx, vy, omega] = values;
-        if let Some(last) = samples.last()
-            && t <= last.t
-        {
-            return Err(error(
-                line,
-                format!(
-                    "column `t`: {t} is not greater than {} on line {previous_line} \
-                     (times must increase strictly)",
-                    last.t
-                ),
-            ));
-        }
-        samples.push(TwistSample {
+    Ok(table
+        .rows
+        .iter()
+        .map(|&(_, [t, vx, vy, omega])| TwistSample {
             t,
             twist: [vx, vy, omega],
-        });
-        previous_line = line;
-    }
-    if samples.is_empty() {
-        return Err(error(
-            last_line,
-            "found no twist row, at least 1 is needed".to_owned(),
-        ));
-    }
-    Ok(samples)
+        })
+        .collect())
 }
 
 #[cfg(test)]
