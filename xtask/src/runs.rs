@@ -332,7 +332,9 @@ impl Ablation {
                 s.initial.q = nalgebra::Vector3::zeros();
                 s.initial.q_dot = nalgebra::Vector3::zeros();
             }
-            Ablation::Saturated => s.simulation.torque_limit = Some(PAPER_TORQUE_BOUND),
+            Ablation::Saturated => {
+                s.simulation.actuator = Some(mecanum_sim::ActuatorLimits::clamp(PAPER_TORQUE_BOUND))
+            }
             Ablation::DormandPrinceDefault => {
                 s.simulation.control_period = None;
                 s.simulation.integrator = Integrator::DormandPrince(DormandPrinceSettings {
@@ -626,7 +628,8 @@ pub(crate) fn run_tuned(base: &Scenarios, tuned: &TunedSet) -> Vec<(String, RunO
                 .get(track)
                 .with_weights(method.q, method.r)
                 .map(|mut s| {
-                    s.simulation.torque_limit = method.torque_limit;
+                    s.simulation.actuator =
+                        method.torque_limit.map(mecanum_sim::ActuatorLimits::clamp);
                     s
                 });
             match scenario {
@@ -739,8 +742,8 @@ mod tests {
             [10.0; 3]
         );
         assert_eq!(
-            Ablation::Saturated.apply(&base).simulation.torque_limit,
-            Some(PAPER_TORQUE_BOUND)
+            Ablation::Saturated.apply(&base).simulation.actuator,
+            Some(mecanum_sim::ActuatorLimits::clamp(PAPER_TORQUE_BOUND))
         );
         let Integrator::DormandPrince(ode45) = Ablation::DormandPrinceDefault
             .apply(&base)

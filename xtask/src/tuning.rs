@@ -135,7 +135,7 @@ pub(crate) fn run_all(base: &Scenarios, timings: &mut Timings) -> Result<TunedSe
             .map(|&track| {
                 let mut s = base.get(track).clone();
                 s.simulation.duration = TUNING_HORIZON;
-                s.simulation.torque_limit = case.torque_limit;
+                s.simulation.actuator = case.torque_limit.map(mecanum_sim::ActuatorLimits::clamp);
                 s
             })
             .collect();

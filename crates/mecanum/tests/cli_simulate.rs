@@ -339,3 +339,64 @@ fn a_run_too_long_to_log_is_refused_before_it_starts() {
         ],
     );
 }
+
+#[test]
+fn a_run_saturated_most_of_the_time_warns_on_standard_error() {
+    let dir = tempfile::tempdir().expect("temporary directory");
+    // 3 m/s from rest with 0.5 N m per wheel: every wheel is at its bound for the whole run.
+    let line = write_scenario(
+        dir.path(),
+        "line.toml",
+        "[trajectory]\nkind = \"line\"\nstart = [0.0, 0.0]\nvelocity = [3.0, 0.0]\n\
+         [actuator]\nmax_torque = 0.5\n[simulation]\nduration = 1.0\nsettling_time = 0.5\n",
+    );
+    let out = dir.path().join("line");
+    let result = simulate(&line, &out);
+    assert!(result.status.success(), "{result:?}");
+    let stderr = String::from_utf8(result.stderr).expect("UTF-8");
+    for wheel in ["wheel 1 (front-left)", "wheel 4 (rear-right)"] {
+        assert!(
+            stderr.contains(&format!(
+                "warning: {}: {wheel} is saturated for 100.0 % of the run",
+                line.display()
+            )),
+            "{stderr}"
+        );
+    }
+    let summary: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(out.join("summary.json")).expect("summary"))
+            .expect("JSON");
+    assert_eq!(
+        summary["saturation"]["fraction_of_steps"],
+        serde_json::json!([1.0, 1.0, 1.0, 1.0])
+    );
+    assert_eq!(
+        summary["saturation"]["time"],
+        serde_json::json!([1.0, 1.0, 1.0, 1.0])
+    );
+    assert_eq!(summary["settings"]["actuator"]["max_torque"], 0.5);
+    assert_eq!(summary["settings"]["actuator"]["desaturate"], "clamp");
+
+    // Without limits: no warning, nothing saturated.
+    let circle = write_scenario(dir.path(), "circle.toml", &short_circle());
+    let out = dir.path().join("circle");
+    let result = simulate(&circle, &out);
+    assert!(result.status.success(), "{result:?}");
+    assert_eq!(String::from_utf8(result.stderr).expect("UTF-8"), "");
+    let summary: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(out.join("summary.json")).expect("summary"))
+            .expect("JSON");
+    assert_eq!(
+        summary["saturation"]["fraction_of_steps"],
+        serde_json::json!([0.0, 0.0, 0.0, 0.0])
+    );
+    assert_eq!(summary["settings"]["actuator"], serde_json::Value::Null);
+}
+
+#[test]
+fn an_old_torque_limit_is_refused_naming_the_new_key() {
+    assert_rejected(
+        &short_circle().replacen("[controller]\n", "[controller]\ntorque_limit = 1.5\n", 1),
+        &["controller.torque_limit", "actuator.max_torque"],
+    );
+}

@@ -41,7 +41,7 @@ fn drift(variant: ModelVariant, step: f64) -> Result<(f64, f64), Box<dyn Error>>
         duration: DURATION,
         step,
         control_period: None,
-        torque_limit: None,
+        actuator: None,
         settling_time: 0.0,
         integrator: mecanum_sim::Integrator::Rk4,
     };

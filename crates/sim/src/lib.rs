@@ -14,10 +14,11 @@
 //!   generic over the state ([`OdeVector`]).
 //! * [`simulate`]: RK4 integration with a controller sample period (zero-order hold) separate
 //!   from the step, or ([`Integrator::DormandPrince`]) adaptive integration with a
-//!   continuous-time controller evaluated at every stage; optional per-wheel torque saturation,
-//!   [`Metrics`] on the fly (the paper's objective and the control effort among them) and an
-//!   optional full log; a run that diverges stops with [`SimError::Diverged`] saying when and
-//!   what.
+//!   continuous-time controller evaluated at every stage; optional per-wheel actuator limits
+//!   ([`ActuatorLimits`]: clamp or direction-keeping scale, optional DC-motor torque–speed
+//!   line, saturation counted per wheel), [`Metrics`] on the fly (the paper's objective and
+//!   the control effort among them) and an optional full log; a run that diverges stops with
+//!   [`SimError::Diverged`] saying when and what.
 //!
 //! # Example
 //!
@@ -48,6 +49,8 @@
 // simulates or allocates needs `std`.
 #![cfg_attr(not(feature = "std"), no_std)]
 
+#[cfg(feature = "std")]
+mod actuator;
 mod angle;
 mod control_step;
 #[cfg(feature = "std")]
@@ -71,6 +74,8 @@ mod state;
 #[cfg(feature = "std")]
 mod time_grid;
 
+#[cfg(feature = "std")]
+pub use actuator::{ActuatorLimits, Desaturate, TorqueSpeedLine};
 pub use angle::{pose_error, wrap_angle};
 pub use control_step::ControlStep;
 #[cfg(feature = "std")]

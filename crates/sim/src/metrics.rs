@@ -39,9 +39,28 @@ pub struct Metrics {
     /// control) it is a first-order quadrature on the accepted steps. Zero with fewer than two
     /// rows.
     pub effort: f64,
+    /// Per wheel, the number of integration steps whose held (RK4) or row (Dormand–Prince)
+    /// command was saturated, |τ_commanded,i| > bound_i (see
+    /// [`crate::ActuatorLimits`]); the last row is applied over no interval and not counted.
+    /// All zero without actuator limits.
+    pub saturated_steps: [usize; 4],
+    /// Per wheel, the time the command was saturated, s: Σ_{k<N} (t_{k+1} − t_k) over the
+    /// saturated rows (the same left-rectangle weights as `effort`).
+    pub saturated_time: [f64; 4],
 }
 
 impl Metrics {
+    /// Per wheel, `saturated_steps` / `steps` (0 for a run of no step).
+    pub fn saturated_fraction_of_steps(&self) -> [f64; 4] {
+        core::array::from_fn(|i| {
+            if self.steps == 0 {
+                0.0
+            } else {
+                self.saturated_steps[i] as f64 / self.steps as f64
+            }
+        })
+    }
+
     /// The peak applied wheel torque magnitude max |τᵢ| over all wheels and rows, N m:
     /// max(−`torque_min`, `torque_max`).
     pub fn peak_abs_torque(&self) -> f64 {
@@ -91,6 +110,10 @@ pub struct MetricsAccumulator {
     torque_max: f64,
     wheel_speed_min: f64,
     wheel_speed_max: f64,
+    /// Saturation flags of the last row pushed.
+    last_saturated: [bool; 4],
+    saturated_steps: [usize; 4],
+    saturated_time: [f64; 4],
 }
 
 impl MetricsAccumulator {
@@ -116,6 +139,9 @@ impl MetricsAccumulator {
             torque_max: f64::NEG_INFINITY,
             wheel_speed_min: f64::INFINITY,
             wheel_speed_max: f64::NEG_INFINITY,
+            last_saturated: [false; 4],
+            saturated_steps: [0; 4],
+            saturated_time: [0.0; 4],
         }
     }
 
@@ -152,10 +178,31 @@ impl MetricsAccumulator {
         torques: &Vector4<f64>,
         wheel_speeds: &Vector4<f64>,
     ) {
+        self.push_with_saturation(t, error, torques, wheel_speeds, [false; 4]);
+    }
+
+    /// [`MetricsAccumulator::push`] for a row whose command was saturated on the wheels flagged
+    /// in `saturated`: they count in [`Metrics::saturated_steps`] and
+    /// [`Metrics::saturated_time`] over [t, t_next].
+    #[inline]
+    pub fn push_with_saturation(
+        &mut self,
+        t: f64,
+        error: &Vector3<f64>,
+        torques: &Vector4<f64>,
+        wheel_speeds: &Vector4<f64>,
+        saturated: [bool; 4],
+    ) {
         let squared_error = error.norm_squared();
         if self.rows > 0 {
             let dt = t - self.last_t;
             self.effort += dt * self.last_squared_torque;
+            for wheel in 0..4 {
+                if self.last_saturated[wheel] {
+                    self.saturated_steps[wheel] += 1;
+                    self.saturated_time[wheel] += dt;
+                }
+            }
             if self.time_weighted {
                 self.weighted_squared_error += dt * self.last_squared_error;
                 self.weight += dt;
@@ -165,6 +212,7 @@ impl MetricsAccumulator {
         self.last_t = t;
         self.last_squared_error = squared_error;
         self.last_squared_torque = torques.norm_squared();
+        self.last_saturated = saturated;
         self.rows += 1;
         self.sum_squared_error += squared_error;
         let settled = t >= self.settling_time;
@@ -199,6 +247,8 @@ impl MetricsAccumulator {
                 wheel_speed_max: 0.0,
                 steps: 0,
                 effort: 0.0,
+                saturated_steps: [0; 4],
+                saturated_time: [0.0; 4],
             };
         }
         let total_weight = self.weight + self.last_step;
@@ -220,6 +270,8 @@ impl MetricsAccumulator {
             wheel_speed_max: self.wheel_speed_max,
             steps: self.rows - 1,
             effort: self.effort,
+            saturated_steps: self.saturated_steps,
+            saturated_time: self.saturated_time,
         }
     }
 }

@@ -1,5 +1,6 @@
 //! Simulation settings and their validation.
 
+use crate::actuator::ActuatorLimits;
 use crate::error::SimError;
 
 /// Largest number of integration steps a run may take: far beyond any scenario (10⁹ steps take
@@ -142,9 +143,10 @@ pub struct SimulationSettings {
     /// between samples (zero-order hold). `None` samples at every integration step. Must be
     /// `None` with [`Integrator::DormandPrince`] (continuous-time control).
     pub control_period: Option<f64>,
-    /// Per-wheel torque saturation, N m (> 0): every commanded torque is clamped to
-    /// [−limit, limit] before it is held and applied. `None` applies torques unclamped.
-    pub torque_limit: Option<f64>,
+    /// Per-wheel actuator limits: every commanded torque vector is desaturated by
+    /// [`ActuatorLimits::apply`] (at the wheel speeds measured with it) before it is held and
+    /// applied. `None` applies torques unlimited.
+    pub actuator: Option<ActuatorLimits>,
     /// Start of the window [settling_time, duration] over which the "settled" metrics are taken,
     /// s (0 ≤ settling_time ≤ duration).
     pub settling_time: f64,
@@ -162,7 +164,7 @@ impl SimulationSettings {
             duration: std::f64::consts::TAU / 0.4,
             step: 1e-3,
             control_period: None,
-            torque_limit: None,
+            actuator: None,
             settling_time: 3.0,
             integrator: Integrator::Rk4,
         }
@@ -229,14 +231,8 @@ impl SimulationSettings {
                 ));
             }
         }
-        if let Some(limit) = self.torque_limit
-            && !(limit.is_finite() && limit > 0.0)
-        {
-            return Err(invalid(
-                "torque_limit",
-                limit,
-                "a finite torque limit > 0 N m",
-            ));
+        if let Some(actuator) = &self.actuator {
+            actuator.validate()?;
         }
         if !(self.settling_time.is_finite()
             && self.settling_time >= 0.0
@@ -349,10 +345,10 @@ mod tests {
             ),
             (
                 SimulationSettings {
-                    torque_limit: Some(0.0),
+                    actuator: Some(ActuatorLimits::clamp(0.0)),
                     ..ok
                 },
-                "torque_limit",
+                "max_torque",
             ),
             (
                 SimulationSettings {
@@ -374,10 +370,10 @@ mod tests {
         );
         assert_eq!(
             rejected_field(SimulationSettings {
-                torque_limit: Some(f64::INFINITY),
+                actuator: Some(ActuatorLimits::clamp(f64::INFINITY)),
                 ..ok
             }),
-            "torque_limit"
+            "max_torque"
         );
         assert_eq!(
             rejected_field(SimulationSettings {

@@ -6,6 +6,7 @@ use mecanum_model::Robot;
 use mecanum_trajectories::{Reference, Trajectory};
 use nalgebra::{Vector3, Vector4};
 
+use crate::actuator::ActuatorLimits;
 use crate::angle::pose_error;
 use crate::controller::Controller;
 use crate::divergence::{At, check_error, check_reference, check_state, check_torques};
@@ -148,7 +149,7 @@ fn simulate_rk4(
     let grid = TimeGrid::new(settings);
     let steps = grid.steps();
     let steps_per_sample = settings.steps_per_sample();
-    let limit = settings.torque_limit;
+    let limit = settings.actuator;
 
     controller.reset();
     let mut metrics = MetricsAccumulator::new(settings.settling_time);
@@ -158,6 +159,7 @@ fn simulate_rk4(
     };
     let mut state = initial;
     let mut torques = Vector4::zeros();
+    let mut saturated = [false; 4];
     // Rows until the next control instant (k % steps_per_sample == 0, without a division).
     let mut until_sample = 0usize;
 
@@ -180,14 +182,14 @@ fn simulate_rk4(
             let commanded =
                 controller.torques_with_heading(t, &state, heading, &wheel_speeds, &reference);
             check_torques(&commanded, at)?;
-            torques = match limit {
-                Some(l) => commanded.map(|tau| tau.clamp(-l, l)),
-                None => commanded,
+            (torques, saturated) = match &limit {
+                Some(l) => l.apply_with_saturation(&commanded, &wheel_speeds),
+                None => (commanded, [false; 4]),
             };
         }
         let error = pose_error(&reference.pose, &state.q);
         check_error(&error, at)?;
-        metrics.push(t, &error, &torques, &wheel_speeds);
+        metrics.push_with_saturation(t, &error, &torques, &wheel_speeds, saturated);
         if recording == Recording::FullLog {
             log.push(LogRow {
                 t,
@@ -279,12 +281,13 @@ struct ClosedLoop<'a> {
     plant: &'a Robot,
     controller: &'a mut dyn Controller,
     trajectory: &'a dyn Trajectory,
-    limit: Option<f64>,
+    limit: Option<ActuatorLimits>,
     /// Index of the row the current step starts from (for divergence reports).
     row: usize,
     reference: Reference,
     wheel_speeds: Vector4<f64>,
     torques: Vector4<f64>,
+    saturated: [bool; 4],
 }
 
 impl ClosedLoop<'_> {
@@ -317,10 +320,11 @@ impl ClosedLoop<'_> {
             self.controller
                 .torques_with_heading(t, y, heading, &wheel_speeds, &reference);
         check_torques(&commanded, at)?;
-        let torques = match self.limit {
-            Some(l) => commanded.map(|tau| tau.clamp(-l, l)),
-            None => commanded,
+        let (torques, saturated) = match &self.limit {
+            Some(l) => l.apply_with_saturation(&commanded, &wheel_speeds),
+            None => (commanded, [false; 4]),
         };
+        self.saturated = saturated;
         self.reference = reference;
         self.wheel_speeds = wheel_speeds;
         self.torques = torques;
@@ -351,16 +355,23 @@ fn simulate_dormand_prince(
         plant,
         controller,
         trajectory,
-        limit: settings.torque_limit,
+        limit: settings.actuator,
         row: 0,
         reference: trajectory.reference(0.0),
         wheel_speeds: Vector4::zeros(),
         torques: Vector4::zeros(),
+        saturated: [false; 4],
     };
     let mut record = |closed: &ClosedLoop<'_>, t: f64, state: PlantState, row: usize| {
         let error = pose_error(&closed.reference.pose, &state.q);
         check_error(&error, At { time: t, step: row })?;
-        metrics.push(t, &error, &closed.torques, &closed.wheel_speeds);
+        metrics.push_with_saturation(
+            t,
+            &error,
+            &closed.torques,
+            &closed.wheel_speeds,
+            closed.saturated,
+        );
         if recording == Recording::FullLog {
             log.push(LogRow {
                 t,

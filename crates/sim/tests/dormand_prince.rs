@@ -313,7 +313,7 @@ fn tight_dormand_prince_agrees_with_fine_rk4_over_the_lap() {
 #[test]
 fn dormand_prince_log_and_metrics_are_consistent_and_deterministic() {
     let settings = SimulationSettings {
-        torque_limit: Some(2.0),
+        actuator: Some(mecanum_sim::ActuatorLimits::clamp(2.0)),
         ..dp_settings(DormandPrinceSettings::ode45())
     };
     let full = run(&settings, Recording::FullLog);
@@ -400,7 +400,7 @@ fn rk4_effort_is_the_exact_integral_of_the_held_torques() {
     // Sampled every 5 steps under the paper's controller: the effort is Σ h_k ‖τ_k‖² of the log.
     let held = SimulationSettings {
         control_period: Some(0.005),
-        torque_limit: Some(3.0),
+        actuator: Some(mecanum_sim::ActuatorLimits::clamp(3.0)),
         ..SimulationSettings::paper_circle()
     };
     let out = run(&held, Recording::FullLog);

@@ -78,7 +78,7 @@ fn metrics_only_gives_the_same_metrics_without_a_log() {
 fn two_runs_are_identical() {
     let s = SimulationSettings {
         control_period: Some(0.005),
-        torque_limit: Some(5.0),
+        actuator: Some(mecanum_sim::ActuatorLimits::clamp(5.0)),
         ..SimulationSettings::paper_circle()
     };
     let first = paper_run(&s, Recording::FullLog);
@@ -177,7 +177,7 @@ fn zero_order_hold_holds_torques_over_the_control_period() {
 fn torque_saturation_is_respected() {
     let limit = 1.5;
     let s = SimulationSettings {
-        torque_limit: Some(limit),
+        actuator: Some(mecanum_sim::ActuatorLimits::clamp(limit)),
         ..SimulationSettings::paper_circle()
     };
     let out = paper_run(&s, Recording::FullLog);
@@ -383,10 +383,10 @@ fn bad_settings_and_initial_states_are_rejected_before_running() {
         ),
         (
             SimulationSettings {
-                torque_limit: Some(-1.0),
+                actuator: Some(mecanum_sim::ActuatorLimits::clamp(-1.0)),
                 ..ok
             },
-            "torque_limit",
+            "max_torque",
         ),
         (
             SimulationSettings {

@@ -51,6 +51,9 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     drop(output.log);
     files.write("summary.json", summary.as_bytes())?;
     files.commit()?;
+    for warning in saturation_warnings(&scenario, &output.metrics) {
+        eprintln!("{warning}");
+    }
     print!("{}", table(&scenario, &output.metrics));
     println!(
         "wrote {} and {}",
@@ -58,6 +61,30 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         summary_path.display()
     );
     Ok(())
+}
+
+/// Wheel names in the order of the torques (equation 1).
+const WHEELS: [&str; 4] = ["front-left", "front-right", "rear-left", "rear-right"];
+
+/// One warning per wheel whose command was saturated for more than half of the run's time.
+fn saturation_warnings(scenario: &Scenario, metrics: &Metrics) -> Vec<String> {
+    let duration = scenario.simulation.duration;
+    (0..4)
+        .filter(|&i| metrics.saturated_time[i] > 0.5 * duration)
+        .map(|i| {
+            format!(
+                "warning: {}: wheel {} ({}) is saturated for {:.1} % of the run ({:.3} s of \
+                 {:.3} s): the actuator limits, not the controller, decide the motion; see \
+                 `saturation` in summary.json",
+                scenario.source,
+                i + 1,
+                WHEELS[i],
+                100.0 * metrics.saturated_time[i] / duration,
+                metrics.saturated_time[i],
+                duration
+            )
+        })
+        .collect()
 }
 
 /// Refuses runs whose log would exceed [`MAX_LOGGED_STEPS`] rows.

@@ -4,7 +4,7 @@
 //! collected in run order, so the results are identical for any thread count.
 
 use mecanum_model::Robot;
-use mecanum_sim::{HybridLqr, Recording, SimError, SimulationSettings, simulate};
+use mecanum_sim::{ActuatorLimits, HybridLqr, Recording, SimError, SimulationSettings, simulate};
 use rayon::prelude::*;
 
 use super::controller::PerturbedController;
@@ -179,9 +179,16 @@ impl RunContext<'_> {
         })?;
         let mut probe = EnvelopeProbe::new(perturbed, self.every, self.capacity);
         let settings = SimulationSettings {
-            torque_limit: configuration
-                .torque_limit
-                .or(self.setup.simulation.torque_limit),
+            // The configuration's torque limit replaces the scenario's `actuator.max_torque`
+            // (keeping its torque-speed line and desaturation), or is a plain clamp.
+            actuator: match (configuration.torque_limit, self.setup.simulation.actuator) {
+                (Some(limit), Some(actuator)) => Some(ActuatorLimits {
+                    max_torque: limit,
+                    ..actuator
+                }),
+                (Some(limit), None) => Some(ActuatorLimits::clamp(limit)),
+                (None, actuator) => actuator,
+            },
             ..self.setup.simulation
         };
         let result = simulate(

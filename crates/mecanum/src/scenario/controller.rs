@@ -33,7 +33,7 @@ impl ControllerSpec {
     }
 }
 
-/// Keys each kind accepts besides `kind` and `torque_limit`.
+/// Keys each kind accepts besides `kind`.
 fn kind_keys(kind: &str) -> &'static [&'static str] {
     match kind {
         "hybrid-lqr" => &["q", "r", "kinematic_gain", "feedforward", "design"],
@@ -43,12 +43,13 @@ fn kind_keys(kind: &str) -> &'static [&'static str] {
 
 /// Validates `[controller]`. `sample_period` is the controller's sample period (the control
 /// period, or the step when none is given), the period of a discrete design. Returns the
-/// controller and the torque limit (which belongs to the simulation settings).
+/// controller. The old `torque_limit` key is refused with a message naming
+/// `actuator.max_torque`.
 pub(crate) fn build(
     raw: &RawController,
     sample_period: f64,
     check: Checker<'_>,
-) -> Result<(ControllerSpec, Option<f64>), ScenarioError> {
+) -> Result<ControllerSpec, ScenarioError> {
     let kind = raw.kind.as_deref().unwrap_or("hybrid-lqr");
     if !CONTROLLER_KINDS.contains(&kind) {
         return Err(check.invalid(
@@ -75,7 +76,7 @@ pub(crate) fn build(
             key: format!("controller.{key}"),
             table: "controller",
             kind: kind.to_owned(),
-            accepted: ["kind", "torque_limit"]
+            accepted: ["kind"]
                 .iter()
                 .chain(accepted)
                 .copied()
@@ -83,10 +84,17 @@ pub(crate) fn build(
                 .join(", "),
         });
     }
-    let torque_limit = raw
-        .torque_limit
-        .map(|limit| check.number("controller.torque_limit", limit, Range::Positive))
-        .transpose()?;
+    if let Some(value) = &raw.torque_limit {
+        return Err(ScenarioError::Moved {
+            file: check.file.to_owned(),
+            key: "controller.torque_limit".to_owned(),
+            replacement: "actuator.max_torque".to_owned(),
+            hint: format!(
+                "an [actuator] table with max_torque = {value}, optional stall_torque and \
+                 free_speed, desaturate = \"clamp\" (the old behaviour) or \"scale\""
+            ),
+        });
+    }
     let spec = if kind == "hybrid-lqr" {
         let paper = HybridLqrSettings::paper();
         let design = match raw.design.as_deref() {
@@ -129,7 +137,7 @@ pub(crate) fn build(
         };
         ControllerSpec::OpenLoop(check.array("controller.torque", torque, Range::Finite)?)
     };
-    Ok((spec, torque_limit))
+    Ok(spec)
 }
 
 /// The hybrid controller's settings after the simulator's own check.

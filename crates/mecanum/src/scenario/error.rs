@@ -83,6 +83,18 @@ pub enum ScenarioError {
         /// The keys that kind accepts, comma-separated.
         accepted: String,
     },
+    /// A key that older scenario files used and that has moved.
+    #[error("{file}: key `{key}` is no longer accepted: use `{replacement}` instead ({hint})")]
+    Moved {
+        /// The scenario file.
+        file: String,
+        /// The old key path, for example `controller.torque_limit`.
+        key: String,
+        /// The key that replaces it, for example `actuator.max_torque`.
+        replacement: String,
+        /// How to write the replacement.
+        hint: String,
+    },
     /// A key that the chosen kind requires but the file omits.
     #[error("{file}: key `{key}` is missing: expected {expected}")]
     Missing {

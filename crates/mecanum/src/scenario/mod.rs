@@ -1,5 +1,5 @@
 //! Scenario files: a TOML description of a robot, a desired trajectory, an initial state, a
-//! controller and simulation settings, validated once into a [`Scenario`] that can be run.
+//! controller, optional actuator limits and simulation settings, validated once into a [`Scenario`] that can be run.
 //!
 //! Every key, kind and default is listed in `docs/interfaces.md`; omitted keys take the paper's
 //! values where the paper gives one (robot of section 4, circle of equations 37–38, figure-eight
@@ -34,6 +34,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+mod actuator;
 mod blame;
 mod check;
 mod controller;
@@ -78,7 +79,7 @@ pub struct Scenario {
     pub initial: PlantState,
     /// `[controller]`.
     pub controller: ControllerSpec,
-    /// `[simulation]`, with `controller.torque_limit` as its torque limit.
+    /// `[simulation]`, with `[actuator]` as its actuator limits.
     pub simulation: SimulationSettings,
 }
 
@@ -154,12 +155,13 @@ impl Scenario {
             q_dot: Vector3::from(velocity),
         };
         check_initial_state(check, &initial, &desired.pose)?;
-        // The controller needs the sample period (for a discrete design) and gives the torque
-        // limit to the simulation settings: check the simulation table without the limit
-        // first, then attach it and check again.
+        // The controller needs the sample period (for a discrete design); `[actuator]` gives the
+        // torque limits to the simulation settings: check the simulation table without them
+        // first, then attach them and check again.
         let unlimited = simulation::build(&raw.simulation, None, check)?;
         let sample_period = unlimited.control_period.unwrap_or(unlimited.step);
-        let (controller, torque_limit) = controller::build(&raw.controller, sample_period, check)?;
+        let controller = controller::build(&raw.controller, sample_period, check)?;
+        let actuator = actuator::build(raw.actuator.as_ref(), check)?;
         // A discrete design assumes the zero-order hold that the continuous-time control of the
         // Dormand–Prince integrator does not have.
         if let (
@@ -179,7 +181,7 @@ impl Scenario {
             ));
         }
         let simulation = SimulationSettings {
-            torque_limit,
+            actuator,
             ..unlimited
         };
         simulation

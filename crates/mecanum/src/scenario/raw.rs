@@ -28,6 +28,22 @@ pub(crate) struct RawScenario {
     /// `[simulation]`: integration settings.
     #[serde(default)]
     pub(crate) simulation: RawSimulation,
+    /// `[actuator]`: per-wheel torque limits; absent: unlimited.
+    pub(crate) actuator: Option<RawActuator>,
+}
+
+/// `[actuator]`.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawActuator {
+    /// Largest torque per wheel, N m (required).
+    pub(crate) max_torque: Option<f64>,
+    /// DC-motor stall torque, N m (with `free_speed`).
+    pub(crate) stall_torque: Option<f64>,
+    /// DC-motor free speed, rad/s (with `stall_torque`).
+    pub(crate) free_speed: Option<f64>,
+    /// "clamp" | "scale"; default "clamp".
+    pub(crate) desaturate: Option<String>,
 }
 
 /// `[robot]`; every omitted key takes `RobotParams::paper()`'s value.
@@ -118,8 +134,9 @@ pub(crate) struct RawController {
     pub(crate) design: Option<String>,
     /// open-loop: constant wheel torques, N m.
     pub(crate) torque: Option<Vec<f64>>,
-    /// both kinds: per-wheel saturation, N m.
-    pub(crate) torque_limit: Option<f64>,
+    /// Removed: the per-wheel saturation is `actuator.max_torque` now; accepted by the parser
+    /// only to be refused with a message naming the new key.
+    pub(crate) torque_limit: Option<toml::Value>,
 }
 
 /// `[simulation]`.

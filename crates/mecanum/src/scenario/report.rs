@@ -109,12 +109,28 @@ struct SettingsSummary {
     duration: f64,
     step: f64,
     control_period: Option<f64>,
-    torque_limit: Option<f64>,
+    actuator: Option<ActuatorSummary>,
     settling_time: f64,
     model: &'static str,
     trajectory: &'static str,
     initial: InitialSummary,
     controller: ControllerSummary,
+}
+
+/// `[actuator]` as the run used it.
+#[derive(Debug, Serialize)]
+struct ActuatorSummary {
+    max_torque: f64,
+    stall_torque: Option<f64>,
+    free_speed: Option<f64>,
+    desaturate: &'static str,
+}
+
+/// Per wheel, how much of the run the command was saturated.
+#[derive(Debug, Serialize)]
+struct SaturationSummary {
+    fraction_of_steps: [f64; 4],
+    time: [f64; 4],
 }
 
 /// The initial state.
@@ -136,12 +152,13 @@ struct Summary<'a> {
     torque: Span,
     wheel_speed: Span,
     steps: usize,
+    saturation: SaturationSummary,
     settings: SettingsSummary,
 }
 
 /// `summary.json` as pretty-printed JSON with a final newline: the metrics (`objective`,
 /// `max_abs_error`, `final_abs_error`, `settled_max_abs_error`, `torque`, `wheel_speed`,
-/// `steps`), the scenario's name and source, and the settings it ran with. Numbers are written
+/// `steps`, `saturation`), the scenario's name and source, and the settings it ran with. Numbers are written
 /// so that they round-trip; fields appear in a fixed order.
 ///
 /// # Errors
@@ -182,11 +199,20 @@ pub fn summary_json(scenario: &Scenario, metrics: &Metrics) -> Result<String, se
             max: metrics.wheel_speed_max,
         },
         steps: metrics.steps,
+        saturation: SaturationSummary {
+            fraction_of_steps: metrics.saturated_fraction_of_steps(),
+            time: metrics.saturated_time,
+        },
         settings: SettingsSummary {
             duration: sim.duration,
             step: sim.step,
             control_period: sim.control_period,
-            torque_limit: sim.torque_limit,
+            actuator: sim.actuator.map(|a| ActuatorSummary {
+                max_torque: a.max_torque,
+                stall_torque: a.torque_speed.map(|l| l.stall_torque),
+                free_speed: a.torque_speed.map(|l| l.free_speed),
+                desaturate: a.desaturate.as_str(),
+            }),
             settling_time: sim.settling_time,
             model: scenario.robot.variant.as_str(),
             trajectory: scenario.trajectory.kind(),

@@ -86,10 +86,10 @@ fn integrator(raw: &RawSimulation, check: Checker<'_>) -> Result<Integrator, Sce
     }
 }
 
-/// Validates `[simulation]`; `torque_limit` comes from `[controller]`.
+/// Validates `[simulation]`; `actuator` comes from `[actuator]`.
 pub(crate) fn build(
     raw: &RawSimulation,
-    torque_limit: Option<f64>,
+    actuator: Option<mecanum_sim::ActuatorLimits>,
     check: Checker<'_>,
 ) -> Result<SimulationSettings, ScenarioError> {
     let integrator = integrator(raw, check)?;
@@ -152,7 +152,7 @@ pub(crate) fn build(
         duration,
         step,
         control_period,
-        torque_limit,
+        actuator,
         settling_time,
         integrator,
     };
@@ -172,8 +172,11 @@ pub(crate) fn sim_setting_error(check: Checker<'_>, error: SimError) -> Scenario
             expected,
         } => {
             // Controller settings are named `q[2]`, `kinematic_gain[0]`, `design.period`, ...
-            let controller_keys = ["torque_limit", "q[", "r[", "kinematic_gain", "design"];
-            let key = if controller_keys.iter().any(|k| name.starts_with(k)) {
+            let controller_keys = ["q[", "r[", "kinematic_gain", "design"];
+            let actuator_keys = ["max_torque", "stall_torque", "free_speed"];
+            let key = if actuator_keys.contains(&name) {
+                format!("actuator.{name}")
+            } else if controller_keys.iter().any(|k| name.starts_with(k)) {
                 // The design period is the sample period the file's `design` asked for.
                 let name = if name.starts_with("design") {
                     "design"

@@ -41,7 +41,7 @@ fn empty_file_is_the_papers_circle() {
     assert_eq!(scenario.simulation.duration, 15.707963267948966);
     assert_eq!(scenario.simulation.step, 0.001);
     assert_eq!(scenario.simulation.control_period, None);
-    assert_eq!(scenario.simulation.torque_limit, None);
+    assert_eq!(scenario.simulation.actuator, None);
     assert_eq!(scenario.simulation.settling_time, DEFAULT_SETTLING_TIME);
 }
 
@@ -67,8 +67,9 @@ fn explicit_keys_override_defaults_and_integers_are_numbers() {
         r = [5, 6, 7, 8]
         kinematic_gain = [1.0, 2.0, 3.0]
         feedforward = false
-        torque_limit = 1.5
         design = "discrete"
+        [actuator]
+        max_torque = 1.5
         [simulation]
         duration = 2
         step = 0.002
@@ -103,7 +104,10 @@ fn explicit_keys_override_defaults_and_integers_are_numbers() {
     assert!(!settings.feedforward);
     // A discrete design uses the controller's sample period.
     assert_eq!(settings.design, LqrDesign::Discrete { period: 0.006 });
-    assert_eq!(scenario.simulation.torque_limit, Some(1.5));
+    assert_eq!(
+        scenario.simulation.actuator,
+        Some(mecanum_sim::ActuatorLimits::clamp(1.5))
+    );
     assert_eq!(scenario.simulation.control_period, Some(0.006));
 }
 
@@ -211,8 +215,8 @@ fn out_of_range_and_non_finite_values_name_key_value_and_range() {
         "x.toml: key `controller.kinematic_gain[1]` = inf: expected a finite number >= 0"
     );
     assert_eq!(
-        message("[controller]\ntorque_limit = 0\n"),
-        "x.toml: key `controller.torque_limit` = 0.0: expected a finite number > 0"
+        message("[actuator]\nmax_torque = 0\n"),
+        "x.toml: key `actuator.max_torque` = 0.0: expected a finite number > 0"
     );
     assert_eq!(
         message("[initial]\nvelocity = [0.0, -inf, 0.0]\n"),
@@ -309,7 +313,7 @@ fn keys_of_another_kind_name_the_key_and_the_kind() {
     );
     assert_eq!(
         message("[controller]\nkind = \"open-loop\"\ntorque = [0, 0, 0, 0]\nq = [1, 1, 1, 1]\n"),
-        "x.toml: key `controller.q` is not accepted for controller kind \"open-loop\" (its keys: kind, torque_limit, torque)"
+        "x.toml: key `controller.q` is not accepted for controller kind \"open-loop\" (its keys: kind, torque)"
     );
     assert!(
         message("[controller]\ntorque = [0, 0, 0, 0]\n")
@@ -349,14 +353,17 @@ fn heading_must_be_tangent_or_an_angle() {
 #[test]
 fn open_loop_scenarios_keep_their_torques() {
     let scenario = parse(
-        "[controller]\nkind = \"open-loop\"\ntorque = [0.1, -0.1, 0.1, -0.1]\ntorque_limit = 2\n",
+        "[controller]\nkind = \"open-loop\"\ntorque = [0.1, -0.1, 0.1, -0.1]\n[actuator]\nmax_torque = 2\n",
     )
     .expect("valid");
     assert_eq!(
         scenario.controller,
         ControllerSpec::OpenLoop([0.1, -0.1, 0.1, -0.1])
     );
-    assert_eq!(scenario.simulation.torque_limit, Some(2.0));
+    assert_eq!(
+        scenario.simulation.actuator,
+        Some(mecanum_sim::ActuatorLimits::clamp(2.0))
+    );
     let text = scenario
         .with_weights([1.0; 4], [1.0; 4])
         .expect_err("open loop has no weights")
@@ -458,7 +465,10 @@ fn the_other_fixtures_are_valid() {
         file.display()
     );
     assert_eq!(waypoints.simulation.control_period, Some(0.002));
-    assert_eq!(waypoints.simulation.torque_limit, Some(1.5));
+    assert_eq!(
+        waypoints.simulation.actuator,
+        Some(mecanum_sim::ActuatorLimits::clamp(1.5))
+    );
 }
 
 #[test]
@@ -563,9 +573,9 @@ fn simulator_settings_errors_map_to_scenario_keys() {
     assert_eq!(
         key(simulation::sim_setting_error(
             check,
-            error("torque_limit", 0.0)
+            error("max_torque", 0.0)
         )),
-        "controller.torque_limit"
+        "actuator.max_torque"
     );
     assert_eq!(
         key(simulation::sim_setting_error(check, error("step", 0.0))),
@@ -903,4 +913,58 @@ fn integrator_keys_are_checked_and_named() {
         "{text}"
     );
     assert!(parse(&format!("{dp}[controller]\ndesign = \"continuous\"\n")).is_ok());
+}
+
+#[test]
+fn the_old_torque_limit_key_names_its_replacement() {
+    for kind in ["", "kind = \"open-loop\"\ntorque = [0, 0, 0, 0]\n"] {
+        let text = message(&format!("[controller]\n{kind}torque_limit = 1.5\n"));
+        assert_eq!(
+            text,
+            "x.toml: key `controller.torque_limit` is no longer accepted: use \
+             `actuator.max_torque` instead (an [actuator] table with max_torque = 1.5, optional \
+             stall_torque and free_speed, desaturate = \"clamp\" (the old behaviour) or \
+             \"scale\")"
+        );
+    }
+}
+
+#[test]
+fn actuator_tables_are_read_and_checked() {
+    use mecanum_sim::{ActuatorLimits, Desaturate, TorqueSpeedLine};
+    let scenario = parse(
+        "[actuator]\nmax_torque = 2\nstall_torque = 3\nfree_speed = 40\ndesaturate = \"scale\"\n",
+    )
+    .expect("valid");
+    assert_eq!(
+        scenario.simulation.actuator,
+        Some(ActuatorLimits {
+            max_torque: 2.0,
+            torque_speed: Some(TorqueSpeedLine {
+                stall_torque: 3.0,
+                free_speed: 40.0
+            }),
+            desaturate: Desaturate::Scale,
+        })
+    );
+    assert_eq!(
+        message("[actuator]\ndesaturate = \"scale\"\n"),
+        "x.toml: key `actuator.max_torque` is missing: expected the largest torque per wheel, N m (> 0)"
+    );
+    assert!(
+        message("[actuator]\nmax_torque = 1\nstall_torque = 3\n")
+            .starts_with("x.toml: key `actuator.free_speed` is missing")
+    );
+    assert!(
+        message("[actuator]\nmax_torque = 1\nfree_speed = 3\n")
+            .starts_with("x.toml: key `actuator.stall_torque` is missing")
+    );
+    assert_eq!(
+        message("[actuator]\nmax_torque = 1\nstall_torque = 3\nfree_speed = -1\n"),
+        "x.toml: key `actuator.free_speed` = -1.0: expected a finite number > 0"
+    );
+    assert_eq!(
+        message("[actuator]\nmax_torque = 1\ndesaturate = \"cut\"\n"),
+        "x.toml: key `actuator.desaturate` = \"cut\": expected one of \"clamp\", \"scale\""
+    );
 }

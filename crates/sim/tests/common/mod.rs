@@ -66,7 +66,7 @@ pub(crate) fn settings(duration: f64, step: f64) -> SimulationSettings {
         duration,
         step,
         control_period: None,
-        torque_limit: None,
+        actuator: None,
         settling_time: 0.0,
         integrator: mecanum_sim::Integrator::Rk4,
     }

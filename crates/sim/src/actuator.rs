@@ -1,0 +1,246 @@
+//! Actuator limits: a per-wheel torque bound (a constant one, optionally lowered by a DC motor's
+//! torque–speed line) and how a command that exceeds it is brought back within it.
+
+use nalgebra::Vector4;
+
+use crate::error::SimError;
+
+/// How commanded torques beyond their bounds are desaturated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Desaturate {
+    /// Each wheel is clipped to [−bound_i, bound_i] independently (the direction of the body
+    /// force may change). The default.
+    #[default]
+    Clamp,
+    /// All four commands are multiplied by one factor s = min(1, min_i bound_i / |τ_i|) (over
+    /// the wheels with τ_i ≠ 0), so that the ratio of the four torques, hence the direction of
+    /// the body force Jᵀτ, is kept (as WPILib's `MecanumDriveWheelSpeeds.desaturate` does for
+    /// speeds).
+    Scale,
+}
+
+impl Desaturate {
+    /// The scenario spelling: "clamp" or "scale".
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Desaturate::Clamp => "clamp",
+            Desaturate::Scale => "scale",
+        }
+    }
+}
+
+/// A DC motor's torque–speed line: τ_max(φ̇) = τ_stall (1 − |φ̇| / ω_free), clamped to
+/// [0, τ_stall].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TorqueSpeedLine {
+    /// Stall torque τ_stall, N m (finite, > 0).
+    pub stall_torque: f64,
+    /// Free (no-load) speed ω_free, rad/s (finite, > 0).
+    pub free_speed: f64,
+}
+
+impl TorqueSpeedLine {
+    /// The largest torque magnitude at wheel speed `speed` (rad/s), in [0, τ_stall].
+    pub fn bound(&self, speed: f64) -> f64 {
+        (self.stall_torque * (1.0 - speed.abs() / self.free_speed)).clamp(0.0, self.stall_torque)
+    }
+}
+
+/// Per-wheel torque limits of the actuators.
+///
+/// The bound of wheel i is `max_torque`, or min(`max_torque`, τ_max(φ̇_i)) with a
+/// [`TorqueSpeedLine`]; a command is *saturated* on wheel i when |τ_i| > bound_i.
+///
+/// ```
+/// use mecanum_sim::{ActuatorLimits, Desaturate};
+/// use nalgebra::Vector4;
+/// let clamp = ActuatorLimits::clamp(1.0);
+/// let tau = Vector4::new(2.0, 0.5, -3.0, 0.0);
+/// assert_eq!(clamp.apply(&tau, &Vector4::zeros()), Vector4::new(1.0, 0.5, -1.0, 0.0));
+/// let scale = ActuatorLimits { desaturate: Desaturate::Scale, ..clamp };
+/// assert_eq!(scale.apply(&tau, &Vector4::zeros()), tau / 3.0);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ActuatorLimits {
+    /// Largest torque magnitude per wheel, N m (finite, > 0).
+    pub max_torque: f64,
+    /// Optional DC-motor torque–speed line lowering the bound with the wheel's speed.
+    pub torque_speed: Option<TorqueSpeedLine>,
+    /// What happens to a command beyond its bound.
+    pub desaturate: Desaturate,
+}
+
+impl ActuatorLimits {
+    /// A plain per-wheel clamp to [−limit, limit] N m (no torque–speed line).
+    pub const fn clamp(limit: f64) -> Self {
+        Self {
+            max_torque: limit,
+            torque_speed: None,
+            desaturate: Desaturate::Clamp,
+        }
+    }
+
+    /// The bound of each wheel at `wheel_speeds` (rad/s), N m, each in [0, `max_torque`].
+    pub fn bounds(&self, wheel_speeds: &Vector4<f64>) -> Vector4<f64> {
+        match self.torque_speed {
+            None => Vector4::repeat(self.max_torque),
+            Some(line) => wheel_speeds.map(|w| self.max_torque.min(line.bound(w))),
+        }
+    }
+
+    /// The torques applied for the commanded `torques` (N m) at `wheel_speeds` (rad/s): with
+    /// [`Desaturate::Clamp`] each wheel clipped to [−bound_i, bound_i]; with
+    /// [`Desaturate::Scale`] all four multiplied by s = min(1, min_i bound_i / |τ_i|) (and then
+    /// clipped, which only absorbs the rounding of the product). |applied_i| ≤ bound_i always;
+    /// a command within every bound is returned unchanged.
+    pub fn apply(&self, torques: &Vector4<f64>, wheel_speeds: &Vector4<f64>) -> Vector4<f64> {
+        self.apply_with_saturation(torques, wheel_speeds).0
+    }
+
+    /// [`ActuatorLimits::apply`], and for each wheel whether its command was saturated
+    /// (|τ_i| > bound_i).
+    #[inline]
+    pub fn apply_with_saturation(
+        &self,
+        torques: &Vector4<f64>,
+        wheel_speeds: &Vector4<f64>,
+    ) -> (Vector4<f64>, [bool; 4]) {
+        let saturated = |tau: &Vector4<f64>, bounds: &Vector4<f64>| {
+            core::array::from_fn(|i| tau[i].abs() > bounds[i])
+        };
+        if self.torque_speed.is_none() && self.desaturate == Desaturate::Clamp {
+            // The plain clamp, exactly as before actuator limits had more than one field.
+            let l = self.max_torque;
+            let flags = core::array::from_fn(|i| torques[i].abs() > l);
+            return (torques.map(|tau| tau.clamp(-l, l)), flags);
+        }
+        let bounds = self.bounds(wheel_speeds);
+        let flags: [bool; 4] = saturated(torques, &bounds);
+        let clip = |tau: Vector4<f64>| Vector4::from_fn(|i, _| tau[i].clamp(-bounds[i], bounds[i]));
+        match self.desaturate {
+            Desaturate::Clamp => (clip(*torques), flags),
+            Desaturate::Scale => {
+                if !flags.iter().any(|&f| f) {
+                    return (*torques, flags);
+                }
+                let mut s = 1.0f64;
+                for i in 0..4 {
+                    let magnitude = torques[i].abs();
+                    if magnitude > 0.0 {
+                        s = s.min(bounds[i] / magnitude);
+                    }
+                }
+                (clip(*torques * s), flags)
+            }
+        }
+    }
+
+    /// Checks every field against its documented domain.
+    ///
+    /// # Errors
+    /// [`SimError::InvalidSetting`] naming `max_torque`, `stall_torque` or `free_speed`.
+    pub fn validate(&self) -> Result<(), SimError> {
+        let positive = |name, value: f64, expected| {
+            if value.is_finite() && value > 0.0 {
+                Ok(())
+            } else {
+                Err(SimError::InvalidSetting {
+                    name,
+                    value,
+                    expected,
+                })
+            }
+        };
+        positive(
+            "max_torque",
+            self.max_torque,
+            "a finite torque limit > 0 N m",
+        )?;
+        if let Some(line) = self.torque_speed {
+            positive(
+                "stall_torque",
+                line.stall_torque,
+                "a finite stall torque > 0 N m",
+            )?;
+            positive(
+                "free_speed",
+                line.free_speed,
+                "a finite free speed > 0 rad/s",
+            )?;
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn plain_clamp_is_the_old_clamp() {
+        let limits = ActuatorLimits::clamp(1.5);
+        let tau = Vector4::new(2.0, -1.5, -7.25, 0.3);
+        let (applied, flags) = limits.apply_with_saturation(&tau, &Vector4::zeros());
+        assert_eq!(applied, tau.map(|t| t.clamp(-1.5, 1.5)));
+        assert_eq!(flags, [true, false, true, false]);
+    }
+
+    #[test]
+    fn the_line_falls_linearly_to_zero_at_free_speed() {
+        let limits = ActuatorLimits {
+            max_torque: 10.0,
+            torque_speed: Some(TorqueSpeedLine {
+                stall_torque: 2.0,
+                free_speed: 40.0,
+            }),
+            desaturate: Desaturate::Clamp,
+        };
+        let speeds = Vector4::new(0.0, 10.0, -20.0, 40.0);
+        assert_eq!(limits.bounds(&speeds), Vector4::new(2.0, 1.5, 1.0, 0.0));
+        // Beyond the free speed the bound stays at zero; max_torque caps it at low speed.
+        assert_eq!(limits.bounds(&Vector4::repeat(80.0)), Vector4::zeros());
+        let capped = ActuatorLimits {
+            max_torque: 1.2,
+            ..limits
+        };
+        assert_eq!(capped.bounds(&speeds), Vector4::new(1.2, 1.2, 1.0, 0.0));
+        let applied = limits.apply(&Vector4::repeat(-5.0), &speeds);
+        assert_eq!(applied, Vector4::new(-2.0, -1.5, -1.0, 0.0));
+    }
+
+    #[test]
+    fn scale_keeps_the_ratio_and_every_bound() {
+        let limits = ActuatorLimits {
+            max_torque: 1.0,
+            torque_speed: None,
+            desaturate: Desaturate::Scale,
+        };
+        let tau = Vector4::new(3.0, -1.0, 0.5, -4.0);
+        let applied = limits.apply(&tau, &Vector4::zeros());
+        assert!(applied.iter().all(|t| t.abs() <= 1.0));
+        assert_eq!(applied, tau * 0.25);
+        // Within every bound: unchanged.
+        let small = Vector4::new(0.5, -0.9, 1.0, 0.0);
+        assert_eq!(limits.apply(&small, &Vector4::zeros()), small);
+    }
+
+    #[test]
+    fn invalid_fields_are_named() {
+        let name = |l: ActuatorLimits| match l.validate() {
+            Err(SimError::InvalidSetting { name, .. }) => name,
+            other => panic!("{other:?}"),
+        };
+        assert_eq!(name(ActuatorLimits::clamp(0.0)), "max_torque");
+        assert_eq!(name(ActuatorLimits::clamp(f64::INFINITY)), "max_torque");
+        let line = |stall_torque, free_speed| ActuatorLimits {
+            torque_speed: Some(TorqueSpeedLine {
+                stall_torque,
+                free_speed,
+            }),
+            ..ActuatorLimits::clamp(1.0)
+        };
+        assert_eq!(name(line(-1.0, 1.0)), "stall_torque");
+        assert_eq!(name(line(1.0, 0.0)), "free_speed");
+        assert!(line(1.0, 1.0).validate().is_ok());
+    }
+}
