@@ -1,10 +1,10 @@
 //! The hybrid controller's control step from stored gains: no Riccati solve, no scenario.
 //!
-//! [`Gains`] is everything [`HybridLqr`]'s [`Controller::torques`] uses — K, V, the kinematic
+//! [`Gains`] is everything [`HybridLqr`](crate::HybridLqr)'s [`Controller::torques`] uses — K, V, the kinematic
 //! gain K_p, the feed-forward flag, the design model's [`RobotParams`] (the outer loop needs
 //! its r and L = a + b, the feed-forward all of it) and the design's sample period — as a plain
 //! struct of arrays. [`FixedGainLqr::from_gains`] turns it back into a controller whose torques
-//! equal [`HybridLqr`]'s bit for bit: the same operations on the same numbers in the same order.
+//! equal [`HybridLqr`](crate::HybridLqr)'s bit for bit: the same operations on the same numbers in the same order.
 //!
 //! With the `serde` feature `Gains` is `Serialize + Deserialize`; `mecanum design` writes it
 //! (with metadata) as `gains.json`, see `docs/embedding.md`.
@@ -14,11 +14,11 @@ use mecanum_trajectories::Reference;
 use nalgebra::{Matrix4, Vector4};
 
 use crate::control_step::ControlStep;
-use crate::controller::{Controller, HybridLqr, HybridLqrSettings, LqrDesign};
+use crate::controller::Controller;
 use crate::error::SimError;
 use crate::state::PlantState;
 
-/// The data of the hybrid controller's control step, as designed by [`HybridLqr::design`].
+/// The data of the hybrid controller's control step, as designed by [`HybridLqr::design`](crate::HybridLqr::design).
 ///
 /// Matrices are lists of rows; wheel-indexed entries are in the paper's order (FL, FR, RL, RR).
 /// Units: `k` and `v` N m s/rad, `kinematic_gain` 1/s, `sample_period` s, `design_model` SI.
@@ -64,35 +64,6 @@ const KP_NAMES: [&str; 3] = [
 ];
 
 impl Gains {
-    /// Designs the hybrid controller on `design_model` ([`HybridLqr::design`]) and keeps its
-    /// gains.
-    ///
-    /// # Errors
-    /// As [`HybridLqr::design`].
-    pub fn design(design_model: &Robot, settings: &HybridLqrSettings) -> Result<Self, SimError> {
-        let controller = HybridLqr::design(design_model, settings)?;
-        Ok(Self::of(design_model, &controller))
-    }
-
-    /// The gains of `controller`, which must have been designed on `design_model`.
-    pub fn of(design_model: &Robot, controller: &HybridLqr) -> Self {
-        let settings = controller.settings();
-        let rows = |m: &Matrix4<f64>| -> [[f64; 4]; 4] {
-            core::array::from_fn(|i| core::array::from_fn(|j| m[(i, j)]))
-        };
-        Self {
-            k: rows(controller.gain()),
-            v: rows(controller.steady_state_gain()),
-            kinematic_gain: settings.kinematic_gain,
-            feedforward: settings.feedforward,
-            design_model: *design_model.params(),
-            sample_period: match settings.design {
-                LqrDesign::Continuous => None,
-                LqrDesign::Discrete { period } => Some(period),
-            },
-        }
-    }
-
     /// Checks that every entry is finite, K_p ≥ 0, the sample period (if any) > 0; the design
     /// model is checked by [`Robot::new`] in [`FixedGainLqr::from_gains`].
     ///
@@ -135,8 +106,8 @@ impl Gains {
     }
 }
 
-/// The hybrid controller's control step with fixed, stored gains: [`HybridLqr`] without the
-/// design. Its [`Controller::torques`] is the same computation as [`HybridLqr`]'s, so that for
+/// The hybrid controller's control step with fixed, stored gains: [`HybridLqr`](crate::HybridLqr) without the
+/// design. Its [`Controller::torques`] is the same computation as [`HybridLqr`](crate::HybridLqr)'s, so that for
 /// the same [`Gains`] the two return identical torques (bit for bit).
 ///
 /// ```
@@ -187,6 +158,14 @@ impl FixedGainLqr {
         })
     }
 
+    /// The controller of an already built step (how [`HybridLqr`](crate::HybridLqr) holds its design).
+    pub(crate) fn from_step(step: ControlStep, sample_period: Option<f64>) -> Self {
+        Self {
+            step,
+            sample_period,
+        }
+    }
+
     /// The design model (its kinematics map pose-rate commands to wheel speeds).
     pub fn model(&self) -> &Robot {
         self.step.model()
@@ -209,7 +188,7 @@ impl FixedGainLqr {
 }
 
 impl Controller for FixedGainLqr {
-    /// The hybrid control step of [`HybridLqr`]: the same [`ControlStep`].
+    /// The hybrid control step of [`HybridLqr`](crate::HybridLqr): the same [`ControlStep`].
     #[inline]
     fn torques(
         &mut self,
@@ -255,6 +234,8 @@ mod tests {
     use super::*;
     use mecanum_model::ModelVariant;
     use nalgebra::Vector3;
+
+    use crate::controller::{HybridLqr, HybridLqrSettings, LqrDesign};
 
     /// A small deterministic generator (splitmix64), uniform in [−1, 1).
     struct Uniform(u64);

@@ -13,7 +13,7 @@ use mecanum_trajectories::Reference;
 use nalgebra::{Matrix4, Vector4};
 
 use crate::control_step::ControlStep;
-use crate::controller::Controller;
+use crate::controller::{Controller, FixedGainLqr, Gains};
 use crate::error::SimError;
 use crate::state::PlantState;
 
@@ -50,9 +50,9 @@ use crate::state::PlantState;
 /// ```
 #[derive(Debug, Clone)]
 pub struct HybridLqr {
-    /// The control step: the design model (used by the outer loop and the feed-forward), K,
-    /// V, K_p and the feed-forward flag.
-    step: ControlStep,
+    /// The control step (the design model, used by the outer loop and the feed-forward, K, V,
+    /// K_p, the feed-forward flag) and the design's sample period.
+    fixed: FixedGainLqr,
     settings: HybridLqrSettings,
     p: Matrix4<f64>,
     riccati_residual: f64,
@@ -71,13 +71,20 @@ impl HybridLqr {
     pub fn design(design_model: &Robot, settings: &HybridLqrSettings) -> Result<Self, SimError> {
         settings.validate()?;
         let gains = design::design_gains(design_model, settings)?;
+        let sample_period = match settings.design {
+            LqrDesign::Continuous => None,
+            LqrDesign::Discrete { period } => Some(period),
+        };
         Ok(Self {
-            step: ControlStep::new(
-                design_model.clone(),
-                gains.k,
-                gains.v,
-                settings.kinematic_gain.into(),
-                settings.feedforward,
+            fixed: FixedGainLqr::from_step(
+                ControlStep::new(
+                    design_model.clone(),
+                    gains.k,
+                    gains.v,
+                    settings.kinematic_gain.into(),
+                    settings.feedforward,
+                ),
+                sample_period,
             ),
             settings: *settings,
             p: gains.p,
@@ -89,19 +96,19 @@ impl HybridLqr {
     /// K (4×4, N m s/rad): the state-feedback gain of equation 26 (continuous design) or of the
     /// discrete Riccati equation.
     pub fn gain(&self) -> &Matrix4<f64> {
-        self.step.gain()
+        self.fixed.gain()
     }
 
     /// V (4×4, N m s/rad): the steady-state gain of equation 28. With A = 0 it equals K (see
     /// `docs/controller.md`); it is computed by `mecanum_lqr` all the same.
     pub fn steady_state_gain(&self) -> &Matrix4<f64> {
-        self.step.steady_state_gain()
+        self.fixed.steady_state_gain()
     }
 
     /// The control step (what [`FixedGainLqr`](crate::FixedGainLqr) rebuilds from stored
     /// gains, and what a `no_std` build runs).
     pub fn control_step(&self) -> &ControlStep {
-        &self.step
+        self.fixed.control_step()
     }
 
     /// P, the stabilizing solution of the Riccati equation (27, or its discrete counterpart).
@@ -126,6 +133,41 @@ impl HybridLqr {
     }
 }
 
+/// The gains of a design (the hybrid controller's side of [`Gains`]: the stored form lives with
+/// [`FixedGainLqr`], which does not depend on the design).
+impl Gains {
+    /// Designs the hybrid controller on `design_model` ([`HybridLqr::design`]) and keeps its
+    /// gains.
+    ///
+    /// # Errors
+    /// As [`HybridLqr::design`].
+    pub fn design(design_model: &Robot, settings: &HybridLqrSettings) -> Result<Self, SimError> {
+        let controller = HybridLqr::design(design_model, settings)?;
+        Ok(Self::of(design_model, &controller))
+    }
+
+    /// The gains of `controller`, which must have been designed on `design_model`.
+    pub fn of(design_model: &Robot, controller: &HybridLqr) -> Self {
+        let settings = controller.settings();
+        let rows = |m: &Matrix4<f64>| -> [[f64; 4]; 4] {
+            core::array::from_fn(|i| core::array::from_fn(|j| m[(i, j)]))
+        };
+        Self {
+            k: rows(controller.gain()),
+            v: rows(controller.steady_state_gain()),
+            kinematic_gain: settings.kinematic_gain,
+            feedforward: settings.feedforward,
+            design_model: *design_model.params(),
+            sample_period: match settings.design {
+                LqrDesign::Continuous => None,
+                LqrDesign::Discrete { period } => Some(period),
+            },
+        }
+    }
+}
+
+/// The designed controller's control step is the [`FixedGainLqr`] of its gains: one
+/// implementation of the trait for both.
 impl Controller for HybridLqr {
     #[inline]
     fn torques(
@@ -135,36 +177,24 @@ impl Controller for HybridLqr {
         wheel_speeds: &Vector4<f64>,
         reference: &Reference,
     ) -> Vector4<f64> {
-        self.torques_with_heading(t, state, state.q.z.sin_cos(), wheel_speeds, reference)
+        self.fixed.torques(t, state, wheel_speeds, reference)
     }
 
     #[inline]
     fn torques_with_heading(
         &mut self,
-        _t: f64,
+        t: f64,
         state: &PlantState,
         heading: (f64, f64),
         wheel_speeds: &Vector4<f64>,
         reference: &Reference,
     ) -> Vector4<f64> {
-        self.step.torques(
-            &state.q,
-            &state.q_dot,
-            heading,
-            wheel_speeds,
-            (
-                &reference.pose,
-                &reference.velocity,
-                &reference.acceleration,
-            ),
-        )
+        self.fixed
+            .torques_with_heading(t, state, heading, wheel_speeds, reference)
     }
 
     /// The period of a [`LqrDesign::Discrete`] design, `None` for the continuous one.
     fn design_sample_period(&self) -> Option<f64> {
-        match self.settings.design {
-            LqrDesign::Continuous => None,
-            LqrDesign::Discrete { period } => Some(period),
-        }
+        self.fixed.design_sample_period()
     }
 }
