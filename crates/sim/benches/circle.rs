@@ -21,6 +21,29 @@ use mecanum_sim::{
 use mecanum_trajectories::{Circle, Trajectory};
 use nalgebra::Vector4;
 
+/// One lap's objective; a failed run is a broken benchmark.
+#[inline]
+fn lap_objective(
+    robot: &Robot,
+    controller: &mut impl Controller,
+    circle: &Circle,
+    initial: PlantState,
+    settings: &SimulationSettings,
+    recording: Recording,
+) -> f64 {
+    match simulate(
+        robot,
+        controller,
+        circle,
+        black_box(initial),
+        settings,
+        recording,
+    ) {
+        Ok(out) => out.metrics.objective,
+        Err(e) => panic!("{e}"),
+    }
+}
+
 fn circle_lap(c: &mut Criterion) {
     let robot = Robot::paper();
     let circle = Circle::paper();
@@ -46,35 +69,27 @@ fn circle_lap(c: &mut Criterion) {
     ] {
         group.bench_function(name, |b| {
             b.iter(|| {
-                let out = simulate(
+                lap_objective(
                     &robot,
                     &mut controller,
                     &circle,
-                    black_box(initial),
+                    initial,
                     &settings,
                     recording,
-                );
-                match out {
-                    Ok(out) => out.metrics.objective,
-                    Err(e) => panic!("{e}"),
-                }
+                )
             })
         });
     }
     group.bench_function("feedforward", |b| {
         b.iter(|| {
-            let out = simulate(
+            lap_objective(
                 &robot,
                 &mut feedforward,
                 &circle,
-                black_box(initial),
+                initial,
                 &settings,
                 Recording::MetricsOnly,
-            );
-            match out {
-                Ok(out) => out.metrics.objective,
-                Err(e) => panic!("{e}"),
-            }
+            )
         })
     });
     group.finish();
@@ -91,18 +106,14 @@ fn circle_lap(c: &mut Criterion) {
         };
         dp_group.bench_function(name, |b| {
             b.iter(|| {
-                let out = simulate(
+                lap_objective(
                     &robot,
                     &mut controller,
                     &circle,
-                    black_box(initial),
+                    initial,
                     &settings,
                     Recording::MetricsOnly,
-                );
-                match out {
-                    Ok(out) => out.metrics.objective,
-                    Err(e) => panic!("{e}"),
-                }
+                )
             })
         });
     }
