@@ -1,5 +1,6 @@
 //! The error type of the command line: bad input (exit status 2) versus failure at run time
-//! (exit status 1), as the interface contract requires.
+//! (exit status 1), as the interface contract requires. Which library error is which, and the
+//! statuses themselves, are decided in [`crate::exit`].
 
 use std::fmt;
 
@@ -24,14 +25,6 @@ impl CliError {
     /// Builds a run-time error from anything printable.
     pub fn runtime(message: impl Into<String>) -> Self {
         Self::Runtime(message.into())
-    }
-
-    /// The process exit status for this error.
-    pub fn exit_code(&self) -> i32 {
-        match self {
-            Self::Input(_) => 2,
-            Self::Runtime(_) => 1,
-        }
     }
 }
 

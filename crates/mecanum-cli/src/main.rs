@@ -3,7 +3,7 @@
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
-use mecanum::commands;
+use mecanum_cli::{commands, exit};
 
 /// Modelling, LQR control and ant-colony tuning of four-mecanum-wheeled robots.
 #[derive(Debug, Parser)]
@@ -34,14 +34,9 @@ enum Command {
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
-        Err(e) => {
-            // clap prints help and version to stdout with success; usage errors are bad input.
-            let code = if e.use_stderr() { 2 } else { 0 };
-            let _ = e.print();
-            return ExitCode::from(code);
-        }
+        Err(e) => return exit::usage(&e),
     };
-    let result = match &cli.command {
+    exit::finish(match &cli.command {
         Command::Lqr(args) => commands::lqr::run(args),
         Command::Simulate(args) => commands::simulate::run(args),
         Command::Tune(args) => commands::tune::run(args),
@@ -49,12 +44,5 @@ fn main() -> ExitCode {
         Command::CompareTuners(args) => commands::compare_tuners::run(args),
         Command::Design(args) => commands::design::run(args),
         Command::Kinematics(args) => commands::kinematics::run(args),
-    };
-    match result {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("error: {e}");
-            ExitCode::from(u8::try_from(e.exit_code()).unwrap_or(1))
-        }
-    }
+    })
 }

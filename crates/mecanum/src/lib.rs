@@ -1,22 +1,24 @@
 //! # mecanum
 //!
-//! The application layer of the mecanum toolkit: scenario files (TOML), the command-line
-//! subcommands of the `mecanum` binary, and the glue that turns a scenario into a robot model,
-//! a trajectory, a controller and a simulation. The numerical work lives in the crates below:
-//! `mecanum-model`, `mecanum-lqr`, `mecanum-trajectories`, `mecanum-sim` and `mecanum-aco`.
+//! The application layer of the mecanum toolkit, as a library: scenario files (TOML) and the
+//! glue that turns a scenario into a robot model, a trajectory, a controller and a simulation;
+//! the tuning, robustness and tuner-comparison studies; the gains file; output sets written as
+//! transactions. The numerical work lives in the crates below: `mecanum-model`,
+//! `mecanum-lqr`, `mecanum-trajectories`, `mecanum-sim` and `mecanum-aco`.
 //!
-//! The command-line and file contract is documented in `docs/interfaces.md`.
+//! The command line is another crate, `mecanum-cli` (the `mecanum` binary): this one knows
+//! nothing of arguments, progress bars or exit statuses. Each module returns its own typed
+//! error (`scenario::ScenarioError`, `tuning::TuningError`, `output::OutputError`, ...), and
+//! the command line decides what is bad input and what is a failure at run time.
+//!
+//! The file contract is documented in `docs/interfaces.md`.
 
-pub mod cli_error;
-pub mod commands;
 pub mod comparison;
 pub mod design;
 pub mod output;
 pub mod robustness;
 pub mod scenario;
 pub mod tuning;
-
-pub use cli_error::CliError;
 
 /// The README's Rust examples, compiled and run as doc tests so that they stay true.
 #[cfg(doctest)]

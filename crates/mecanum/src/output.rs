@@ -1,20 +1,27 @@
 //! Writing output files: [`OutputSet`], the transaction every command writes its files
 //! through (a private staging directory inside `--out`, a lock, a manifest, and a commit that
-//! replaces the previous set as a whole), and [`write_atomically`] for a single file.
+//! replaces the previous set as a whole; [`OutputSet::begin_file`] for a set of one named
+//! file), and [`write_atomically`] for a single file on its own. Failures are
+//! [`OutputError`]s, by kind.
 //!
 //! The contract (where files go, what is atomic, the lock, the exit statuses) is in
 //! `docs/interfaces.md`, section "Outputs".
 
 mod cleanup;
+mod error;
 mod set;
+mod single;
 
+pub use error::OutputError;
 pub use set::{LOCK_FILE, OutputSet, RESERVED_PREFIX, manifest_name, staging_candidates};
+
+/// The longest file name most file systems accept, in bytes: output file names (and their
+/// manifests) are checked against it before any work.
+pub const MAX_FILE_NAME_BYTES: usize = 255;
 
 use std::fs;
 use std::io::Write;
 use std::path::Path;
-
-use crate::CliError;
 
 /// Writes `contents` to `path` atomically, creating the parent directory if needed: to a new
 /// temporary file beside it (created exclusively, so a symbolic link planted at that name is
@@ -22,11 +29,11 @@ use crate::CliError;
 /// systems). For one file on its own; the commands write through [`OutputSet`].
 ///
 /// # Errors
-/// A [`CliError::Runtime`] naming the path when the directory cannot be created or the file
-/// cannot be written or renamed.
-pub fn write_atomically(path: &Path, contents: &[u8]) -> Result<(), CliError> {
+/// [`OutputError::Write`] naming the path when the directory cannot be created or the file
+/// cannot be written or renamed; [`OutputError::Unusable`] when `path` has no file name.
+pub fn write_atomically(path: &Path, contents: &[u8]) -> Result<(), OutputError> {
     let io_error = |what: &str, e: std::io::Error| {
-        CliError::runtime(format!("cannot {what} {}: {e}", path.display()))
+        OutputError::Write(format!("cannot {what} {}: {e}", path.display()))
     };
     let parent = path
         .parent()
@@ -35,7 +42,7 @@ pub fn write_atomically(path: &Path, contents: &[u8]) -> Result<(), CliError> {
     fs::create_dir_all(parent).map_err(|e| io_error("create the directory of", e))?;
     let file_name = path
         .file_name()
-        .ok_or_else(|| CliError::input(format!("{} is not a file path", path.display())))?;
+        .ok_or_else(|| OutputError::Unusable(format!("{} is not a file path", path.display())))?;
     let mut attempt = 0u32;
     let (temporary, file) = loop {
         let mut temporary_name = std::ffi::OsString::from(".");

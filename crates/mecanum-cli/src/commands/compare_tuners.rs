@@ -12,19 +12,17 @@
 //! arguments exit with status 2 naming them; nothing is written unless the whole study ran.
 //! A progress bar is drawn on stderr only when stderr is a terminal.
 
-use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::time::Instant;
 
-use indicatif::{ProgressBar, ProgressStyle};
-
 use crate::CliError;
-use crate::comparison::{
+use crate::progress::progress_bar;
+use mecanum::comparison::{
     self, ComparisonError, DEFAULT_BUDGET, DEFAULT_COLONY, DEFAULT_SEEDS, RunOutcome,
     StudySettings, TunerMethod, figure, report,
 };
-use crate::output::OutputSet;
-use crate::scenario::Scenario;
+use mecanum::output::OutputSet;
+use mecanum::scenario::Scenario;
 
 /// Arguments of `mecanum compare-tuners`.
 #[derive(Debug, clap::Args)]
@@ -69,24 +67,10 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let mut out = OutputSet::begin(&args.out, "compare-tuners")?;
     let started = Instant::now();
     let runs = settings.methods.len() * settings.seeds.len();
-    let bar = std::io::stderr().is_terminal().then(|| {
-        let bar = ProgressBar::new(runs as u64);
-        if let Ok(style) =
-            ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {pos}/{len} runs, eta {eta}")
-        {
-            bar.set_style(style);
-        }
-        bar
-    });
-    let tick = |_: &RunOutcome| {
-        if let Some(bar) = &bar {
-            bar.inc(1);
-        }
-    };
+    let bar = progress_bar(runs as u64, "runs", None);
+    let tick = |_: &RunOutcome| bar.inc(1);
     let result = comparison::compare_scenarios(&scenarios, &settings, Some(&tick));
-    if let Some(bar) = &bar {
-        bar.finish_and_clear();
-    }
+    bar.finish_and_clear();
     let comparison = result.map_err(option_error)?;
     let wall_time = started.elapsed();
 

@@ -4,7 +4,10 @@
 //! [`mecanum_sim::FixedGainLqr::from_gains`] on the robot (see `docs/embedding.md`).
 //!
 //! A scenario that cannot be read, is not a `hybrid-lqr` scenario or cannot be designed exits
-//! with status 2; an unwritable output with status 1. The file is written atomically.
+//! with status 2, and so does an unusable `--out` (a directory, or under a file); an output
+//! that cannot be written exits with status 1. The file is one output set ([`OutputSet`]):
+//! its directory is locked before the design, the file is written into a staging directory
+//! and put in place by a rename, with a manifest of its own.
 
 use std::path::PathBuf;
 
@@ -12,9 +15,9 @@ use mecanum_model::Robot;
 use mecanum_sim::Gains;
 
 use crate::CliError;
-use crate::design::GainsFile;
-use crate::output::write_atomically;
-use crate::scenario::{ControllerSpec, Scenario, ScenarioRunError};
+use mecanum::design::GainsFile;
+use mecanum::output::OutputSet;
+use mecanum::scenario::{ControllerSpec, Scenario, ScenarioRunError};
 
 /// Arguments of `mecanum design`.
 #[derive(Debug, clap::Args)]
@@ -53,14 +56,18 @@ pub fn design_gains(scenario: &Scenario) -> Result<Gains, CliError> {
 /// Runs `mecanum design`.
 ///
 /// # Errors
-/// As [`design_gains`]; [`CliError::Runtime`] when the file cannot be written.
+/// As [`design_gains`]; [`CliError::Input`] for an unusable `--out`; [`CliError::Runtime`]
+/// when another run holds the lock of its directory or the file cannot be written.
 pub fn run(args: &Args) -> Result<(), CliError> {
     let scenario = Scenario::from_toml_path(&args.scenario)?;
+    // Refuse an unusable or busy output location before the design, not after.
+    let (mut files, name) = OutputSet::begin_file(&args.out, "design")?;
     let gains = design_gains(&scenario)?;
     let text = GainsFile::new(gains, &scenario.source, &scenario.name)
         .to_json()
         .map_err(|e| CliError::runtime(format!("cannot encode the gains: {e}")))?;
-    write_atomically(&args.out, text.as_bytes())?;
+    files.write(&name, text.as_bytes())?;
+    files.commit()?;
     let diagonal: Vec<String> = (0..4).map(|i| format!("{:.6}", gains.k[i][i])).collect();
     println!(
         "scenario {} ({}): K diagonal [{}] N m s/rad, feed-forward {}, {} design",

@@ -11,8 +11,8 @@ use mecanum_model::{Robot, null_direction};
 use nalgebra::{Vector3, Vector4};
 
 use crate::CliError;
-use crate::design::{PAPER_WHEEL_ORDER, ROS2_WHEEL_ORDER_NAMES};
-use crate::scenario::Scenario;
+use mecanum::design::{PAPER_WHEEL_ORDER, ROS2_WHEEL_ORDER_NAMES};
+use mecanum::scenario::Scenario;
 
 /// Arguments of `mecanum kinematics`.
 #[derive(Debug, clap::Args)]

@@ -1,5 +1,6 @@
 //! One module per subcommand of the `mecanum` binary; each exposes its clap arguments and a
-//! `run` function that returns a [`crate::CliError`] instead of exiting.
+//! `run` function that returns a [`crate::CliError`] instead of exiting (its exit status is
+//! decided in [`crate::exit`]).
 
 pub mod compare_tuners;
 pub mod design;

@@ -12,18 +12,16 @@
 //! A malformed scenario or study exits with status 2; nothing is written before every run has
 //! finished, and then the files replace the previous run's set together ([`OutputSet`]).
 
-use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::time::Instant;
 
-use indicatif::{ProgressBar, ProgressStyle};
-
 use crate::CliError;
-use crate::output::OutputSet;
-use crate::robustness::{
-    OutputError, Study, run_study, sampled_data_comparison, sampled_data_files, study_files,
+use crate::progress::progress_bar;
+use mecanum::output::{MAX_FILE_NAME_BYTES, OutputSet};
+use mecanum::robustness::{
+    Study, run_study, sampled_data_comparison, sampled_data_files, study_files,
 };
-use crate::scenario::Scenario;
+use mecanum::scenario::Scenario;
 
 /// Arguments of `mecanum robustness`.
 #[derive(Debug, clap::Args)]
@@ -76,17 +74,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let mut out = OutputSet::begin(&args.out, "robustness")?;
 
     let total = study.total_runs() as u64;
-    let bar = if std::io::stderr().is_terminal() {
-        let bar = ProgressBar::new(total);
-        if let Ok(style) = ProgressStyle::with_template(
-            "{elapsed_precise} [{bar:40}] {pos}/{len} runs ({eta} left)",
-        ) {
-            bar.set_style(style.progress_chars("=> "));
-        }
-        bar
-    } else {
-        ProgressBar::hidden()
-    };
+    let bar = progress_bar(total, "runs", None);
     let started = Instant::now();
     let result = run_study(&scenario, &study, &|| bar.inc(1))?;
     let elapsed = started.elapsed().as_secs_f64();
@@ -114,10 +102,9 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     };
 
     // Everything is computed (and every figure drawn) before the first file is written.
-    let render = |e: OutputError| CliError::runtime(e.to_string());
-    let mut files = study_files(&result).map_err(render)?;
+    let mut files = study_files(&result)?;
     if let Some(comparison) = &sampled {
-        files.extend(sampled_data_files(comparison).map_err(render)?);
+        files.extend(sampled_data_files(comparison)?);
     }
     // One set: the previous run's files (stale envelope-*.svg, sampled_data.* included) are
     // replaced as a whole.
@@ -133,9 +120,6 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     println!("wrote {} files to {}", files.len(), args.out.display());
     Ok(())
 }
-
-/// The longest file name most file systems accept, in bytes.
-const MAX_FILE_NAME_BYTES: usize = 255;
 
 /// Each configuration names a file `envelope-<name>.svg`: refuse, before any run, a name too
 /// long for a file name (bad input naming the key).

@@ -10,9 +10,9 @@ use std::path::PathBuf;
 use mecanum_sim::{Metrics, Recording};
 
 use crate::CliError;
-use crate::output::OutputSet;
-use crate::scenario::Scenario;
-use crate::scenario::report::{summary_json, write_log_csv};
+use mecanum::output::OutputSet;
+use mecanum::scenario::Scenario;
+use mecanum::scenario::report::{summary_json, write_log_csv};
 
 /// Most integration steps `mecanum simulate` logs: 5·10⁶ rows (5000 s at 1 ms) hold about
 /// 1 GB in memory and write a 2 GB CSV (streamed from the log, not built as text). Longer runs are refused before they start, as bad input,

@@ -14,18 +14,17 @@
 //! fails or an output file cannot be written. `--out` is checked and locked before the search;
 //! both files are put in place together ([`OutputSet`]) only after it succeeded.
 
-use std::io::IsTerminal;
 use std::path::PathBuf;
 
 use clap::builder::RangedU64ValueParser;
-use indicatif::{ProgressBar, ProgressStyle};
 use mecanum_aco::{IterationRecord, Method};
 
 use crate::CliError;
-use crate::output::OutputSet;
-use crate::scenario::Scenario;
-use crate::tuning::report::{best_json, history_csv};
-use crate::tuning::{
+use crate::progress::progress_bar;
+use mecanum::output::OutputSet;
+use mecanum::scenario::Scenario;
+use mecanum::tuning::report::{best_json, history_csv};
+use mecanum::tuning::{
     DEFAULT_EFFORT_WEIGHT, DEFAULT_SEED, OBJECTIVE_NAMES, Objective, TuningError, TuningResult,
     TuningSettings, tune,
 };
@@ -191,23 +190,19 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     // Refuse a horizon that does not fit a scenario before the search, naming --horizon.
     if let Some(horizon) = settings.horizon {
         for scenario in &scenarios {
-            crate::tuning::with_horizon(scenario, horizon).map_err(option_error)?;
+            mecanum::tuning::with_horizon(scenario, horizon).map_err(option_error)?;
         }
     }
     // Refuse an unusable or busy output directory before a search that may take minutes.
     let mut files = OutputSet::begin(&args.out, "tune")?;
-    let result = if std::io::stderr().is_terminal() {
-        let bar = progress_bar(budget);
-        let mut update = |record: &IterationRecord| {
-            bar.set_position(record.evaluations as u64);
-            bar.set_message(format!("{:.4e}", record.best_cost));
-        };
-        let result = tune(&scenarios, &settings, Some(&mut update));
-        bar.finish_and_clear();
-        result.map_err(option_error)?
-    } else {
-        tune(&scenarios, &settings, None).map_err(option_error)?
+    let bar = progress_bar(budget as u64, "runs", Some("best"));
+    let mut update = |record: &IterationRecord| {
+        bar.set_position(record.evaluations as u64);
+        bar.set_message(format!("{:.4e}", record.best_cost));
     };
+    let result = tune(&scenarios, &settings, Some(&mut update));
+    bar.finish_and_clear();
+    let result = result.map_err(option_error)?;
     let best_path = files.path("best.json");
     let history_path = files.path("history.csv");
     let best = best_json(&result)
@@ -223,19 +218,6 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         history_path.display()
     );
     Ok(())
-}
-
-/// A progress bar over the evaluation budget, on standard error (kept under 80 columns for
-/// the paper's budget, so that it does not wrap on a default terminal).
-fn progress_bar(budget: usize) -> ProgressBar {
-    let bar = ProgressBar::new(budget as u64);
-    // The template is a constant; should indicatif reject it, keep its default style.
-    if let Ok(style) = ProgressStyle::with_template(
-        "{elapsed_precise} [{bar:20}] {pos}/{len} runs, ETA {eta}, best {msg}",
-    ) {
-        bar.set_style(style.progress_chars("=> "));
-    }
-    bar
 }
 
 /// The one-line result printed on standard output.

@@ -2,7 +2,6 @@
 
 use mecanum_aco::AcoError;
 
-use crate::CliError;
 use crate::tuning::TuningError;
 
 /// The error of [`crate::comparison::compare_tuners`] and its helpers.
@@ -47,16 +46,4 @@ pub enum ComparisonError {
         /// Why the first candidate failed.
         first_failure: String,
     },
-}
-
-impl From<ComparisonError> for CliError {
-    /// A run without any successful candidate is a failure at run time (exit status 1);
-    /// everything else comes from the arguments or scenario files (exit status 2).
-    fn from(error: ComparisonError) -> Self {
-        match error {
-            ComparisonError::AllCandidatesFailed { .. } => CliError::runtime(error.to_string()),
-            ComparisonError::Tuning(e) => e.into(),
-            _ => CliError::input(error.to_string()),
-        }
-    }
 }

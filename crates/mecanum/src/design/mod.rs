@@ -22,7 +22,9 @@ use mecanum_sim::{Gains, SimError};
 use serde::Serialize;
 use serde_json::{Map, Value};
 
-use crate::CliError;
+mod error;
+
+pub use error::GainsFileError;
 
 /// The value of the `format` key: the name and the version of this file layout.
 pub const GAINS_FORMAT: &str = "mecanum-gains/1";
@@ -164,12 +166,12 @@ impl GainsFile {
 /// Reads a gains file.
 ///
 /// # Errors
-/// [`CliError::Input`] naming the file (and the key at fault) when it cannot be read or is
+/// [`GainsFileError`] naming the file (and the key at fault) when it cannot be read or is
 /// not a valid gains file.
-pub fn read_gains_file(path: &Path) -> Result<Gains, CliError> {
+pub fn read_gains_file(path: &Path) -> Result<Gains, GainsFileError> {
     let name = path.display().to_string();
     let text = std::fs::read_to_string(path)
-        .map_err(|e| CliError::input(format!("{name}: cannot read the gains file: {e}")))?;
+        .map_err(|e| GainsFileError(format!("{name}: cannot read the gains file: {e}")))?;
     read_gains_str(&text, &name)
 }
 
@@ -178,19 +180,19 @@ pub fn read_gains_file(path: &Path) -> Result<Gains, CliError> {
 /// [`mecanum_sim::FixedGainLqr::from_gains`]'s checks (finite entries, a valid design model).
 ///
 /// # Errors
-/// [`CliError::Input`] naming `source` and the key: invalid JSON, an unknown or missing key,
+/// [`GainsFileError`] naming `source` and the key: invalid JSON, an unknown or missing key,
 /// a wrong type or shape, a non-finite gain, an invalid design-model parameter.
-pub fn read_gains_str(text: &str, source: &str) -> Result<Gains, CliError> {
-    let bad = |key: &str, why: String| CliError::input(format!("{source}: key `{key}`: {why}"));
+pub fn read_gains_str(text: &str, source: &str) -> Result<Gains, GainsFileError> {
+    let bad = |key: &str, why: String| GainsFileError(format!("{source}: key `{key}`: {why}"));
     let value: Value = serde_json::from_str(text)
-        .map_err(|e| CliError::input(format!("{source}: not valid JSON: {e}")))?;
+        .map_err(|e| GainsFileError(format!("{source}: not valid JSON: {e}")))?;
     let Value::Object(object) = value else {
-        return Err(CliError::input(format!(
+        return Err(GainsFileError(format!(
             "{source}: expected a JSON object (a gains file written by `mecanum design`)"
         )));
     };
     if let Some(key) = object.keys().find(|k| !GAINS_KEYS.contains(&k.as_str())) {
-        return Err(CliError::input(format!(
+        return Err(GainsFileError(format!(
             "{source}: unknown key `{key}` (expected {})",
             GAINS_KEYS.join(", ")
         )));
@@ -256,8 +258,8 @@ pub fn read_gains_str(text: &str, source: &str) -> Result<Gains, CliError> {
     Ok(gains)
 }
 
-fn missing(source: &str, key: &str, expected: &str) -> CliError {
-    CliError::input(format!("{source}: missing key `{key}` ({expected})"))
+fn missing(source: &str, key: &str, expected: &str) -> GainsFileError {
+    GainsFileError(format!("{source}: missing key `{key}` ({expected})"))
 }
 
 /// One required key, deserialized; a missing key (but `sample_period` may be null) and a
@@ -267,12 +269,12 @@ fn field<T: serde::de::DeserializeOwned>(
     source: &str,
     key: &str,
     expected: &str,
-) -> Result<T, CliError> {
+) -> Result<T, GainsFileError> {
     let value = object
         .get(key)
         .ok_or_else(|| missing(source, key, expected))?;
     serde_json::from_value(value.clone()).map_err(|e| {
-        CliError::input(format!(
+        GainsFileError(format!(
             "{source}: key `{key}`: expected {expected}, found {}: {e}",
             short(value)
         ))
@@ -289,29 +291,29 @@ fn short(value: &Value) -> String {
     }
 }
 
-fn sim_error(source: &str, error: SimError) -> CliError {
+fn sim_error(source: &str, error: SimError) -> GainsFileError {
     match error {
         SimError::InvalidSetting {
             name,
             value,
             expected,
-        } => CliError::input(format!(
+        } => GainsFileError(format!(
             "{source}: key `{name}` = {value}: expected {expected}"
         )),
-        other => CliError::input(format!("{source}: {other}")),
+        other => GainsFileError(format!("{source}: {other}")),
     }
 }
 
-fn model_error(source: &str, error: ModelError) -> CliError {
+fn model_error(source: &str, error: ModelError) -> GainsFileError {
     match error {
         ModelError::InvalidParameter {
             name,
             value,
             expected,
-        } => CliError::input(format!(
+        } => GainsFileError(format!(
             "{source}: key `design_model.{name}` = {value}: expected {expected}"
         )),
-        other => CliError::input(format!("{source}: key `design_model`: {other}")),
+        other => GainsFileError(format!("{source}: key `design_model`: {other}")),
     }
 }
 

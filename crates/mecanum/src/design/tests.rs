@@ -17,7 +17,7 @@ fn text_of(gains: Gains) -> String {
 
 fn error_of(text: &str) -> String {
     match read_gains_str(text, "gains.json") {
-        Err(e @ CliError::Input(_)) => e.to_string(),
+        Err(GainsFileError(message)) => message,
         other => panic!("expected an input error, got {other:?}"),
     }
 }

@@ -6,8 +6,8 @@ use std::io::{self, Read, Write};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 
+use super::OutputError;
 use super::cleanup::{self, Pending};
-use crate::CliError;
 
 /// The lock file every command creates in `--out` before its work and removes when it ends.
 pub const LOCK_FILE: &str = ".mecanum.lock";
@@ -39,7 +39,8 @@ static NEXT_ID: AtomicU64 = AtomicU64::new(0);
 #[derive(Debug)]
 pub struct OutputSet {
     out: PathBuf,
-    command: String,
+    /// The manifest's file name in `out` (see [`manifest_name`]).
+    manifest: String,
     pending: Pending,
     files: Vec<String>,
     finished: bool,
@@ -50,10 +51,20 @@ impl OutputSet {
     /// fresh staging directory in it for the files of `command` (`simulate`, `tune`, ...).
     ///
     /// # Errors
-    /// [`CliError::Input`] (exit 2) when `out` exists and is not a directory, is a dangling
-    /// symbolic link, or cannot be created or written in; [`CliError::Runtime`] (exit 1) when
+    /// [`OutputError::Unusable`] when `out` exists and is not a directory, is a dangling
+    /// symbolic link, or cannot be created or written in; [`OutputError::Busy`] when
     /// another run holds the lock.
-    pub fn begin(out: &Path, command: &str) -> Result<Self, CliError> {
+    pub fn begin(out: &Path, command: &str) -> Result<Self, OutputError> {
+        Self::begin_with_manifest(out, command, manifest_name(command))
+    }
+
+    /// [`OutputSet::begin`] with the manifest file `manifest` (a plain name in `out`), for a
+    /// command whose set is one file the user names ([`OutputSet::begin_file`]).
+    pub(super) fn begin_with_manifest(
+        out: &Path,
+        command: &str,
+        manifest: String,
+    ) -> Result<Self, OutputError> {
         cleanup::install_signal_handler();
         check_out(out)?;
         let mut registry = cleanup::registry();
@@ -80,7 +91,7 @@ impl OutputSet {
         registry.push(pending.clone());
         Ok(Self {
             out: out.to_path_buf(),
-            command: command.to_owned(),
+            manifest,
             pending,
             files: Vec::new(),
             finished: false,
@@ -106,9 +117,9 @@ impl OutputSet {
     /// changes before [`OutputSet::commit`]).
     ///
     /// # Errors
-    /// [`CliError::Runtime`] naming the file when `name` is not a plain file name, is given
+    /// [`OutputError::Write`] naming the file when `name` is not a plain file name, is given
     /// twice, or cannot be written (a full disk, a name too long for the file system).
-    pub fn write(&mut self, name: &str, contents: &[u8]) -> Result<(), CliError> {
+    pub fn write(&mut self, name: &str, contents: &[u8]) -> Result<(), OutputError> {
         self.write_with(name, |file| file.write_all(contents))
     }
 
@@ -121,11 +132,11 @@ impl OutputSet {
         &mut self,
         name: &str,
         fill: impl FnOnce(&mut io::BufWriter<fs::File>) -> io::Result<()>,
-    ) -> Result<(), CliError> {
+    ) -> Result<(), OutputError> {
         check_name(name)
-            .map_err(|m| CliError::runtime(format!("{}: {m}", self.path(name).display())))?;
+            .map_err(|m| OutputError::Write(format!("{}: {m}", self.path(name).display())))?;
         if self.files.iter().any(|f| f == name) {
-            return Err(CliError::runtime(format!(
+            return Err(OutputError::Write(format!(
                 "{}: written twice in one output set",
                 self.path(name).display()
             )));
@@ -139,7 +150,7 @@ impl OutputSet {
         &self,
         name: &str,
         fill: impl FnOnce(&mut io::BufWriter<fs::File>) -> io::Result<()>,
-    ) -> Result<(), CliError> {
+    ) -> Result<(), OutputError> {
         let staged = self.pending.staging.join(name);
         let file = {
             // Creating under the registry's lock: a signal handler removing the staging
@@ -154,7 +165,7 @@ impl OutputSet {
         });
         result.map_err(|e| {
             let _ = fs::remove_file(&staged);
-            CliError::runtime(format!(
+            OutputError::Write(format!(
                 "cannot write {}: {e}; the previous files in {} are unchanged",
                 self.path(name).display(),
                 self.out.display()
@@ -167,10 +178,10 @@ impl OutputSet {
     /// and the lock are removed. Returns the files' final paths, in the order written.
     ///
     /// # Errors
-    /// [`CliError::Runtime`] when a file cannot be put in place (the previous set is then
+    /// [`OutputError::Write`] when a file cannot be put in place (the previous set is then
     /// restored) or a file name of the set is a directory in `--out`.
-    pub fn commit(mut self) -> Result<Vec<PathBuf>, CliError> {
-        let manifest = manifest_name(&self.command);
+    pub fn commit(mut self) -> Result<Vec<PathBuf>, OutputError> {
+        let manifest = self.manifest.clone();
         let mut list = String::new();
         for name in &self.files {
             list.push_str(name);
@@ -197,7 +208,7 @@ impl OutputSet {
     }
 
     /// The renames of [`OutputSet::commit`], undone in reverse order on the first error.
-    fn swap(&self, manifest: &str) -> Result<(), CliError> {
+    fn swap(&self, manifest: &str) -> Result<(), OutputError> {
         let out = &self.out;
         let staging = &self.pending.staging;
         let old = read_manifest(&out.join(manifest));
@@ -214,7 +225,7 @@ impl OutputSet {
             .collect();
         for name in new.iter().chain(&stale) {
             if fs::symlink_metadata(out.join(name)).is_ok_and(|m| m.is_dir()) {
-                return Err(CliError::runtime(format!(
+                return Err(OutputError::Write(format!(
                     "cannot replace {}: it is a directory; nothing in {} was changed",
                     out.join(name).display(),
                     out.display()
@@ -222,7 +233,7 @@ impl OutputSet {
             }
         }
         let previous = create_private_dir(out, PREVIOUS_PREFIX).map_err(|e| {
-            CliError::runtime(format!(
+            OutputError::Write(format!(
                 "cannot put the files in place in {}: {e}; nothing was changed",
                 out.display()
             ))
@@ -237,7 +248,7 @@ impl OutputSet {
             let _ = dir.sync_all();
         }
         result.map_err(|(name, e)| {
-            CliError::runtime(format!(
+            OutputError::Write(format!(
                 "cannot put {} in place: {e}; the previous files in {} were restored",
                 out.join(name).display(),
                 out.display()
@@ -336,7 +347,7 @@ fn read_manifest(path: &Path) -> Vec<String> {
 }
 
 /// A file name of a set: one plain path component, not reserved.
-fn check_name(name: &str) -> Result<(), String> {
+pub(super) fn check_name(name: &str) -> Result<(), String> {
     if name.is_empty()
         || name == "."
         || name == ".."
@@ -352,7 +363,7 @@ fn check_name(name: &str) -> Result<(), String> {
 }
 
 /// `--out` must be a directory, a symbolic link to one, or missing.
-fn check_out(out: &Path) -> Result<(), CliError> {
+fn check_out(out: &Path) -> Result<(), OutputError> {
     let shown = out.display();
     let expected = "expected a directory (created if missing)";
     match fs::symlink_metadata(out) {
@@ -362,29 +373,35 @@ fn check_out(out: &Path) -> Result<(), CliError> {
                 .unwrap_or_else(|_| "?".to_owned());
             match fs::metadata(out) {
                 Ok(meta) if meta.is_dir() => Ok(()),
-                Ok(_) => Err(CliError::input(format!(
+                Ok(_) => Err(OutputError::Unusable(format!(
                     "--out {shown}: is a symbolic link to {target}, which is not a directory; \
                      {expected}"
                 ))),
-                Err(e) if e.kind() == io::ErrorKind::NotFound => Err(CliError::input(format!(
-                    "--out {shown}: is a dangling symbolic link (to {target}, which does not \
+                Err(e) if e.kind() == io::ErrorKind::NotFound => {
+                    Err(OutputError::Unusable(format!(
+                        "--out {shown}: is a dangling symbolic link (to {target}, which does not \
                      exist); {expected}: remove the link or create its target"
+                    )))
+                }
+                Err(e) => Err(OutputError::Unusable(format!(
+                    "--out {shown}: {e}; {expected}"
                 ))),
-                Err(e) => Err(CliError::input(format!("--out {shown}: {e}; {expected}"))),
             }
         }
         Ok(meta) if meta.is_dir() => Ok(()),
-        Ok(_) => Err(CliError::input(format!(
+        Ok(_) => Err(OutputError::Unusable(format!(
             "--out {shown}: exists and is not a directory; {expected}"
         ))),
         Err(e) if e.kind() == io::ErrorKind::NotFound => Ok(()),
-        Err(e) => Err(CliError::input(format!("--out {shown}: {e}; {expected}"))),
+        Err(e) => Err(OutputError::Unusable(format!(
+            "--out {shown}: {e}; {expected}"
+        ))),
     }
 }
 
 /// Creates `out` and its missing ancestors, one `create_dir` each; returns those it created,
 /// outermost first (removed again if the run fails).
-fn create_missing(out: &Path) -> Result<Vec<PathBuf>, CliError> {
+fn create_missing(out: &Path) -> Result<Vec<PathBuf>, OutputError> {
     let mut missing = Vec::new();
     let mut dir = out;
     loop {
@@ -409,7 +426,7 @@ fn create_missing(out: &Path) -> Result<Vec<PathBuf>, CliError> {
                 for dir in created.iter().rev() {
                     let _ = fs::remove_dir(dir);
                 }
-                return Err(CliError::input(format!(
+                return Err(OutputError::Unusable(format!(
                     "--out {}: cannot create the directory {}: {e}; expected a writable \
                      location",
                     out.display(),
@@ -421,8 +438,8 @@ fn create_missing(out: &Path) -> Result<Vec<PathBuf>, CliError> {
     Ok(created)
 }
 
-fn unwritable(out: &Path, e: &io::Error) -> CliError {
-    CliError::input(format!(
+fn unwritable(out: &Path, e: &io::Error) -> OutputError {
+    OutputError::Unusable(format!(
         "--out {}: cannot write in it ({e}); expected a writable directory",
         out.display()
     ))
@@ -440,7 +457,7 @@ fn create_lock(lock: &Path, command: &str) -> io::Result<()> {
     Ok(())
 }
 
-fn lock_error(out: &Path, lock: &Path, e: io::Error) -> CliError {
+fn lock_error(out: &Path, lock: &Path, e: io::Error) -> OutputError {
     if e.kind() != io::ErrorKind::AlreadyExists {
         return unwritable(out, &e);
     }
@@ -456,7 +473,7 @@ fn lock_error(out: &Path, lock: &Path, e: io::Error) -> CliError {
         }
         _ => "not a file mecanum made".to_owned(),
     };
-    CliError::runtime(format!(
+    OutputError::Busy(format!(
         "--out {}: another run is writing there ({} exists, {holder}); wait for it to \
          finish, or remove that file if no mecanum run is using this directory",
         out.display(),

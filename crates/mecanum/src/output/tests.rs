@@ -29,14 +29,14 @@ fn writes_whole_file_and_leaves_no_temporary() {
 }
 
 #[test]
-fn unwritable_target_is_a_runtime_error_naming_the_path() {
+fn unwritable_target_is_a_write_error_naming_the_path() {
     let dir = tempfile::tempdir().expect("temporary directory");
     // A directory cannot be replaced by a file.
     let target = dir.path().join("taken");
     fs::create_dir(&target).expect("mkdir");
     let error = write_atomically(&target, b"x").expect_err("must fail");
     assert!(
-        matches!(error, CliError::Runtime(ref m) if m.contains("taken")),
+        matches!(error, OutputError::Write(ref m) if m.contains("taken")),
         "{error}"
     );
 }
@@ -60,7 +60,7 @@ fn write_atomically_never_writes_through_a_planted_link() {
 }
 
 /// Commits `files` as `command`'s set in `out`.
-fn commit(out: &Path, command: &str, files: &[(&str, &str)]) -> Result<(), CliError> {
+fn commit(out: &Path, command: &str, files: &[(&str, &str)]) -> Result<(), OutputError> {
     let mut set = OutputSet::begin(out, command)?;
     for (name, contents) in files {
         set.write(name, contents.as_bytes())?;
@@ -103,7 +103,7 @@ fn a_failure_midway_leaves_the_previous_set_and_no_temporary() {
     // A name too long for the file system, after one good file.
     let long = format!("{}.svg", "n".repeat(300));
     let error = commit(&out, "study", &[("a.txt", "new a"), (&long, "x")]).expect_err("too long");
-    assert!(matches!(error, CliError::Runtime(_)), "{error}");
+    assert!(matches!(error, OutputError::Write(_)), "{error}");
     assert_eq!(names(&out), before);
     assert_eq!(fs::read_to_string(out.join("a.txt")).expect("a"), "old a");
     // A target that is a directory: refused at the commit, nothing replaced.
@@ -136,7 +136,7 @@ fn a_second_run_on_a_locked_directory_fails_naming_the_lock() {
     let first = OutputSet::begin(&out, "study").expect("begin");
     let error = OutputSet::begin(&out, "other").expect_err("locked");
     assert!(
-        matches!(error, CliError::Runtime(ref m) if m.contains(LOCK_FILE) && m.contains("mecanum study")),
+        matches!(error, OutputError::Busy(ref m) if m.contains(LOCK_FILE) && m.contains("mecanum study")),
         "{error}"
     );
     drop(first);
@@ -183,18 +183,18 @@ fn out_must_be_a_directory_or_missing() {
     fs::write(&file, "x").expect("file");
     let error = OutputSet::begin(&file, "study").expect_err("a file");
     assert!(
-        matches!(error, CliError::Input(ref m) if m.contains("not a directory")),
+        matches!(error, OutputError::Unusable(ref m) if m.contains("not a directory")),
         "{error}"
     );
     let error = OutputSet::begin(&file.join("sub"), "study").expect_err("under a file");
-    assert!(matches!(error, CliError::Input(_)), "{error}");
+    assert!(matches!(error, OutputError::Unusable(_)), "{error}");
     #[cfg(unix)]
     {
         let link = dir.path().join("dangling");
         std::os::unix::fs::symlink(dir.path().join("nowhere"), &link).expect("link");
         let error = OutputSet::begin(&link, "study").expect_err("dangling");
         assert!(
-            matches!(error, CliError::Input(ref m) if m.contains("dangling")),
+            matches!(error, OutputError::Unusable(ref m) if m.contains("dangling")),
             "{error}"
         );
         assert!(!dir.path().join("nowhere").exists());

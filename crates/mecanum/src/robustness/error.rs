@@ -3,8 +3,6 @@
 
 use mecanum_sim::SimError;
 
-use crate::CliError;
-
 /// A study file that cannot be read, parsed or validated. Always bad input (exit status 2).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum StudyError {
@@ -60,12 +58,6 @@ pub enum StudyError {
     },
 }
 
-impl From<StudyError> for CliError {
-    fn from(error: StudyError) -> Self {
-        CliError::input(error.to_string())
-    }
-}
-
 /// A study that was valid on paper but cannot be run on the given scenario.
 #[derive(Debug, thiserror::Error)]
 pub enum RobustnessError {
@@ -104,15 +96,4 @@ pub enum RobustnessError {
         /// The model's reason.
         error: mecanum_model::ModelError,
     },
-}
-
-impl From<RobustnessError> for CliError {
-    /// Every failure before the runs start is caused by the scenario or the study file (bad
-    /// input, exit status 2); a perturbed plant the model rejects is a failure at run time.
-    fn from(error: RobustnessError) -> Self {
-        match error {
-            RobustnessError::Plant { .. } => CliError::runtime(error.to_string()),
-            _ => CliError::input(error.to_string()),
-        }
-    }
 }

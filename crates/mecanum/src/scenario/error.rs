@@ -3,8 +3,6 @@
 
 use mecanum_sim::SimError;
 
-use crate::CliError;
-
 /// A scenario file that cannot be read, parsed or validated. Always bad input (exit status 2).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ScenarioError {
@@ -117,12 +115,6 @@ pub enum ScenarioError {
     },
 }
 
-impl From<ScenarioError> for CliError {
-    fn from(error: ScenarioError) -> Self {
-        CliError::input(error.to_string())
-    }
-}
-
 /// A scenario that was valid on paper but failed when run.
 #[derive(Debug, thiserror::Error)]
 #[error("{file}: {}{error}", keys_at_fault(error))]
@@ -152,17 +144,5 @@ impl ScenarioRunError {
     /// by settings the simulator rejected before starting.
     pub fn is_divergence(&self) -> bool {
         matches!(self.error, SimError::Diverged { .. })
-    }
-}
-
-impl From<ScenarioRunError> for CliError {
-    /// Divergence is a failure at run time (exit status 1); a rejected setting or a failed LQR
-    /// design is caused by the scenario's values, hence bad input (exit status 2).
-    fn from(error: ScenarioRunError) -> Self {
-        if error.is_divergence() {
-            CliError::runtime(error.to_string())
-        } else {
-            CliError::input(error.to_string())
-        }
     }
 }

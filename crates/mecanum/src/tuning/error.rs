@@ -3,8 +3,6 @@
 
 use mecanum_aco::AcoError;
 
-use crate::CliError;
-
 /// Why [`crate::tuning::tune`] (or [`crate::tuning::ControllerCost::new`]) cannot give a result.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum TuningError {
@@ -54,18 +52,4 @@ pub enum TuningError {
         /// Why the second run failed.
         reason: String,
     },
-}
-
-impl From<TuningError> for CliError {
-    /// A run in which every candidate failed (or the best one fails again) is a failure at run
-    /// time (exit status 1); every other variant is caused by the arguments or the scenario
-    /// files (exit status 2).
-    fn from(error: TuningError) -> Self {
-        match error {
-            TuningError::AllCandidatesFailed { .. } | TuningError::NotReproducible { .. } => {
-                CliError::runtime(error.to_string())
-            }
-            _ => CliError::input(error.to_string()),
-        }
-    }
 }

@@ -333,7 +333,6 @@ fn every_candidate_failing_is_reported_not_hidden() {
         }
         other => panic!("expected AllCandidatesFailed, got {other:?}"),
     }
-    assert_eq!(crate::CliError::from(e).exit_code(), 1);
 }
 
 #[test]

@@ -1,0 +1,152 @@
+//! The exit-code policy of every `mecanum` command, in one place (`docs/interfaces.md`,
+//! "The binary"): bad input, an unusable `--out` included, exits [`BAD_INPUT`] (2); a failure
+//! at run time exits [`RUNTIME_FAILURE`] (1). The library's typed errors become a
+//! [`CliError`] of the right kind here and nowhere else, so that a command only writes `?`.
+//!
+//! What counts as a failure at run time: a simulation that diverges, a study or search in
+//! which every candidate failed (or the best one fails again), a perturbed plant the model
+//! rejects, another run holding the lock of `--out`, an output file that cannot be written or
+//! put in place, standard output that cannot be written. Everything else the library refuses
+//! is caused by the arguments or the input files, and is bad input.
+
+use std::process::ExitCode;
+
+use mecanum::comparison::ComparisonError;
+use mecanum::design::GainsFileError;
+use mecanum::output::OutputError;
+use mecanum::robustness::{RobustnessError, StudyError};
+use mecanum::scenario::{ScenarioError, ScenarioRunError};
+use mecanum::tuning::TuningError;
+
+use crate::CliError;
+
+/// Exit status of bad input: arguments, files, values, an unusable `--out`.
+pub const BAD_INPUT: u8 = 2;
+/// Exit status of a failure at run time.
+pub const RUNTIME_FAILURE: u8 = 1;
+
+impl CliError {
+    /// The process exit status for this error.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            Self::Input(_) => BAD_INPUT,
+            Self::Runtime(_) => RUNTIME_FAILURE,
+        }
+    }
+}
+
+/// Ends a command: nothing on success; on an error its message after `error: ` on standard
+/// error, and its exit status.
+pub fn finish(result: Result<(), CliError>) -> ExitCode {
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(e.exit_code())
+        }
+    }
+}
+
+/// Ends a command line clap could not parse: help and version go to standard output with
+/// success; a usage error is bad input.
+pub fn usage(error: &clap::Error) -> ExitCode {
+    let code = if error.use_stderr() { BAD_INPUT } else { 0 };
+    // Nothing better can be done if even this message cannot be printed.
+    let _ = error.print();
+    ExitCode::from(code)
+}
+
+/// The error of a failed write to standard output (a closed pipe, a full disk): run time.
+pub fn stdout_error(error: &std::io::Error) -> CliError {
+    CliError::runtime(format!("cannot write to standard output: {error}"))
+}
+
+impl From<ScenarioError> for CliError {
+    /// Every fault of a scenario file is bad input.
+    fn from(error: ScenarioError) -> Self {
+        Self::input(error.to_string())
+    }
+}
+
+impl From<ScenarioRunError> for CliError {
+    /// Divergence is a failure at run time; a rejected setting or a failed LQR design is caused
+    /// by the scenario's values, hence bad input.
+    fn from(error: ScenarioRunError) -> Self {
+        if error.is_divergence() {
+            Self::runtime(error.to_string())
+        } else {
+            Self::input(error.to_string())
+        }
+    }
+}
+
+impl From<TuningError> for CliError {
+    /// A search in which every candidate failed (or the best one fails again) is a failure at
+    /// run time; every other refusal comes from the arguments or the scenario files.
+    fn from(error: TuningError) -> Self {
+        match error {
+            TuningError::AllCandidatesFailed { .. } | TuningError::NotReproducible { .. } => {
+                Self::runtime(error.to_string())
+            }
+            _ => Self::input(error.to_string()),
+        }
+    }
+}
+
+impl From<StudyError> for CliError {
+    /// Every fault of a study file is bad input.
+    fn from(error: StudyError) -> Self {
+        Self::input(error.to_string())
+    }
+}
+
+impl From<RobustnessError> for CliError {
+    /// Every failure before the runs start is caused by the scenario or the study file; a
+    /// perturbed plant the model rejects is a failure at run time.
+    fn from(error: RobustnessError) -> Self {
+        match error {
+            RobustnessError::Plant { .. } => Self::runtime(error.to_string()),
+            _ => Self::input(error.to_string()),
+        }
+    }
+}
+
+impl From<mecanum::robustness::OutputError> for CliError {
+    /// A study's document or figure that cannot be rendered, after the runs: run time.
+    fn from(error: mecanum::robustness::OutputError) -> Self {
+        Self::runtime(error.to_string())
+    }
+}
+
+impl From<ComparisonError> for CliError {
+    /// A run without any successful candidate is a failure at run time; everything else comes
+    /// from the arguments or the scenario files (a tuning error as for `tune`).
+    fn from(error: ComparisonError) -> Self {
+        match error {
+            ComparisonError::AllCandidatesFailed { .. } => Self::runtime(error.to_string()),
+            ComparisonError::Tuning(e) => e.into(),
+            _ => Self::input(error.to_string()),
+        }
+    }
+}
+
+impl From<GainsFileError> for CliError {
+    /// A gains file that cannot be read or is malformed is bad input.
+    fn from(error: GainsFileError) -> Self {
+        Self::input(error.to_string())
+    }
+}
+
+impl From<OutputError> for CliError {
+    /// An unusable `--out` is bad input (nothing was computed yet); a busy `--out` (another
+    /// run's lock) and a file that cannot be written or put in place are failures at run time.
+    fn from(error: OutputError) -> Self {
+        match error {
+            OutputError::Unusable(message) => Self::Input(message),
+            OutputError::Busy(message) | OutputError::Write(message) => Self::Runtime(message),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests;
