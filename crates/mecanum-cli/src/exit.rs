@@ -9,6 +9,7 @@
 //! put in place, standard output that cannot be written. Everything else the library refuses
 //! is caused by the arguments or the input files, and is bad input.
 
+use std::io::Write as _;
 use std::process::ExitCode;
 
 use mecanum::comparison::ComparisonError;
@@ -41,7 +42,9 @@ pub fn finish(result: Result<(), CliError>) -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e}");
+            // Not `eprintln!`, which panics when standard error cannot be written: the status
+            // still tells what happened.
+            let _ = writeln!(std::io::stderr(), "error: {e}");
             ExitCode::from(e.exit_code())
         }
     }
@@ -59,6 +62,27 @@ pub fn usage(error: &clap::Error) -> ExitCode {
 /// The error of a failed write to standard output (a closed pipe, a full disk): run time.
 pub fn stdout_error(error: &std::io::Error) -> CliError {
     CliError::runtime(format!("cannot write to standard output: {error}"))
+}
+
+/// `print!` that returns a [`CliError`] (a failure at run time) instead of panicking when
+/// standard output cannot be written (`mecanum ... > /dev/full`, a closed pipe).
+#[macro_export]
+macro_rules! out {
+    ($($arg:tt)*) => {{
+        use ::std::io::Write as _;
+        ::std::write!(::std::io::stdout(), $($arg)*)
+            .map_err(|e| $crate::exit::stdout_error(&e))
+    }};
+}
+
+/// `println!` that returns a [`CliError`] instead of panicking, like [`out!`].
+#[macro_export]
+macro_rules! outln {
+    ($($arg:tt)*) => {{
+        use ::std::io::Write as _;
+        ::std::writeln!(::std::io::stdout(), $($arg)*)
+            .map_err(|e| $crate::exit::stdout_error(&e))
+    }};
 }
 
 impl From<ScenarioError> for CliError {

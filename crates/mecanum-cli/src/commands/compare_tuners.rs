@@ -89,19 +89,19 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         out.write(name, contents)?;
     }
     out.commit()?;
-    println!(
+    crate::outln!(
         "{} methods × {} seeds × {} evaluations on {} scenario(s) in {:.1} s",
         settings.methods.len(),
         settings.seeds.len(),
         settings.budget,
         scenarios.len(),
         wall_time.as_secs_f64()
-    );
-    println!("{}", comparison.verdict.statement);
-    println!(
+    )?;
+    crate::outln!("{}", comparison.verdict.statement)?;
+    crate::outln!(
         "wrote comparison.json, comparison.md, convergence.csv and convergence.svg in {}",
         args.out.display()
-    );
+    )?;
     Ok(())
 }
 

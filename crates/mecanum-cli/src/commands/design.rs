@@ -69,7 +69,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     files.write(&name, text.as_bytes())?;
     files.commit()?;
     let diagonal: Vec<String> = (0..4).map(|i| format!("{:.6}", gains.k[i][i])).collect();
-    println!(
+    crate::outln!(
         "scenario {} ({}): K diagonal [{}] N m s/rad, feed-forward {}, {} design",
         scenario.name,
         scenario.source,
@@ -79,7 +79,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             None => "continuous".to_owned(),
             Some(t) => format!("discrete (T = {t} s)"),
         }
-    );
-    println!("wrote {}", args.out.display());
+    )?;
+    crate::outln!("wrote {}", args.out.display())?;
     Ok(())
 }

@@ -125,11 +125,11 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         None => (Robot::paper(), "the paper's robot".to_owned()),
     };
     let params = robot.params();
-    println!(
+    crate::outln!(
         "{label}: r = {} m, a + b = {} m",
         params.wheel_radius,
         params.half_length + params.half_width
-    );
+    )?;
     let report = match (&args.twist, &args.wheels) {
         (Some(text), _) => {
             let twist = numbers::<3>("twist", text, "v_x, v_y in m/s and omega in rad/s")?;
@@ -145,6 +145,6 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             ));
         }
     };
-    print!("{report}");
+    crate::out!("{report}")?;
     Ok(())
 }

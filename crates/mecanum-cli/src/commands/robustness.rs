@@ -114,10 +114,10 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     out.commit()?;
     for name in ["robustness.md", "sampled_data.md"] {
         if let Some(file) = files.iter().find(|f| f.name == name) {
-            println!("{}", file.contents);
+            crate::outln!("{}", file.contents)?;
         }
     }
-    println!("wrote {} files to {}", files.len(), args.out.display());
+    crate::outln!("wrote {} files to {}", files.len(), args.out.display())?;
     Ok(())
 }
 

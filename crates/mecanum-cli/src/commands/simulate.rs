@@ -54,12 +54,12 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     for warning in saturation_warnings(&scenario, &output.metrics) {
         eprintln!("{warning}");
     }
-    print!("{}", table(&scenario, &output.metrics));
-    println!(
+    crate::out!("{}", table(&scenario, &output.metrics))?;
+    crate::outln!(
         "wrote {} and {}",
         log_path.display(),
         summary_path.display()
-    );
+    )?;
     Ok(())
 }
 

@@ -211,12 +211,12 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     files.write("best.json", best.as_bytes())?;
     files.write("history.csv", history.as_bytes())?;
     files.commit()?;
-    println!(
+    crate::outln!(
         "{}; wrote {} and {}",
         summary(&result),
         best_path.display(),
         history_path.display()
-    );
+    )?;
     Ok(())
 }
 

@@ -211,3 +211,51 @@ fn reserved_and_path_names_are_refused() {
     set.write("a", b"x").expect("a");
     assert!(set.write("a", b"x").is_err(), "twice");
 }
+
+#[test]
+fn single_file_sets_have_a_manifest_each_and_refuse_a_directory() {
+    let dir = tempfile::tempdir().expect("temporary directory");
+    let commit_file = |name: &str, contents: &str| {
+        let (mut set, file) = OutputSet::begin_file(&dir.path().join(name), "design")?;
+        assert_eq!(file, name);
+        set.write(&file, contents.as_bytes())?;
+        set.commit().map(|_| ())
+    };
+    commit_file("a.json", "a1").expect("a");
+    commit_file("b.json", "b1").expect("b");
+    commit_file("a.json", "a2").expect("a again");
+    // Another name in the same directory is another set: b.json is not stale for a.json.
+    assert_eq!(
+        names(dir.path()),
+        [
+            ".mecanum-design-a.json.files",
+            ".mecanum-design-b.json.files",
+            "a.json",
+            "b.json"
+        ]
+    );
+    assert_eq!(
+        fs::read_to_string(dir.path().join("a.json")).expect("a"),
+        "a2"
+    );
+    assert_eq!(
+        fs::read_to_string(dir.path().join("b.json")).expect("b"),
+        "b1"
+    );
+    let error = OutputSet::begin_file(dir.path(), "design").expect_err("a directory");
+    assert!(
+        matches!(error, OutputError::Unusable(ref m) if m.contains("is a directory")),
+        "{error}"
+    );
+    let reserved = dir.path().join(LOCK_FILE);
+    let error = OutputSet::begin_file(&reserved, "design").expect_err("reserved");
+    assert!(matches!(error, OutputError::Unusable(_)), "{error}");
+    // A name whose manifest would not fit in a file name is refused before any work.
+    let long = dir.path().join(format!("{}.json", "g".repeat(240)));
+    let error = OutputSet::begin_file(&long, "design").expect_err("too long");
+    assert!(
+        matches!(error, OutputError::Unusable(ref m) if m.contains("expected at most")),
+        "{error}"
+    );
+    assert!(!dir.path().join(LOCK_FILE).exists());
+}

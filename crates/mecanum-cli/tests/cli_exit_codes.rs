@@ -1,0 +1,348 @@
+//! The one exit-code policy (`docs/interfaces.md`, "The binary"), command by command: bad
+//! input and an unusable `--out` exit 2, a failure at run time exits 1, always with a message
+//! on standard error that starts with `error:` and names what is at fault, never a panic
+//! (status 101), and no output written.
+
+use std::fs;
+use std::path::PathBuf;
+use std::process::{Command, Stdio};
+
+use mecanum::output::LOCK_FILE;
+
+/// Bad input, an unusable `--out` included.
+const BAD_INPUT: i32 = 2;
+/// A failure at run time.
+const RUNTIME_FAILURE: i32 = 1;
+
+/// A directory with the files the faults need.
+struct Sandbox {
+    dir: tempfile::TempDir,
+}
+
+impl Sandbox {
+    fn new() -> Self {
+        let sandbox = Self {
+            dir: tempfile::tempdir().expect("temporary directory"),
+        };
+        // Invalid TOML and invalid JSON: the readers' first refusal.
+        sandbox.file("bad.toml", "controller = { q = [1.0, 2.0 ");
+        sandbox.file("bad.json", "{\"a\": [[0.0]], ");
+        // A regular file where --out wants a directory.
+        sandbox.file("a-file", "not a directory");
+        // A valid scenario, short so that every command is quick on it.
+        sandbox.file(
+            "short.toml",
+            "[simulation]\nduration = 0.05\nsettling_time = 0.0\n",
+        );
+        // A reference that runs away at 1e5 m/s: every run diverges at t ≈ 0.1 s whatever the
+        // weights (the simulator's 1e4 m position-error bound), so a search has no candidate.
+        sandbox.file(
+            "runaway.toml",
+            "[trajectory]\nkind = \"line\"\nvelocity = [1e5, 0.0]\n\
+             [simulation]\nduration = 0.2\nstep = 0.002\nsettling_time = 0.1\n",
+        );
+        // Torques so large that the state overflows in the first step.
+        sandbox.file(
+            "overflow.toml",
+            "[controller]\nkind = \"open-loop\"\ntorque = [1e300, 1e300, 1e300, 1e300]\n\
+             [simulation]\nduration = 0.01\nsettling_time = 0\n",
+        );
+        sandbox.file(
+            "problem.json",
+            "{\"a\": [[0.0]], \"b\": [[1.0]], \"q\": [[1.0]], \"r\": [[1.0]]}",
+        );
+        sandbox
+    }
+
+    fn path(&self, name: &str) -> PathBuf {
+        self.dir.path().join(name)
+    }
+
+    fn file(&self, name: &str, text: &str) {
+        fs::write(self.path(name), text).expect("write a test file");
+    }
+
+    /// A directory holding another run's lock.
+    fn locked_dir(&self, name: &str) -> PathBuf {
+        let dir = self.path(name);
+        fs::create_dir(&dir).expect("mkdir");
+        fs::write(dir.join(LOCK_FILE), "4242\nmecanum simulate\n").expect("lock");
+        dir
+    }
+
+    /// Runs `mecanum` with `args` (`@name` is the sandbox's file `name`), standard output to
+    /// `stdout` (a null device unless given), and checks the status and the message.
+    fn expect(
+        &self,
+        args: &[impl AsRef<str>],
+        stdout: Option<fs::File>,
+        status: i32,
+        needle: &str,
+    ) {
+        let args: Vec<String> = args
+            .iter()
+            .map(|arg| match arg.as_ref().strip_prefix('@') {
+                Some(name) => self.path(name).display().to_string(),
+                None => arg.as_ref().to_owned(),
+            })
+            .collect();
+        let output = Command::new(env!("CARGO_BIN_EXE_mecanum"))
+            .args(&args)
+            .stdout(stdout.map_or_else(Stdio::null, Stdio::from))
+            .output()
+            .expect("run mecanum");
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(
+            output.status.code(),
+            Some(status),
+            "mecanum {}: {stderr}",
+            args.join(" ")
+        );
+        assert!(stderr.starts_with("error: "), "{stderr}");
+        assert!(stderr.contains(needle), "expected {needle:?} in: {stderr}");
+        assert!(!stderr.contains("panicked"), "{stderr}");
+    }
+
+    /// Whether `name` is absent or an empty directory (nothing was written there).
+    fn nothing_written(&self, name: &str) -> bool {
+        let path = self.path(name);
+        !path.exists()
+            || fs::read_dir(&path)
+                .expect("list")
+                .filter_map(Result::ok)
+                .all(|e| e.file_name() == LOCK_FILE)
+    }
+}
+
+/// Standard output that cannot be written: `/dev/full` fails every write with ENOSPC.
+#[cfg(target_os = "linux")]
+fn full_stdout() -> Option<fs::File> {
+    Some(
+        fs::OpenOptions::new()
+            .write(true)
+            .open("/dev/full")
+            .expect("/dev/full"),
+    )
+}
+
+/// The `--out` faults of a command writing a directory: a regular file there is bad input, a
+/// directory another run holds is a failure at run time; nothing is written in either case.
+fn expect_out_faults(sandbox: &Sandbox, command: &[&str]) {
+    let with_out = |out: &str| -> Vec<String> {
+        [command, &["--out", out]]
+            .concat()
+            .into_iter()
+            .map(str::to_owned)
+            .collect()
+    };
+    sandbox.expect(
+        &with_out("@a-file"),
+        None,
+        BAD_INPUT,
+        "exists and is not a directory",
+    );
+    assert_eq!(
+        fs::read_to_string(sandbox.path("a-file")).expect("a-file"),
+        "not a directory"
+    );
+    let locked = sandbox.locked_dir("locked");
+    sandbox.expect(
+        &with_out(&locked.display().to_string()),
+        None,
+        RUNTIME_FAILURE,
+        "another run is writing there",
+    );
+    assert!(sandbox.nothing_written("locked"));
+}
+
+#[test]
+fn lqr_exit_codes() {
+    let sandbox = Sandbox::new();
+    sandbox.expect(&["lqr", "@bad.json"], None, BAD_INPUT, "bad.json");
+    sandbox.expect(&["lqr", "@missing.json"], None, BAD_INPUT, "missing.json");
+    #[cfg(target_os = "linux")]
+    sandbox.expect(
+        &["lqr", "@problem.json"],
+        full_stdout(),
+        RUNTIME_FAILURE,
+        "cannot write to standard output",
+    );
+}
+
+#[test]
+fn simulate_exit_codes() {
+    let sandbox = Sandbox::new();
+    sandbox.expect(
+        &["simulate", "@bad.toml", "--out", "@out"],
+        None,
+        BAD_INPUT,
+        "bad.toml",
+    );
+    expect_out_faults(&sandbox, &["simulate", "@short.toml"]);
+    sandbox.expect(
+        &["simulate", "@overflow.toml", "--out", "@out"],
+        None,
+        RUNTIME_FAILURE,
+        "simulation diverged",
+    );
+    assert!(sandbox.nothing_written("out"));
+    #[cfg(target_os = "linux")]
+    sandbox.expect(
+        &["simulate", "@short.toml", "--out", "@printed"],
+        full_stdout(),
+        RUNTIME_FAILURE,
+        "cannot write to standard output",
+    );
+}
+
+#[test]
+fn tune_exit_codes() {
+    let sandbox = Sandbox::new();
+    fn tune(scenario: &str) -> Vec<&str> {
+        vec!["tune", scenario, "--ants", "2", "--iterations", "1"]
+    }
+    sandbox.expect(
+        &[&tune("@bad.toml")[..], &["--out", "@out"]].concat(),
+        None,
+        BAD_INPUT,
+        "bad.toml",
+    );
+    expect_out_faults(&sandbox, &tune("@short.toml"));
+    sandbox.expect(
+        &[&tune("@runaway.toml")[..], &["--out", "@out"]].concat(),
+        None,
+        RUNTIME_FAILURE,
+        "candidate (Q, R) failed",
+    );
+    assert!(sandbox.nothing_written("out"));
+}
+
+#[test]
+fn robustness_exit_codes() {
+    let sandbox = Sandbox::new();
+    sandbox.expect(
+        &["robustness", "@bad.toml", "--out", "@out"],
+        None,
+        BAD_INPUT,
+        "bad.toml",
+    );
+    sandbox.expect(
+        &[
+            "robustness",
+            "@short.toml",
+            "--study",
+            "@bad.toml",
+            "--out",
+            "@out",
+        ],
+        None,
+        BAD_INPUT,
+        "bad.toml",
+    );
+    assert!(sandbox.nothing_written("out"));
+    // The busy --out is the failure at run time the command can be made to meet from outside
+    // (a perturbed plant the model rejects cannot be provoked through a valid study file).
+    expect_out_faults(&sandbox, &["robustness", "@short.toml", "--runs", "1"]);
+}
+
+#[test]
+fn compare_tuners_exit_codes() {
+    let sandbox = Sandbox::new();
+    fn compare(scenario: &str) -> Vec<&str> {
+        let small = [
+            "--methods",
+            "graph,random",
+            "--seeds",
+            "2",
+            "--budget",
+            "4",
+            "--colony",
+            "2",
+        ];
+        [&["compare-tuners", scenario][..], &small].concat()
+    }
+    sandbox.expect(
+        &[&compare("@bad.toml")[..], &["--out", "@out"]].concat(),
+        None,
+        BAD_INPUT,
+        "bad.toml",
+    );
+    expect_out_faults(&sandbox, &compare("@short.toml"));
+    sandbox.expect(
+        &[&compare("@runaway.toml")[..], &["--out", "@out"]].concat(),
+        None,
+        RUNTIME_FAILURE,
+        "candidates failed",
+    );
+    assert!(sandbox.nothing_written("out"));
+}
+
+#[test]
+fn design_exit_codes() {
+    let sandbox = Sandbox::new();
+    sandbox.expect(
+        &["design", "@bad.toml", "--out", "@gains.json"],
+        None,
+        BAD_INPUT,
+        "bad.toml",
+    );
+    // design's --out names a file: a directory there, or a file as its directory, is bad input.
+    fs::create_dir(sandbox.path("a-dir")).expect("mkdir");
+    sandbox.expect(
+        &["design", "@short.toml", "--out", "@a-dir"],
+        None,
+        BAD_INPUT,
+        "is a directory",
+    );
+    sandbox.expect(
+        &["design", "@short.toml", "--out", "@a-file/gains.json"],
+        None,
+        BAD_INPUT,
+        "exists and is not a directory",
+    );
+    let locked = sandbox.locked_dir("locked");
+    sandbox.expect(
+        &[
+            "design",
+            "@short.toml",
+            "--out",
+            &locked.join("gains.json").display().to_string(),
+        ],
+        None,
+        RUNTIME_FAILURE,
+        "another run is writing there",
+    );
+    assert!(sandbox.nothing_written("locked"));
+    assert!(!sandbox.path("gains.json").exists());
+    #[cfg(target_os = "linux")]
+    sandbox.expect(
+        &["design", "@short.toml", "--out", "@printed.json"],
+        full_stdout(),
+        RUNTIME_FAILURE,
+        "cannot write to standard output",
+    );
+}
+
+#[test]
+fn kinematics_exit_codes() {
+    let sandbox = Sandbox::new();
+    sandbox.expect(
+        &["kinematics", "--twist", "0.1,0,0", "@bad.toml"],
+        None,
+        BAD_INPUT,
+        "bad.toml",
+    );
+    sandbox.expect(
+        &["kinematics", "--twist", "0.1,0"],
+        None,
+        BAD_INPUT,
+        "--twist",
+    );
+    #[cfg(target_os = "linux")]
+    sandbox.expect(
+        &["kinematics", "--twist", "0.1,0,0"],
+        full_stdout(),
+        RUNTIME_FAILURE,
+        "cannot write to standard output",
+    );
+}
