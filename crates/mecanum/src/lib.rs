@@ -7,9 +7,11 @@
 //! `mecanum-lqr`, `mecanum-trajectories`, `mecanum-sim` and `mecanum-aco`.
 //!
 //! The command line is another crate, `mecanum-cli` (the `mecanum` binary): this one knows
-//! nothing of arguments, progress bars or exit statuses. Each module returns its own typed
-//! error (`scenario::ScenarioError`, `tuning::TuningError`, `output::OutputError`, ...), and
-//! the command line decides what is bad input and what is a failure at run time.
+//! nothing of arguments or progress bars, and its errors carry no exit status. Each module
+//! returns its own typed error (`scenario::ScenarioError`, `tuning::TuningError`,
+//! `output::OutputError`, ...), and the command line decides what is bad input and what is a
+//! failure at run time. (The one exit in here is `output`'s signal handler, which removes an
+//! interrupted set and ends the process with 128 + the signal number.)
 //!
 //! The file contract is documented in `docs/interfaces.md`.
 
