@@ -1,5 +1,6 @@
-//! `mecanum design` as a process: the gains file it writes reads back into a controller, and a
-//! scenario without gains to design exits with status 2 naming the file and the key.
+//! `mecanum design` as a process: the gains file it writes (as an output set of one file)
+//! reads back into a controller, and a scenario without gains to design exits with status 2
+//! naming the file and the key.
 
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -39,6 +40,22 @@ fn writes_a_gains_file_that_reads_back() {
     assert!((0..4).all(|i| controller.gain()[(i, i)] > 0.5));
     let text = fs::read_to_string(&out).expect("read");
     assert!(text.contains("paper-circle.toml"), "{text}");
+    // Written as an output set of one file: its manifest beside it, no lock or staging left.
+    let mut names: Vec<String> = fs::read_dir(dir.path().join("sub"))
+        .expect("list")
+        .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(names, [".mecanum-design-gains.json.files", "gains.json"]);
+    // A second design into the same directory under another name leaves the first in place.
+    let other = dir.path().join("sub/other.json");
+    assert!(
+        design(&fixture("paper-infinity.toml"), &other)
+            .status
+            .success()
+    );
+    assert_eq!(fs::read_to_string(&out).expect("read again"), text);
+    assert!(other.exists());
 }
 
 #[test]
