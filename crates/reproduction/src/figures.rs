@@ -11,7 +11,8 @@ use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 use crate::analysis::PAPER_TORQUE_BOUND;
-use crate::runs::{Ablation, FixedRuns, RunOutcome, Track};
+use crate::runs::{Ablation, FixedRuns, RunOutcome};
+use crate::tracks::Track;
 use crate::tuning::{TunedMethod, TunedSet};
 
 /// Size of every figure, px.

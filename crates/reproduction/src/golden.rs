@@ -90,7 +90,7 @@ pub(crate) fn tolerance(key: &str) -> Tolerance {
 pub(crate) struct Golden {
     /// What the file is and how to update it.
     pub(crate) about: String,
-    /// The tolerances `--check` applies (a copy of the constants in `xtask/src/golden.rs`,
+    /// The tolerances `--check` applies (a copy of the constants in `crates/reproduction/src/golden.rs`,
     /// for readers of the file; the code's values are the ones used).
     pub(crate) tolerances: BTreeMap<String, Tolerance>,
     /// Key → value, sorted by key.

@@ -2,7 +2,7 @@
 //! verdict rule.
 
 use crate::analysis::{PAPER_TORQUE_BOUND, RunSummary, SETTLING_THRESHOLD, VELOCITY_WINDOW_START};
-use crate::runs::Track;
+use crate::tracks::Track;
 
 /// Where the paper states a number.
 pub(crate) const ABSTRACT_AND_4: &str = "abstract, §4";

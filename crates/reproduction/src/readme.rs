@@ -6,7 +6,7 @@ use std::path::Path;
 
 use anyhow::{Context, Result, bail};
 
-use crate::report::{cell, comparison_cell, sci};
+use crate::markdown::{cell, comparison_cell, sci};
 use crate::results::{COLUMNS, Results};
 
 /// The figure shown in the README, copied to `docs/figures/`.
@@ -80,7 +80,7 @@ pub(crate) fn block(results: &Results) -> String {
     }
     s.push_str(&format!(
         "\n{}\n",
-        crate::report::settled_levels_sentence(results)
+        crate::settled_levels::settled_levels_sentence(results)
     ));
     s.push_str(&format!(
         "\n![Circle: tracking errors of the paper's method, linear and logarithmic](docs/figures/{FIGURE_NAME})\n"

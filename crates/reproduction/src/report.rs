@@ -4,91 +4,15 @@
 
 use std::fmt::Write as _;
 
-use crate::Timings;
 use crate::analysis::{PAPER_TORQUE_BOUND, RunSummary};
 use crate::figures::Figure;
-use crate::paper::{self, Band};
-use crate::results::{COLUMNS, ComparisonCell, ComparisonRow, Results};
-use crate::runs::{Ablation, AblationGroup, Track};
-
-/// A number with about four significant digits: fixed notation between 0.01 and 10⁴,
-/// scientific otherwise (`3.218e-5`).
-pub(crate) fn sci(x: f64) -> String {
-    if x == 0.0 {
-        return "0".to_owned();
-    }
-    if !x.is_finite() {
-        return format!("{x}");
-    }
-    let a = x.abs();
-    if (0.01..1e4).contains(&a) {
-        let decimals = (3 - a.log10().floor() as i32).max(0) as usize;
-        format!("{x:.decimals$}")
-    } else {
-        format!("{x:.3e}")
-    }
-}
-
-/// Text for a markdown table cell: `|` escaped.
-pub(crate) fn cell(text: &str) -> String {
-    text.replace('|', "\\|")
-}
-
-/// The cell for one of our values in the comparison table (markdown-escaped).
-pub(crate) fn value_cell(row: &ComparisonRow, value: Option<f64>) -> String {
-    let text = match value {
-        None if row.unit == "s" => "does not settle".to_owned(),
-        None => "—".to_owned(),
-        Some(v) if row.trajectory == "weights" => format!("{v:.2}"),
-        Some(v) if row.key.ends_with(".torque") => format!("peak |τ| {} N m", sci(v)),
-        Some(v) if v == 0.0 && row.unit == "s" => "0 s (never above 1e-3)".to_owned(),
-        Some(v) => format!("{} {}", sci(v), row.unit),
-    };
-    cell(&text)
-}
-
-/// ours / paper with two significant digits: `×0.52`, `×7.4e-3`, `×41`.
-pub(crate) fn ratio_text(ratio: f64) -> String {
-    let a = ratio.abs();
-    if (0.1..10.0).contains(&a) {
-        format!("×{ratio:.2}")
-    } else if (10.0..1e4).contains(&a) {
-        format!("×{ratio:.0}")
-    } else {
-        format!("×{ratio:.1e}")
-    }
-}
-
-/// The words of a band.
-pub(crate) fn band_words(band: Band) -> &'static str {
-    match band {
-        Band::Agrees => "agrees",
-        Band::SameOrder => "same order",
-        Band::Differs => "differs",
-        Band::ByConstruction => "by construction (not counted)",
-        Band::NotApplicable => "n/a",
-    }
-}
-
-/// One cell of the comparison table: value · ours/paper · verdict (markdown-escaped).
-pub(crate) fn comparison_cell(row: &ComparisonRow, c: &ComparisonCell) -> String {
-    let value = value_cell(row, c.ours);
-    if row.trajectory == "weights" {
-        return value;
-    }
-    let verdict = if c.verdict.starts_with("differs (does not settle)")
-        || c.verdict.starts_with("differs (never")
-        || c.verdict.starts_with("differs (peak")
-    {
-        cell(&c.verdict)
-    } else {
-        band_words(c.band).to_owned()
-    };
-    match c.ratio {
-        Some(r) => format!("{value} · {} · {verdict}", ratio_text(r)),
-        None => format!("{value} · {verdict}"),
-    }
-}
+use crate::markdown::{band_words, cell, comparison_cell, sci};
+use crate::paper;
+use crate::results::{COLUMNS, Results};
+use crate::runs::{Ablation, AblationGroup};
+use crate::settled_levels::{settled_levels, settled_levels_sentence};
+use crate::timings::Timings;
+use crate::tracks::Track;
 
 fn errors3(e: &[f64; 3]) -> String {
     format!("{}, {}, {}", sci(e[0]), sci(e[1]), sci(e[2]))
@@ -208,7 +132,7 @@ pub(crate) fn render(results: &Results, timings: &Timings, figures: &[Figure]) -
     tuning_section(&mut s, results);
     ablation_section(&mut s, results);
     sensitivity_section(&mut s, results);
-    crate::robustness_report::sections(&mut s, results);
+    crate::robustness_report::sections(&mut s, &results.robustness);
 
     let _ = writeln!(s, "## Figures\n");
     for f in figures {
@@ -382,55 +306,6 @@ fn explain(s: &mut String, results: &Results) {
         );
     }
     let _ = writeln!(s);
-}
-
-/// The paper's error levels after settling (the `ErrorAfter` rows): the sweep rows, and for
-/// each ablation how many of them agree (within a factor of 3), best first.
-pub(crate) fn settled_levels(results: &Results) -> (usize, usize, Vec<(Ablation, usize)>) {
-    let numbers = paper::numbers();
-    let rows: Vec<_> = results
-        .sweep
-        .iter()
-        .filter(|r| {
-            numbers
-                .iter()
-                .any(|n| n.key == r.key && matches!(n.measure, paper::Measure::ErrorAfter { .. }))
-        })
-        .collect();
-    let baseline = rows.iter().filter(|r| r.baseline == Band::Agrees).count();
-    let mut per_ablation: Vec<(Ablation, usize)> = Ablation::ALL
-        .into_iter()
-        .filter(|a| *a != Ablation::Baseline)
-        .map(|a| {
-            let agree = rows
-                .iter()
-                .filter(|r| {
-                    r.cells
-                        .iter()
-                        .any(|c| c.ablation == a.key() && c.band == Band::Agrees)
-                })
-                .count();
-            (a, agree)
-        })
-        .collect();
-    // Stable: ties keep table order.
-    per_ablation.sort_by_key(|&(_, agree)| std::cmp::Reverse(agree));
-    (baseline, rows.len(), per_ablation)
-}
-
-/// One sentence on the settled levels, for the README and the report: counts only, and the
-/// strength the evidence allows.
-pub(crate) fn settled_levels_sentence(results: &Results) -> String {
-    let (baseline, total, per_ablation) = settled_levels(results);
-    let best: Vec<String> = per_ablation
-        .iter()
-        .take(3)
-        .map(|(a, n)| format!("{}: {n} of {total}", a.label()))
-        .collect();
-    format!(
-        "Of the paper's {total} error levels after settling, the paper's method on our plant reproduces {baseline} within a factor of 3; the single changes that reproduce the most are: {} (report: \"Where the paper's error levels after settling could come from\"). Agreement of a few levels is consistent with such a change, not a proof of how the paper's numbers were produced.",
-        best.join(", ")
-    )
 }
 
 fn settled_levels_section(s: &mut String, results: &Results) {
@@ -729,18 +604,4 @@ fn sensitivity_section(s: &mut String, results: &Results) {
         );
     }
     let _ = writeln!(s);
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn numbers_read_well() {
-        assert_eq!(sci(3.218e-5), "3.218e-5");
-        assert_eq!(sci(12.59), "12.59");
-        assert_eq!(sci(0.103), "0.1030");
-        assert_eq!(sci(-29.159), "-29.16");
-        assert_eq!(sci(0.0), "0");
-    }
 }

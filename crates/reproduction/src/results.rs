@@ -10,7 +10,8 @@ use crate::analysis::{
 };
 use crate::paper::{self, Band, Measure};
 use crate::robustness::RobustnessRecord;
-use crate::runs::{Ablation, AblationGroup, FixedRuns, RunOutcome, Scenarios, Track};
+use crate::runs::{Ablation, AblationGroup, FixedRuns, RunOutcome};
+use crate::tracks::{Scenarios, Track};
 use crate::tuning::{SEED, TUNING_HORIZON, TunedMethod, TunedSet};
 
 /// The choices behind the numbers.

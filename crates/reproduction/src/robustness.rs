@@ -15,7 +15,7 @@ use mecanum::robustness::{
 use mecanum::scenario::Scenario;
 use serde::Serialize;
 
-use crate::Timings;
+use crate::timings::Timings;
 
 /// The subdirectory of the output directory that holds the study's files.
 pub(crate) const DIRECTORY: &str = "robustness";

@@ -6,8 +6,7 @@ use std::fmt::Write as _;
 
 use mecanum::robustness::{DesignOutcome, Summary};
 
-use crate::report::{cell, sci};
-use crate::results::Results;
+use crate::markdown::{cell, sci};
 use crate::robustness::{DIRECTORY, RobustnessRecord};
 
 /// "median / p95 / worst" of a summary, or "—" when no run completed.
@@ -23,9 +22,9 @@ fn percent(share: f64) -> String {
 }
 
 /// Both sections.
-pub(crate) fn sections(s: &mut String, results: &Results) {
-    robustness_section(s, &results.robustness);
-    sampled_data_section(s, &results.robustness);
+pub(crate) fn sections(s: &mut String, record: &RobustnessRecord) {
+    robustness_section(s, record);
+    sampled_data_section(s, record);
 }
 
 fn link(name: &str) -> String {

@@ -13,9 +13,9 @@ use anyhow::{Context, Result};
 use mecanum::tuning::{Objective, TuningSettings, tune};
 use mecanum_aco::Method;
 
-use crate::Timings;
 use crate::analysis::PAPER_TORQUE_BOUND;
-use crate::runs::{Scenarios, Track};
+use crate::timings::Timings;
+use crate::tracks::{Scenarios, Track};
 
 /// Simulated time per trajectory of a tuner evaluation, s.
 pub(crate) const TUNING_HORIZON: f64 = 5.0;
