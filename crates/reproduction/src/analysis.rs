@@ -156,23 +156,12 @@ fn velocity_range(log: &[LogRow], from: f64) -> [[f64; 2]; 3] {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use mecanum_sim::PlantState;
-    use mecanum_trajectories::Reference;
-    use nalgebra::{Vector3, Vector4};
+    use crate::test_support::{self, summary_of};
 
+    /// A row with e_x = `e` (e_y = 0, e_θ = 2e-3 rad, always above the settling threshold) and
+    /// the first wheel's torque `tau`.
     fn row(t: f64, e: f64, tau: f64) -> LogRow {
-        LogRow {
-            t,
-            state: PlantState::at_rest(Vector3::zeros()),
-            reference: Reference {
-                pose: Vector3::zeros(),
-                velocity: Vector3::zeros(),
-                acceleration: Vector3::zeros(),
-            },
-            error: Vector3::new(e, 0.0, 2e-3),
-            wheel_speeds: Vector4::zeros(),
-            torques: Vector4::new(tau, 0.0, 0.0, 0.0),
-        }
+        test_support::row(t, [e, 0.0, 2e-3], [0.0; 3], [tau, 0.0, 0.0, 0.0])
     }
 
     #[test]
@@ -249,5 +238,87 @@ mod tests {
         assert_eq!(window_max_abs_error(&log, 2.0)[0], 0.25);
         assert_eq!(window_max_abs_error(&log, 3.0)[0], 0.125);
         assert_eq!(window_max_abs_error(&log, 0.0)[0], 0.5);
+    }
+
+    /// e_x = e₀ exp(−t/τ) sampled every h crosses the threshold at t* = τ ln(e₀/threshold):
+    /// the settling time is the first sample after t*, exactly (the samples are k·h).
+    #[test]
+    fn settling_time_of_an_exponential_decay() {
+        let (e0, tau, h) = (0.1, 0.5, 1e-3);
+        let log: Vec<LogRow> = (0..=4000)
+            .map(|k| {
+                let t = k as f64 * h;
+                test_support::row(t, [e0 * (-t / tau).exp(), 0.0, 0.0], [0.0; 3], [0.0; 4])
+            })
+            .collect();
+        let crossing = tau * (e0 / SETTLING_THRESHOLD).ln(); // 2.3026 s
+        let first_after = (crossing / h).floor() as usize + 1;
+        assert_eq!(
+            settling_time(&log, 0, SETTLING_THRESHOLD),
+            Some(log[first_after].t)
+        );
+        assert!(log[first_after - 1].t < crossing && crossing < log[first_after].t);
+    }
+
+    /// τ = 3 sin(2πt) exceeds 1.5 N m where |sin 2πt| > 1/2: 2/3 of each period. On a grid of
+    /// step h each of the four crossings per period is off by less than one step, hence the
+    /// tolerance 4h.
+    #[test]
+    fn time_above_a_sine_is_two_thirds_of_its_period() {
+        let h = 1e-4;
+        let log: Vec<LogRow> = (0..=10_000)
+            .map(|k| {
+                let t = k as f64 * h;
+                let tau = 3.0 * (2.0 * std::f64::consts::PI * t).sin();
+                test_support::row(t, [0.0; 3], [0.0; 3], [0.0, 0.0, -tau, 0.0])
+            })
+            .collect();
+        let above = time_above(&log, PAPER_TORQUE_BOUND);
+        assert!((above - 2.0 / 3.0).abs() <= 4.0 * h, "{above}");
+    }
+
+    /// ẋ = t − 1, ẏ = −2ẋ, θ̇ = 0.4 on t = 0, 0.5, …, 3 (exact binary fractions): the ranges
+    /// over the run and after 2 s are those of the lines.
+    #[test]
+    fn velocity_ranges_of_straight_lines() {
+        let log: Vec<LogRow> = (0..=6)
+            .map(|k| {
+                let t = 0.5 * k as f64;
+                test_support::row(t, [0.0; 3], [t - 1.0, 2.0 - 2.0 * t, 0.4], [0.0; 4])
+            })
+            .collect();
+        assert_eq!(
+            velocity_range(&log, 0.0),
+            [[-1.0, 2.0], [-4.0, 2.0], [0.4, 0.4]]
+        );
+        assert_eq!(
+            velocity_range(&log, VELOCITY_WINDOW_START),
+            [[1.0, 2.0], [-4.0, -2.0], [0.4, 0.4]]
+        );
+    }
+
+    /// The summary of a hand-made log: the start-up torque peak counts in the range and the
+    /// time above the bound but not in the settled peak; the windows and the settled window of
+    /// the simulator's metrics see the same rows.
+    #[test]
+    fn summary_of_a_hand_made_log() {
+        let log = [
+            row(0.0, 0.2, 9.0),
+            row(1.0, -0.1, -3.0),
+            row(2.0, 0.05, 1.0),
+            row(3.0, -0.01, -1.2),
+            row(4.0, 1e-4, 0.5),
+        ];
+        let s = summary_of(&log, 3.0);
+        assert_eq!(s.torque_range, [-3.0, 9.0]);
+        assert_eq!(s.peak_torque(), 9.0);
+        assert_eq!(s.settled_peak_torque, 1.2);
+        assert_eq!(s.time_above_torque_bound, 2.0); // [0, 1] and [1, 2]
+        assert_eq!(s.error_after(2.0).map(|e| e[0]), Some(0.05));
+        assert_eq!(s.error_after(3.0), Some(s.settled_max_abs_error));
+        assert_eq!(s.error_after(15.0).map(|e| e[0]), Some(0.0)); // no row after 15 s
+        assert_eq!(s.settling_time, [Some(4.0), Some(0.0), None]);
+        assert_eq!(s.max_abs_error[0], 0.2);
+        assert_eq!(s.steps, log.len() - 1);
     }
 }

@@ -348,4 +348,135 @@ mod tests {
         assert!(text.contains("5.00e-1"));
         assert!(text.contains("1e-9"));
     }
+
+    /// Tolerance classes by key: anything tuned is looser, the rest (robustness included) is
+    /// the fixed-weight class.
+    #[test]
+    fn keys_choose_their_tolerance_class() {
+        assert_eq!(tolerance("tuning.graph.q1"), TUNED);
+        assert_eq!(tolerance("comparison.circle.torque.tuned-saturated"), TUNED);
+        assert_eq!(tolerance("runs.tuned-graph.circle.objective"), TUNED);
+        assert_eq!(tolerance("runs.baseline.circle.objective"), FIXED);
+        assert_eq!(tolerance("robustness.nominal.objective_median"), FIXED);
+    }
+
+    /// Moves just inside and just outside each class's relative tolerance, and the absolute
+    /// floor for values near zero; missing and new keys are always reported, with the side
+    /// that has them.
+    #[test]
+    fn a_moved_value_fails_only_beyond_its_tolerance() {
+        let old = golden(&[
+            ("runs.a.objective", 2.0),
+            ("runs.b.objective", 2.0),
+            ("tuning.graph.q1", 10.0),
+            ("tuning.graph.q2", 10.0),
+            ("runs.c.settled", 1e-13),
+            ("gone", 1.0),
+        ]);
+        let new = golden(&[
+            ("runs.a.objective", 2.0 * (1.0 + 0.9e-9)),
+            ("runs.b.objective", 2.0 * (1.0 + 1.1e-9)),
+            ("tuning.graph.q1", 10.0 * (1.0 - 0.9e-6)),
+            ("tuning.graph.q2", 10.0 * (1.0 - 1.1e-6)),
+            ("runs.c.settled", 1e-13 + 0.9e-12),
+            ("new", 2.0),
+        ]);
+        let differences = old.compare(&new);
+        let keys: Vec<&str> = differences.iter().map(|d| d.key.as_str()).collect();
+        assert_eq!(keys, ["gone", "new", "runs.b.objective", "tuning.graph.q2"]);
+        assert_eq!(
+            (differences[0].golden, differences[0].now),
+            (Some(1.0), None)
+        );
+        assert_eq!(
+            (differences[1].golden, differences[1].now),
+            (None, Some(2.0))
+        );
+        assert_eq!(differences[3].tolerance, TUNED);
+        assert!(old.compare(&old).is_empty());
+        let table = format_differences(&differences, Path::new("golden.json"));
+        assert!(table.starts_with("golden check: 4 value(s) differ from golden.json"));
+        assert!(
+            table
+                .lines()
+                .any(|l| l.starts_with("gone") && l.contains("(missing)"))
+        );
+        assert!(
+            table
+                .lines()
+                .any(|l| l.starts_with("new") && l.contains("(missing)"))
+        );
+    }
+
+    /// A NaN never equals its golden value, so a result that turned into NaN is reported.
+    #[test]
+    fn nan_is_a_difference() {
+        assert!(!within(1.0, f64::NAN, FIXED));
+        assert!(!within(f64::NAN, f64::NAN, TUNED));
+    }
+
+    /// Written and read back, the file is the same; a missing or malformed file is an error
+    /// that names it (and how to create it).
+    #[test]
+    fn the_file_round_trips_and_bad_files_are_named() {
+        let dir = tempfile::tempdir().expect("a temporary directory");
+        let path = dir.path().join("reproduction.json");
+        let g = golden(&[("runs.a.objective", 0.1 + 0.2), ("z", -3e-300)]);
+        g.write(&path).expect("written");
+        assert_eq!(Golden::read(&path).expect("read back"), g);
+        let text = std::fs::read_to_string(&path).expect("readable");
+        assert!(text.ends_with("}\n"));
+
+        let missing = dir.path().join("none.json");
+        let error = format!("{:#}", Golden::read(&missing).expect_err("missing"));
+        assert!(
+            error.contains("none.json") && error.contains("--bless"),
+            "{error}"
+        );
+        std::fs::write(&path, "{\"values\": 3}").expect("written");
+        let error = format!("{:#}", Golden::read(&path).expect_err("malformed"));
+        assert!(
+            error.contains("parsing") && error.contains("reproduction.json"),
+            "{error}"
+        );
+    }
+
+    /// The keys pinned from a results set: every run's objective and torques, the error maxima
+    /// of all but the sensitivity runs, a failed run as `.failed`, every comparison cell with a
+    /// value, every tuner's weights and budget.
+    #[test]
+    fn results_pin_runs_cells_and_tuners() {
+        let results = crate::test_support::assembled_results();
+        let g = Golden::from_results(&results);
+        let v = &g.values;
+        assert_eq!(v["runs.kp-2.circle.failed"], 1.0);
+        assert!(!v.contains_key("runs.kp-2.circle.objective"));
+        assert_eq!(v["runs.baseline.circle.objective"], 1e-4);
+        assert_eq!(v["runs.baseline.circle.torque_max"], 2.0);
+        assert!(v.contains_key("runs.baseline.infinity.settled_max_abs_error.theta"));
+        let sensitivity: Vec<&String> = v
+            .keys()
+            .filter(|k| k.starts_with("runs.sensitivity.") && k.ends_with(".circle.objective"))
+            .collect();
+        assert_eq!(sensitivity.len(), 1);
+        assert!(
+            !v.keys()
+                .any(|k| k.starts_with("runs.sensitivity.") && k.contains("max_abs"))
+        );
+        assert_eq!(v["comparison.circle.ex_after_2s.paper-method"], 1e-4);
+        assert_eq!(v["comparison.weights.q1.tuned-saturated"], 15.0);
+        assert_eq!(v["tuning.graph-effort.q4"], 5.0);
+        assert_eq!(v["tuning.graph.evaluations"], 3000.0);
+        assert_eq!(v["tuning.graph.objective_full_mean"], 1e-5);
+        // A golden file made from these results passes its own check; one moved cell fails.
+        let mut moved = g.clone();
+        if let Some(x) = moved
+            .values
+            .get_mut("comparison.circle.ex_after_2s.paper-method")
+        {
+            *x *= 1.0 + 1e-6;
+        }
+        let keys: Vec<String> = g.compare(&moved).into_iter().map(|d| d.key).collect();
+        assert_eq!(keys, ["comparison.circle.ex_after_2s.paper-method"]);
+    }
 }

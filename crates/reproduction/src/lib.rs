@@ -20,6 +20,8 @@ mod robustness;
 mod robustness_report;
 mod runs;
 mod settled_levels;
+#[cfg(test)]
+mod test_support;
 mod timings;
 mod tracks;
 mod tuning;

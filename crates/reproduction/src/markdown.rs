@@ -96,4 +96,80 @@ mod tests {
         assert_eq!(sci(-29.159), "-29.16");
         assert_eq!(sci(0.0), "0");
     }
+
+    /// Ratios keep two significant digits in every range.
+    #[test]
+    fn ratios_read_well() {
+        assert_eq!(ratio_text(1.87), "×1.87");
+        assert_eq!(ratio_text(0.1), "×0.10");
+        assert_eq!(ratio_text(15.3), "×15");
+        assert_eq!(ratio_text(7.3e-3), "×7.3e-3");
+        assert_eq!(ratio_text(2.5e4), "×2.5e4");
+    }
+
+    fn row(key: &'static str, trajectory: &'static str, unit: &'static str) -> ComparisonRow {
+        ComparisonRow {
+            key,
+            trajectory,
+            quantity: "q",
+            unit,
+            source: "§4",
+            paper: 1.0,
+            cells: Vec::new(),
+        }
+    }
+
+    fn cell_of(ours: Option<f64>, verdict: &str, band: Band) -> ComparisonCell {
+        ComparisonCell {
+            column: "paper-method",
+            ours,
+            ratio: ours,
+            verdict: verdict.to_owned(),
+            band,
+        }
+    }
+
+    /// The cells of the headline table: torques as peaks, a zero settling time spelled out,
+    /// the verdict's reason kept where it is one of the three special cases and `|` escaped.
+    #[test]
+    fn comparison_cells_say_value_ratio_and_verdict() {
+        let torque = row("circle.torque", "circle", "N m");
+        let c = cell_of(Some(23.21), "differs (peak above the bound)", Band::Differs);
+        assert_eq!(
+            comparison_cell(&torque, &c),
+            "peak \\|τ\\| 23.21 N m · ×23 · differs (peak above the bound)"
+        );
+        let settle = row("circle.settle_x", "circle", "s");
+        let never = ComparisonCell {
+            ratio: None,
+            ..cell_of(
+                Some(0.0),
+                "differs (never above the threshold)",
+                Band::Differs,
+            )
+        };
+        assert_eq!(
+            comparison_cell(&settle, &never),
+            "0 s (never above 1e-3) · differs (never above the threshold)"
+        );
+        let level = row("circle.ex_after_2s", "circle", "m");
+        let same = cell_of(
+            Some(0.13),
+            "same order (ours smaller, ×0.13)",
+            Band::SameOrder,
+        );
+        assert_eq!(
+            comparison_cell(&level, &same),
+            "0.1300 m · ×0.13 · same order"
+        );
+        let speed = cell_of(Some(1.0), "agrees", Band::ByConstruction);
+        assert_eq!(
+            comparison_cell(&level, &speed),
+            "1.000 m · ×1.00 · by construction (not counted)"
+        );
+        let weights = row("weights.q1", "weights", "");
+        assert_eq!(value_cell(&weights, Some(12.594)), "12.59");
+        assert_eq!(value_cell(&settle, None), "does not settle");
+        assert_eq!(value_cell(&level, None), "—");
+    }
 }

@@ -354,4 +354,138 @@ mod tests {
         keys.dedup();
         assert_eq!(keys.len(), numbers.len());
     }
+
+    fn get(key: &str) -> PaperNumber {
+        numbers()
+            .into_iter()
+            .find(|n| n.key == key)
+            .expect("a paper number of that key")
+    }
+
+    /// The band boundaries are inclusive on both sides (×3 agrees, ×10 is the same order) and
+    /// symmetric in the ratio: exact ratios here, no tolerance needed.
+    #[test]
+    fn level_bands_are_inclusive_factors_of_3_and_10() {
+        let band = |ours: f64| Band::of(&level_verdict(2.0, ours), false);
+        assert_eq!(band(2.0), Band::Agrees);
+        assert_eq!(band(6.0), Band::Agrees);
+        assert_eq!(band(6.000_001), Band::SameOrder);
+        assert_eq!(band(20.0), Band::SameOrder);
+        assert_eq!(band(20.000_01), Band::Differs);
+        assert_eq!(band(0.2), Band::SameOrder);
+        assert_eq!(band(0.199_999), Band::Differs);
+        // Large ratios are written without decimals, small ones in scientific notation.
+        assert_eq!(level_verdict(1.0, 41.0), "differs (ours larger, ×41)");
+        assert_eq!(
+            level_verdict(1.0, 7.4e-3),
+            "differs (ours smaller, ×7.4e-3)"
+        );
+        assert_eq!(level_verdict(1.0, -1.0), "differs (ours -1)");
+        // Nothing to compare with: not a verdict, and not counted.
+        assert_eq!(level_verdict(0.0, 1.0), "n/a");
+        assert_eq!(level_verdict(1.0, f64::NAN), "n/a");
+        assert!(!Band::of("n/a", false).counted());
+    }
+
+    /// A bound agrees up to and including the bound; a settling time is judged on its level,
+    /// except "never above the threshold" (0) and "does not settle" (no value), which differ.
+    #[test]
+    fn bounds_and_settling_times_have_their_own_verdicts() {
+        let torque = get("circle.torque");
+        assert_eq!(verdict(&torque, Some(1.5)), "agrees");
+        assert_eq!(
+            verdict(&torque, Some(1.5001)),
+            "differs (peak above the bound)"
+        );
+        let settle = get("circle.settle_theta");
+        assert_eq!(verdict(&settle, Some(0.58)), level_verdict(2.0, 0.58));
+        assert_eq!(
+            verdict(&settle, Some(0.0)),
+            "differs (never above the threshold)"
+        );
+        assert_eq!(verdict(&settle, None), "differs (does not settle)");
+        assert_eq!(ratio(&settle, Some(0.0)), None);
+        assert_eq!(ratio(&settle, Some(1.0)), Some(0.5));
+        assert_eq!(verdict(&get("circle.max_etheta"), None), "n/a");
+        assert_eq!(verdict(&get("weights.r1"), Some(4.36)), "n/a");
+        for v in [
+            "agrees",
+            "same order (ours larger, ×4.00)",
+            "differs (peak above the bound)",
+        ] {
+            assert!(Band::of(v, false).counted(), "{v}");
+        }
+    }
+
+    /// Every band has its own letter in the sweep table, and only the three verdict bands
+    /// enter the counts.
+    #[test]
+    fn band_letters_and_counting() {
+        let all = [
+            Band::Agrees,
+            Band::SameOrder,
+            Band::Differs,
+            Band::ByConstruction,
+            Band::NotApplicable,
+        ];
+        let letters: Vec<&str> = all.iter().map(|b| b.letter()).collect();
+        assert_eq!(letters, ["A", "S", "D", "c", "-"]);
+        let counted: Vec<bool> = all.iter().map(|b| b.counted()).collect();
+        assert_eq!(counted, [true, true, true, false, false]);
+        // By construction wins over whatever the verdict says.
+        for v in ["agrees", "same order", "differs", "n/a"] {
+            assert_eq!(Band::of(v, true), Band::ByConstruction);
+        }
+    }
+
+    /// Over the whole table: the three reference speeds are by construction in every run, the
+    /// two torque bounds only in a saturated run, nothing else ever (the README's "3 hold by
+    /// construction ... 2 more").
+    #[test]
+    fn exactly_the_speeds_and_a_clipped_torque_hold_by_construction() {
+        let comparable: Vec<PaperNumber> = numbers()
+            .into_iter()
+            .filter(|n| n.track.is_some())
+            .collect();
+        assert_eq!(comparable.len(), 22);
+        let count = |saturated: bool| {
+            comparable
+                .iter()
+                .filter(|n| by_construction(n, saturated))
+                .count()
+        };
+        assert_eq!(count(false), 3);
+        assert_eq!(count(true), 5);
+        for n in &comparable {
+            let expected_unsaturated = matches!(n.measure, Measure::SettledSpeed { .. });
+            assert_eq!(by_construction(n, false), expected_unsaturated, "{}", n.key);
+        }
+        // The weights are not comparable: no ratio, whatever the value.
+        for n in numbers().iter().filter(|n| n.track.is_none()) {
+            assert_eq!(n.rule, Rule::NotComparable);
+            assert_eq!(ratio(n, Some(n.value)), None);
+        }
+    }
+
+    /// `ours` reads the right field of a run for every kind of measure.
+    #[test]
+    fn ours_reads_the_measured_quantity() {
+        let mut run = crate::test_support::summary(1e-4);
+        run.windows[1].max_abs_error = [1.0, 2.0, 3.0]; // after 3 s
+        run.settled_velocity_range[1] = [-0.5, 0.3];
+        run.torque_range = [-4.0, 2.5];
+        run.settling_time[2] = None;
+        let ours_of = |key: &str| ours(get(key).measure, &run);
+        assert_eq!(ours_of("infinity.etheta_after_3s"), Some(3.0));
+        assert_eq!(ours_of("circle.ex_after_2s"), Some(1e-4));
+        assert_eq!(ours_of("circle.max_etheta"), Some(run.max_abs_error[2]));
+        assert_eq!(ours_of("circle.speed_y"), Some(0.5));
+        assert_eq!(ours_of("circle.torque"), Some(4.0));
+        assert_eq!(ours_of("circle.settle_theta"), None);
+        assert_eq!(ours_of("circle.settle_x"), Some(1.0));
+        assert_eq!(ours_of("weights.q1"), None);
+        // A window start that is not one of WINDOW_STARTS has no value.
+        let odd = Measure::ErrorAfter { axis: 0, from: 4.0 };
+        assert_eq!(ours(odd, &run), None);
+    }
 }

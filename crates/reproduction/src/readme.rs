@@ -167,4 +167,95 @@ mod tests {
         assert_eq!(new, format!("intro\n{BEGIN}\nnew\n{END}\nrest\n"));
         assert!(replaced("no markers", "x").is_err());
     }
+
+    /// Replacing twice gives what replacing once gives: `cargo xtask reproduce` run twice
+    /// leaves the README as the first run wrote it.
+    #[test]
+    fn replacement_is_idempotent() {
+        let readme = format!("# t\n{BEGIN}\nold\n{END}\n## after\n{END}\n");
+        let once = replaced(&readme, "\nnew block\n").unwrap_or_default();
+        let twice = replaced(&once, "\nnew block\n").unwrap_or_default();
+        assert_eq!(once, twice);
+        assert_eq!(
+            once,
+            format!("# t\n{BEGIN}\nnew block\n{END}\n## after\n{END}\n")
+        );
+    }
+
+    /// A README without one of the markers, or with them reversed, is refused with the
+    /// markers named: nothing is written in the wrong place.
+    #[test]
+    fn a_missing_or_misplaced_marker_is_refused() {
+        for readme in [
+            format!("intro\n{BEGIN}\nno end\n"),
+            format!("intro\nno begin\n{END}\n"),
+            format!("{END}\nreversed\n{BEGIN}\n"),
+        ] {
+            let error = replaced(&readme, "x").map_err(|e| e.to_string());
+            let message = error.expect_err("refused");
+            assert!(
+                message.contains(BEGIN) && message.contains(END),
+                "{message}"
+            );
+        }
+    }
+
+    /// `update` writes the block and the figure; afterwards `check` finds nothing stale, and a
+    /// second `update` changes nothing. A changed figure or block is then reported by `check`.
+    #[test]
+    fn update_then_check_agree() {
+        let dir = tempfile::tempdir().expect("a temporary directory");
+        let readme = dir.path().join("README.md");
+        let committed = dir.path().join("docs-figure.svg");
+        let generated = dir.path().join("generated.svg");
+        std::fs::write(&readme, format!("a\n{BEGIN}\nstale\n{END}\nb\n")).expect("written");
+        std::fs::write(&generated, "<svg/>").expect("written");
+        let block = "\nfresh\n";
+        update(&readme, block, &committed, &generated).expect("updated");
+        let after_first = std::fs::read_to_string(&readme).expect("readable");
+        assert_eq!(after_first, format!("a\n{BEGIN}\nfresh\n{END}\nb\n"));
+        assert_eq!(
+            std::fs::read(&committed).ok().as_deref(),
+            Some(&b"<svg/>"[..])
+        );
+        assert!(
+            check(&readme, block, &committed, &generated)
+                .expect("checked")
+                .is_empty()
+        );
+        update(&readme, block, &committed, &generated).expect("updated again");
+        assert_eq!(std::fs::read_to_string(&readme).ok(), Some(after_first));
+
+        std::fs::write(&generated, "<svg>new</svg>").expect("written");
+        let problems = check(&readme, "\nnewer\n", &committed, &generated).expect("checked");
+        assert_eq!(problems.len(), 2, "{problems:?}");
+        assert!(problems[0].contains("README.md") && problems[0].contains("generated block"));
+        assert!(problems[1].contains("docs-figure.svg"));
+    }
+
+    /// The block of a results set: the headline table has a header cell per column and a row
+    /// per comparable number (the weights are in a sentence instead).
+    #[test]
+    fn the_block_shows_every_comparable_row_and_column() {
+        let results = crate::test_support::assembled_results();
+        let text = block(&results);
+        let header = text
+            .lines()
+            .find(|l| l.starts_with("| trajectory |"))
+            .expect("a table header");
+        for (_, label, _) in COLUMNS {
+            assert!(header.contains(&format!(" {label} |")), "{label}");
+        }
+        let rows = text
+            .lines()
+            .filter(|l| l.starts_with("| circle |") || l.starts_with("| infinity |"))
+            .count();
+        assert_eq!(rows, 22);
+        assert!(!text.contains("| weights |"));
+        assert!(
+            text.contains("Q = diag(30.00, 30.00, 30.00, 30.00), R = diag(0.01, 0.01, 0.01, 0.01)")
+        );
+        assert!(text.contains(&format!("docs/figures/{FIGURE_NAME}")));
+        assert!(text.starts_with('\n') && text.ends_with('\n'));
+    }
 }

@@ -607,3 +607,236 @@ impl Results {
         Ok(serde_json::to_string_pretty(self)? + "\n")
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::robustness::sample_record;
+    use crate::test_support::{
+        assembled_results, fixed_runs, outcome, scenarios, tuned_runs, tuned_set,
+    };
+
+    fn row<'a>(results: &'a Results, key: &str) -> &'a ComparisonRow {
+        results
+            .comparison
+            .iter()
+            .find(|r| r.key == key)
+            .expect("a comparison row of that key")
+    }
+
+    /// One row per paper number in the paper's order, one cell per column in column order;
+    /// each cell's ratio and band follow from its value by the paper's rule.
+    #[test]
+    fn one_row_per_paper_number_and_one_cell_per_column() {
+        let results = assembled_results();
+        let keys: Vec<&str> = results.comparison.iter().map(|r| r.key).collect();
+        let expected: Vec<&str> = paper::numbers().iter().map(|n| n.key).collect();
+        assert_eq!(keys, expected);
+        let columns: Vec<&str> = COLUMNS.iter().map(|c| c.0).collect();
+        for r in &results.comparison {
+            let cells: Vec<&str> = r.cells.iter().map(|c| c.column).collect();
+            assert_eq!(cells, columns, "{}", r.key);
+        }
+        let ex = row(&results, "circle.ex_after_2s");
+        let [paper_method, feedforward, tuned, ..] = &ex.cells[..] else {
+            panic!("five cells");
+        };
+        assert_eq!(paper_method.ours, Some(1e-4));
+        assert_eq!(paper_method.ratio, Some(1e-4 / 3.218e-5));
+        assert_eq!(paper_method.band, Band::SameOrder); // ×3.1
+        assert_eq!(feedforward.ours, Some(1e-7));
+        assert_eq!(feedforward.band, Band::Differs);
+        assert_eq!(tuned.ours, Some(1e-5));
+        assert_eq!(tuned.band, Band::SameOrder); // ×0.31, just below 1/3
+    }
+
+    /// The reference speeds are by construction in every column, the peak torque only in the
+    /// torque-limited one (the hand-made runs peak at 2 N m, which elsewhere differs from the
+    /// ±1.5 N m bound); by-construction cells are shown but left out of every count.
+    #[test]
+    fn rows_true_by_construction_are_excluded_from_the_counts() {
+        let results = assembled_results();
+        for key in ["circle.speed_x", "circle.speed_y", "circle.rate_theta"] {
+            assert!(
+                row(&results, key)
+                    .cells
+                    .iter()
+                    .all(|c| c.band == Band::ByConstruction)
+            );
+        }
+        let saturated = COLUMNS
+            .iter()
+            .position(|c| c.0 == "tuned-saturated")
+            .unwrap_or(3);
+        for key in ["circle.torque", "infinity.torque"] {
+            for (i, c) in row(&results, key).cells.iter().enumerate() {
+                let expected = if i == saturated {
+                    Band::ByConstruction
+                } else {
+                    Band::Differs
+                };
+                assert_eq!(c.band, expected, "{key} {}", c.column);
+            }
+        }
+        assert_eq!(results.by_construction_count(0), 3);
+        assert_eq!(results.by_construction_count(saturated), 5);
+        let counted =
+            |i: usize| -> usize { Results::verdict_counts(&results.comparison, i).iter().sum() };
+        assert_eq!(counted(0), 19);
+        assert_eq!(counted(saturated), 17);
+        let summary = results.verdict_summary();
+        assert!(summary.starts_with(
+            "Of the paper's 22 comparable numbers, 3 hold by construction (the reference's own speeds) and are not counted; under ±1.5 N m saturation 2 more"
+        ), "{summary}");
+        assert!(summary.contains("ACO-tuned, ±1.5 N m 17:"), "{summary}");
+    }
+
+    /// The weights rows: the paper's columns use the paper's weights as given, the tuned
+    /// columns show each tuner's weights; no verdict either way.
+    #[test]
+    fn weight_rows_show_the_weights_used() {
+        let results = assembled_results();
+        let q2 = row(&results, "weights.q2");
+        let r1 = row(&results, "weights.r1");
+        let ours = |r: &ComparisonRow| r.cells.iter().map(|c| c.ours).collect::<Vec<_>>();
+        assert_eq!(
+            ours(q2),
+            [Some(27.35), Some(27.35), Some(30.0), Some(15.0), Some(5.0)]
+        );
+        assert_eq!(
+            ours(r1),
+            [Some(4.36), Some(4.36), Some(0.01), Some(0.01), Some(0.01)]
+        );
+        assert_eq!(q2.cells[0].verdict, "— (used as given)");
+        assert_eq!(q2.cells[2].verdict, "n/a");
+        assert!(
+            q2.cells
+                .iter()
+                .all(|c| c.band == Band::NotApplicable && c.ratio.is_none())
+        );
+    }
+
+    /// The tables need the paper's method: a failed baseline run is an error that says which,
+    /// while a failed ablation is only a failed row.
+    #[test]
+    fn a_failed_baseline_is_an_error_and_a_failed_ablation_a_row() {
+        let tuned = tuned_set();
+        let mut fixed = fixed_runs(1e-4);
+        fixed.ablations[0].1 = outcome("baseline.circle", Track::Circle, Err("boom".to_owned()));
+        let error = Results::assemble(
+            &scenarios(),
+            &fixed,
+            &tuned,
+            &tuned_runs(&tuned),
+            sample_record(),
+        )
+        .err()
+        .map(|e| e.to_string());
+        assert_eq!(
+            error.as_deref(),
+            Some("the baseline circle run failed: boom")
+        );
+
+        let results = assembled_results();
+        let failed = results
+            .run("kp-2.circle")
+            .expect("the failed run is listed");
+        assert!(failed.summary.is_none());
+        assert_eq!(failed.error.as_deref(), Some("diverged at t = 1 s"));
+        assert!(results.summary("kp-2.circle").is_none());
+    }
+
+    /// A tuned run that failed leaves its column empty: no value, no ratio, and a level row
+    /// is n/a (a settling time "does not settle").
+    #[test]
+    fn a_failed_tuned_run_leaves_its_cells_empty() {
+        let tuned = tuned_set();
+        let mut runs = tuned_runs(&tuned);
+        for (_, o) in runs.iter_mut().filter(|(m, _)| m == "graph-effort") {
+            o.summary = Err("diverged".to_owned());
+        }
+        let results = Results::assemble(
+            &scenarios(),
+            &fixed_runs(1e-4),
+            &tuned,
+            &runs,
+            sample_record(),
+        )
+        .expect("assembles");
+        let effort = COLUMNS
+            .iter()
+            .position(|c| c.0 == "tuned-effort")
+            .unwrap_or(4);
+        let ex = &row(&results, "infinity.ex_after_15s").cells[effort];
+        assert_eq!(
+            (ex.ours, ex.ratio, ex.band),
+            (None, None, Band::NotApplicable)
+        );
+        let settle = &row(&results, "infinity.settle_x").cells[effort];
+        assert_eq!(settle.verdict, "differs (does not settle)");
+        let record = results.tuning.iter().find(|t| t.method == "graph-effort");
+        assert_eq!(record.map(|t| t.objective_full_mean), Some(None));
+    }
+
+    /// Every run is listed once, in the order ablations, sensitivity, gain sweep, tuned; the
+    /// sensitivity and gain rows pair the circle with the figure-eight.
+    #[test]
+    fn runs_and_paired_tables() {
+        let results = assembled_results();
+        let keys: Vec<&str> = results.runs.iter().map(|r| r.key.as_str()).collect();
+        assert_eq!(keys.len(), 5 + 2 + 2 + 6);
+        assert_eq!(&keys[..2], ["baseline.circle", "feedforward.circle"]);
+        assert_eq!(keys[5], "sensitivity.a0.15-b0.1-mw0.5.circle");
+        assert_eq!(keys[7], "gain.x10.circle");
+        assert_eq!(keys[14], "tuned-graph-effort.infinity");
+        assert_eq!(results.sensitivity.len(), 1);
+        assert_eq!(
+            results.sensitivity[0].runs,
+            [
+                "sensitivity.a0.15-b0.1-mw0.5.circle".to_owned(),
+                "sensitivity.a0.15-b0.1-mw0.5.infinity".to_owned()
+            ]
+        );
+        assert_eq!(results.gain_sweep[0].0, 10.0);
+        assert_eq!(results.ablations.len(), 5);
+        assert_eq!(results.setup.tuning_horizon, crate::tuning::TUNING_HORIZON);
+    }
+
+    /// The sweep: one row per comparable number, one cell per ablation that applies to its
+    /// trajectory; the movers are the ablations that change a counted band.
+    #[test]
+    fn the_sweep_lists_the_ablations_that_move_a_band() {
+        let results = assembled_results();
+        assert_eq!(results.sweep.len(), 22);
+        let ex = results
+            .sweep
+            .iter()
+            .find(|r| r.key == "circle.ex_after_2s")
+            .expect("a sweep row");
+        let circle_ablations = Ablation::ALL
+            .iter()
+            .filter(|a| **a != Ablation::Baseline && a.applies_to(Track::Circle))
+            .count();
+        assert_eq!(ex.cells.len(), circle_ablations);
+        assert_eq!(ex.baseline, Band::SameOrder);
+        // The feed-forward run (1e-7) differs; the failed K_p = 2 run is n/a, not a mover; the
+        // ablations without a run are n/a too.
+        assert_eq!(ex.movers(), ["feedforward"]);
+        let speed = results.sweep.iter().find(|r| r.key == "circle.speed_x");
+        assert_eq!(speed.map(|r| r.movers().len()), Some(0));
+    }
+
+    /// results.json: pretty JSON with a final newline that reads back as the same tree.
+    #[test]
+    fn json_reads_back() {
+        let json = assembled_results().to_json().expect("serializes");
+        assert!(json.ends_with("}\n"));
+        let value: serde_json::Value = serde_json::from_str(&json).expect("valid JSON");
+        assert_eq!(
+            value["comparison"][8]["cells"][0]["band"],
+            "by-construction"
+        );
+        assert_eq!(value["runs"][4]["error"], "diverged at t = 1 s");
+        assert!(value["runs"][4].get("summary").is_none());
+    }
+}
