@@ -10,7 +10,11 @@
 //!   README block and committed figure) and fail with a readable difference.
 //! - `cargo xtask reproduce --bless`: run everything and rewrite the golden file.
 //!
-//! See `docs/reproduction.md` for what runs and every choice the paper leaves open.
+//! Exit status: 0 on success, 1 when the run fails or `--check` finds a difference, 2 on bad
+//! arguments or an output directory that cannot be used.
+//!
+//! Everything it runs is the library `mecanum-reproduction`; this binary only parses the
+//! arguments. See `docs/reproduction.md` for what runs and every choice the paper leaves open.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -62,7 +66,15 @@ fn main() -> ExitCode {
         Ok(false) => ExitCode::FAILURE,
         Err(error) => {
             eprintln!("error: {error:#}");
-            ExitCode::FAILURE
+            // Bad input (like clap's own argument errors) is 2; a failure of the run is 1.
+            if error
+                .downcast_ref::<mecanum_reproduction::UnusableOutput>()
+                .is_some()
+            {
+                ExitCode::from(2)
+            } else {
+                ExitCode::FAILURE
+            }
         }
     }
 }

@@ -45,15 +45,56 @@ pub struct Options {
     pub out: Option<PathBuf>,
 }
 
+/// The output directory cannot be created or written: bad input (the command line's `--out`),
+/// not a failure of the run. Returned (inside the `anyhow::Error`) before anything runs, so that
+/// the front can tell it apart and exit with status 2.
+#[derive(Debug)]
+pub struct UnusableOutput {
+    /// The directory asked for.
+    pub path: PathBuf,
+    /// Why it cannot be used.
+    pub source: std::io::Error,
+}
+
+impl std::fmt::Display for UnusableOutput {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "--out {}: cannot be used as the output directory ({}); expected a directory that can be created and written",
+            self.path.display(),
+            self.source
+        )
+    }
+}
+
+impl std::error::Error for UnusableOutput {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        Some(&self.source)
+    }
+}
+
+/// Creates `out` and checks that a file can be written in it (a probe file, removed again), so
+/// that an unusable directory is reported before minutes of work rather than after.
+fn prepare_output(out: &Path) -> Result<(), UnusableOutput> {
+    let unusable = |source| UnusableOutput {
+        path: out.to_path_buf(),
+        source,
+    };
+    std::fs::create_dir_all(out).map_err(unusable)?;
+    let probe = out.join(".reproduce-write-probe");
+    std::fs::write(&probe, b"").map_err(unusable)?;
+    std::fs::remove_file(&probe).map_err(unusable)
+}
+
 /// Runs the reproduction of the workspace at `root`; `Ok(false)` when `--check` found
-/// differences.
+/// differences. An output directory that cannot be used is an [`UnusableOutput`] error.
 pub fn reproduce(root: &Path, args: &Options) -> Result<bool> {
     let total = Instant::now();
     let out = args
         .out
         .clone()
         .unwrap_or_else(|| root.join("target").join("reproduce"));
-    std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
+    prepare_output(&out)?;
     println!(
         "cargo xtask reproduce: {} rayon threads",
         rayon::current_num_threads()
