@@ -605,3 +605,58 @@ fn sensitivity_section(s: &mut String, results: &Results) {
     }
     let _ = writeln!(s);
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The whole report of a hand-made results set (most ablations missing, one failed): every
+    /// section in order, a table row per paper number, the failed run shown as failed, the
+    /// figures and timings listed.
+    #[test]
+    fn the_report_has_every_section_and_row() {
+        let results = crate::test_support::assembled_results();
+        let timings = Timings {
+            parts: vec![("tuning: graph".to_owned(), 3.25)],
+        };
+        let figures = [Figure {
+            file: "circle-errors.svg".to_owned(),
+            caption: "errors".to_owned(),
+        }];
+        let text = render(&results, &timings, &figures);
+        let headers: Vec<&str> = text.lines().filter(|l| l.starts_with("## ")).collect();
+        assert_eq!(
+            headers,
+            [
+                "## Set-up",
+                "## The paper's numbers beside ours",
+                "## The paper's inconsistencies and gaps",
+                "## Why ours differ",
+                "## Where the paper's error levels after settling could come from",
+                "## Which open choice moves which verdict",
+                "## The paper's objective along the loop gain",
+                "## Tuning: the paper's ACO beside ACO_R and random search",
+                "## Ablations: what each choice is worth",
+                "## Sensitivity to the parameters the paper does not give",
+                "## Robustness",
+                "## Sampled-data control",
+                "## Figures",
+                "## Timings",
+            ]
+        );
+        let comparison_rows = text
+            .lines()
+            .filter(|l| {
+                ["| circle | ", "| infinity | ", "| weights | "]
+                    .iter()
+                    .any(|p| l.starts_with(p))
+                    // trajectory, quantity, source, paper and one cell per column
+                    && l.matches(" | ").count() == 3 + COLUMNS.len()
+            })
+            .count();
+        assert_eq!(comparison_rows, paper::numbers().len());
+        assert!(text.contains("failed: diverged at t = 1 s"));
+        assert!(text.contains("- [`circle-errors.svg`](circle-errors.svg): errors"));
+        assert!(text.ends_with("| tuning: graph | 3.25 |\n"));
+    }
+}

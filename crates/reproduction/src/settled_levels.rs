@@ -54,3 +54,42 @@ pub(crate) fn settled_levels_sentence(results: &Results) -> String {
         best.join(", ")
     )
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::test_support::{fixed_runs, outcome, scenarios, summary, tuned_runs, tuned_set};
+
+    /// The paper's seven error levels after settling, against a baseline at 1e-4 (one level
+    /// within ×3: the conclusion's circle e_y, 7.382e-5) and a feed-forward run at 2e-4 (five:
+    /// all but the abstract's circle errors, 3.218e-5 and 2.224e-5, ×6.2 and ×9.0).
+    #[test]
+    fn levels_within_a_factor_of_3_per_ablation() {
+        let mut fixed = fixed_runs(1e-4);
+        for (a, o) in fixed.ablations.iter_mut() {
+            if *a == Ablation::WithFeedforward {
+                *o = outcome(&o.key, o.track, Ok(summary(2e-4)));
+            }
+        }
+        let tuned = tuned_set();
+        let results = Results::assemble(
+            &scenarios(),
+            &fixed,
+            &tuned,
+            &tuned_runs(&tuned),
+            crate::robustness::sample_record(),
+        )
+        .expect("assembles");
+        let (baseline, total, per_ablation) = settled_levels(&results);
+        assert_eq!((baseline, total), (1, 7));
+        assert_eq!(per_ablation[0], (Ablation::WithFeedforward, 5));
+        // The rest have no run here: none agree, and they keep the table's order.
+        assert!(per_ablation[1..].iter().all(|(_, n)| *n == 0));
+        assert_eq!(per_ablation[1].0, Ablation::StartOnSpeed);
+        assert_eq!(per_ablation.len(), Ablation::ALL.len() - 1);
+        let sentence = settled_levels_sentence(&results);
+        assert!(sentence.starts_with(
+            "Of the paper's 7 error levels after settling, the paper's method on our plant reproduces 1 within a factor of 3; the single changes that reproduce the most are: + feed-forward (ours): 5 of 7, on speed: 0 of 7, on speed, h/2: 0 of 7"
+        ), "{sentence}");
+    }
+}
