@@ -70,7 +70,7 @@ pub(crate) fn block(results: &Results) -> String {
     if let Some(t) = results
         .tuning
         .iter()
-        .find(|t| t.method == "graph-saturated")
+        .find(|t| t.method == crate::tuning::SATURATED_ACO)
     {
         s.push_str(&format!(
             "\nTuned by the same ACO with the wheel torques saturated at ±1.5 N m (tuning and run): Q = diag({}), R = diag({}).\n",

@@ -13,6 +13,7 @@ use crate::runs::{Ablation, AblationGroup};
 use crate::settled_levels::{settled_levels, settled_levels_sentence};
 use crate::timings::Timings;
 use crate::tracks::Track;
+use crate::tuning::{EFFORT_ACO, SATURATED_ACO};
 
 fn errors3(e: &[f64; 3]) -> String {
     format!("{}, {}, {}", sci(e[0]), sci(e[1]), sci(e[2]))
@@ -250,10 +251,7 @@ fn explain(s: &mut String, results: &Results) {
         );
     }
     if let (Some(t), Some(sat_c), Some(sat_i)) = (
-        results
-            .tuning
-            .iter()
-            .find(|t| t.method == "graph-saturated"),
+        results.tuning.iter().find(|t| t.method == SATURATED_ACO),
         results.summary("saturated.circle"),
         results.summary("saturated.infinity"),
     ) {
@@ -275,7 +273,7 @@ fn explain(s: &mut String, results: &Results) {
         );
     }
     if let (Some(t), Some(c)) = (
-        results.tuning.iter().find(|t| t.method == "graph-effort"),
+        results.tuning.iter().find(|t| t.method == EFFORT_ACO),
         results.summary("tuned-graph-effort.circle"),
     ) {
         let _ = writeln!(

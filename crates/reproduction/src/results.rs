@@ -12,7 +12,7 @@ use crate::paper::{self, Band, Measure};
 use crate::robustness::RobustnessRecord;
 use crate::runs::{Ablation, AblationGroup, FixedRuns, RunOutcome};
 use crate::tracks::{Scenarios, Track};
-use crate::tuning::{SEED, TUNING_HORIZON, TunedMethod, TunedSet};
+use crate::tuning::{EFFORT_ACO, SATURATED_ACO, SEED, TUNING_HORIZON, TunedMethod, TunedSet};
 
 /// The choices behind the numbers.
 #[derive(Debug, Clone, Serialize)]
@@ -352,8 +352,8 @@ impl Results {
                 .ablation(Ablation::WithFeedforward, track)
                 .and_then(|o| o.summary.as_ref().ok())
         };
-        let saturated_aco = tuned.methods.iter().find(|m| m.name == "graph-saturated");
-        let effort_aco = tuned.methods.iter().find(|m| m.name == "graph-effort");
+        let saturated_aco = tuned.methods.iter().find(|m| m.name == SATURATED_ACO);
+        let effort_aco = tuned.methods.iter().find(|m| m.name == EFFORT_ACO);
         let mut comparison = Vec::new();
         for number in paper::numbers() {
             let cells = match (number.measure, number.track) {
@@ -752,7 +752,7 @@ mod tests {
     fn a_failed_tuned_run_leaves_its_cells_empty() {
         let tuned = tuned_set();
         let mut runs = tuned_runs(&tuned);
-        for (_, o) in runs.iter_mut().filter(|(m, _)| m == "graph-effort") {
+        for (_, o) in runs.iter_mut().filter(|(m, _)| m == EFFORT_ACO) {
             o.summary = Err("diverged".to_owned());
         }
         let results = Results::assemble(
@@ -774,7 +774,7 @@ mod tests {
         );
         let settle = &row(&results, "infinity.settle_x").cells[effort];
         assert_eq!(settle.verdict, "differs (does not settle)");
-        let record = results.tuning.iter().find(|t| t.method == "graph-effort");
+        let record = results.tuning.iter().find(|t| t.method == EFFORT_ACO);
         assert_eq!(record.map(|t| t.objective_full_mean), Some(None));
     }
 

@@ -13,7 +13,7 @@ use crate::results::Results;
 use crate::robustness::sample_record;
 use crate::runs::{Ablation, FixedRuns, RunOutcome, SensitivityPoint};
 use crate::tracks::{Scenarios, Track};
-use crate::tuning::{TunedMethod, TunedSet};
+use crate::tuning::{EFFORT_ACO, SATURATED_ACO, TunedMethod, TunedSet};
 
 /// The workspace root (for the committed scenario files).
 pub(crate) fn workspace_root() -> PathBuf {
@@ -162,8 +162,8 @@ pub(crate) fn tuned_set() -> TunedSet {
     TunedSet {
         methods: vec![
             tuned_method("graph", 30.0, None),
-            tuned_method("graph-saturated", 15.0, Some(1.5)),
-            tuned_method("graph-effort", 5.0, None),
+            tuned_method(SATURATED_ACO, 15.0, Some(1.5)),
+            tuned_method(EFFORT_ACO, 5.0, None),
         ],
     }
 }

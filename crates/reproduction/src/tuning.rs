@@ -23,6 +23,14 @@ pub(crate) const TUNING_HORIZON: f64 = 5.0;
 /// The seed of every tuner (fixed, so that the reproduction is repeatable).
 pub(crate) const SEED: u64 = mecanum::tuning::DEFAULT_SEED;
 
+/// Key of the paper's ACO tuned with the wheel torques saturated at the paper's bound (the
+/// "ACO-tuned, ±1.5 N m" column).
+pub(crate) const SATURATED_ACO: &str = "graph-saturated";
+
+/// Key of the paper's ACO tuned against our effort-aware objective (the "ACO-tuned, effort
+/// objective" column).
+pub(crate) const EFFORT_ACO: &str = "graph-effort";
+
 /// One tuning run: a method, and whether the wheel torques are saturated during it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct TuningCase {
@@ -66,14 +74,14 @@ const CASES: [TuningCase; 5] = [
         objective: Objective::Paper,
     },
     TuningCase {
-        name: "graph-saturated",
+        name: SATURATED_ACO,
         title: "graph ACO, torques saturated at ±1.5 N m",
         method: Method::Graph,
         torque_limit: Some(PAPER_TORQUE_BOUND),
         objective: Objective::Paper,
     },
     TuningCase {
-        name: "graph-effort",
+        name: EFFORT_ACO,
         title: "graph ACO, effort-aware objective (ours)",
         method: Method::Graph,
         torque_limit: None,
@@ -176,4 +184,32 @@ pub(crate) fn run_all(base: &Scenarios, timings: &mut Timings) -> Result<TunedSe
         });
     }
     Ok(TunedSet { methods })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The tables find the tuned columns by these keys and take the paper's ACO as the first
+    /// case: the cases must match them.
+    #[test]
+    fn the_cases_are_the_ones_the_tables_name() {
+        let names: Vec<&str> = CASES.iter().map(|c| c.name).collect();
+        let mut unique = names.clone();
+        unique.sort_unstable();
+        unique.dedup();
+        assert_eq!(unique.len(), names.len());
+        let first = CASES[0];
+        assert_eq!(
+            (first.method, first.torque_limit, first.objective),
+            (Method::Graph, None, Objective::Paper)
+        );
+        let case = |name: &str| CASES.iter().find(|c| c.name == name).copied();
+        let saturated = case(SATURATED_ACO).expect("the saturated case");
+        assert_eq!(saturated.method, Method::Graph);
+        assert_eq!(saturated.torque_limit, Some(PAPER_TORQUE_BOUND));
+        let effort = case(EFFORT_ACO).expect("the effort case");
+        assert!(matches!(effort.objective, Objective::Effort { .. }));
+        assert_eq!(effort.torque_limit, None);
+    }
 }
