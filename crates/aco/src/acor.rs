@@ -18,12 +18,15 @@
 
 use rand::Rng;
 
-use crate::graph::{check, check_positive_count};
-use crate::rng::{ant_rng, standard_normal, uniform};
+use crate::bounds::Bounds;
+use crate::budget::Budget;
+use crate::check::{check, check_positive_count};
+use crate::cost::CostFunction;
+use crate::error::AcoError;
+use crate::optimizer::Optimizer;
+use crate::record::{IterationRecord, OptimizationResult};
+use crate::rng::{standard_normal, uniform};
 use crate::run::Run;
-use crate::{
-    AcoError, Bounds, Budget, CostFunction, IterationRecord, OptimizationResult, Optimizer,
-};
 
 /// Settings of [`AcoR`]. Defaults ([`AcoRSettings::published`]): the parameter values Socha &
 /// Dorigo (2008) use in their benchmark comparison: k = 50, m = 2, q = 10⁻⁴, ξ = 0.85; the
@@ -150,7 +153,7 @@ impl Optimizer for AcoR {
         // Iteration 0: k uniform samples.
         let initial: Vec<Vec<f64>> = (0..k)
             .map(|ant| {
-                let mut rng = ant_rng(seed, 0, ant);
+                let mut rng = run.stream(0, ant);
                 (0..bounds.dimension())
                     .map(|i| uniform(&mut rng, bounds.lower()[i], bounds.upper()[i]))
                     .collect()
@@ -174,7 +177,7 @@ impl Optimizer for AcoR {
                         &cumulative,
                         s.convergence,
                         bounds,
-                        &mut ant_rng(seed, iteration, ant),
+                        &mut run.stream(iteration, ant),
                     )
                 })
                 .collect();
@@ -255,6 +258,7 @@ fn reflect(x: f64, lo: f64, hi: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::rng::ant_rng;
     use proptest::prelude::*;
 
     proptest! {

@@ -1,6 +1,6 @@
 //! The search box.
 
-use crate::AcoError;
+use crate::error::AcoError;
 
 /// A validated box `lower[i] <= x[i] <= upper[i]`: finite, `lower[i] < upper[i]`, at least one
 /// parameter. In the paper every element of Q and R lies in [0, 30] (section 4).

@@ -2,7 +2,7 @@
 
 use std::time::Duration;
 
-use crate::AcoError;
+use crate::error::AcoError;
 
 /// A stop after a number of cost evaluations and/or an amount of wall-clock time, checked
 /// between iterations; whichever comes first (or the method's `iterations`) ends the run.

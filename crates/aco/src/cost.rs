@@ -2,7 +2,7 @@
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
-use crate::CostError;
+use crate::error::{CostError, EvaluationFailure};
 
 /// A scalar cost over a box-bounded parameter vector, to be minimized.
 ///
@@ -33,33 +33,35 @@ where
     }
 }
 
-/// One guarded evaluation, as every optimizer of this crate makes it: an `Err`, a non-finite
-/// value or a panic of `cost` becomes `Err(reason)` (the text recorded in
-/// [`FailureRecord::reason`](crate::FailureRecord)), which the caller counts as +∞.
+/// One guarded evaluation, as the run driver ([`crate::Run::evaluate`]) makes it for every
+/// method: an `Err`, a non-finite value or a panic of `cost` becomes an [`EvaluationFailure`]
+/// (recorded in [`FailureRecord::reason`](crate::FailureRecord)), which the driver counts as
+/// +∞.
 ///
-/// Public so that an adapter around another crate's optimizer treats failures exactly alike.
+/// Public so that code evaluating a cost outside a run treats failures exactly alike.
 ///
 /// ```
-/// use mecanum_aco::{CostError, evaluate_guarded};
+/// use mecanum_aco::{CostError, EvaluationFailure, evaluate_guarded};
 /// let f = |x: &[f64]| -> Result<f64, CostError> { Ok(1.0 / x[0]) };
 /// assert_eq!(evaluate_guarded(&f, &[2.0]), Ok(0.5));
-/// assert!(evaluate_guarded(&f, &[0.0]).is_err()); // 1/0 = ∞ is a failure
+/// // 1/0 = ∞ is a failure:
+/// assert_eq!(evaluate_guarded(&f, &[0.0]), Err(EvaluationFailure::NotFinite(f64::INFINITY)));
 /// ```
-pub fn evaluate_guarded(cost: &dyn CostFunction, x: &[f64]) -> Result<f64, String> {
+pub fn evaluate_guarded(cost: &dyn CostFunction, x: &[f64]) -> Result<f64, EvaluationFailure> {
     // The cost function only gets `&self` and `&[f64]`; after a panic we drop its result and
     // never look at any state it may have left half-updated, so asserting unwind safety is
     // sound here. (The panic message is still printed by the panic hook.)
     match catch_unwind(AssertUnwindSafe(|| cost.cost(x))) {
         Ok(Ok(c)) if c.is_finite() => Ok(c),
-        Ok(Ok(c)) => Err(format!("cost is not finite: {c}")),
-        Ok(Err(e)) => Err(format!("cost error: {e}")),
+        Ok(Ok(c)) => Err(EvaluationFailure::NotFinite(c)),
+        Ok(Err(e)) => Err(EvaluationFailure::Cost(e)),
         Err(payload) => {
             let message = payload
                 .downcast_ref::<&str>()
                 .map(|s| (*s).to_owned())
                 .or_else(|| payload.downcast_ref::<String>().cloned())
                 .unwrap_or_else(|| "non-string panic payload".to_owned());
-            Err(format!("cost function panicked: {message}"))
+            Err(EvaluationFailure::Panicked(message))
         }
     }
 }

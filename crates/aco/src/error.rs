@@ -1,4 +1,5 @@
-//! The crate's error type, [`AcoError`], and the error a cost function may return, [`CostError`].
+//! The crate's error type, [`AcoError`], the error a cost function may return, [`CostError`],
+//! and why one guarded evaluation failed, [`EvaluationFailure`].
 
 use thiserror::Error;
 
@@ -65,11 +66,23 @@ pub enum AcoError {
         /// The largest number of levels accepted ([`crate::MAX_LEVELS_PER_PARAMETER`]).
         max: usize,
     },
-    /// An optimizer name is not one of `graph`, `acor`, `random`.
-    #[error("unknown optimization method `{name}`; expected one of graph, acor, random")]
+    /// An optimizer name is not one of the methods accepted where it was given
+    /// ([`crate::Method::parse_among`]).
+    #[error("unknown optimization method `{name}`; expected one of {expected}")]
     UnknownMethod {
         /// The name given.
         name: String,
+        /// The accepted names, comma-separated (e.g. `"graph, acor, random"`).
+        expected: String,
+    },
+    /// The method is known but this build of the crate leaves it out (its cargo feature is
+    /// off), e.g. `pso` without the `pso` feature.
+    #[error("method `{method}` is not in this build: it needs mecanum-aco's `{feature}` feature")]
+    MethodNotBuilt {
+        /// The method's name.
+        method: &'static str,
+        /// The cargo feature that builds it.
+        feature: &'static str,
     },
 }
 
@@ -91,4 +104,21 @@ impl CostError {
             message: message.into(),
         }
     }
+}
+
+/// Why one guarded evaluation ([`crate::evaluate_guarded`]) failed: the cost returned an
+/// error, returned a value that is not finite, or panicked. The evaluation then counts as +∞;
+/// the failure is kept in [`crate::FailureRecord::reason`], and its text (`Display`) is what
+/// the outputs of a run write.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum EvaluationFailure {
+    /// The cost function returned an error.
+    #[error("cost error: {0}")]
+    Cost(CostError),
+    /// The cost function returned NaN or ±∞.
+    #[error("cost is not finite: {0}")]
+    NotFinite(f64),
+    /// The cost function panicked; the panic's message (or a note that it was not a string).
+    #[error("cost function panicked: {0}")]
+    Panicked(String),
 }

@@ -44,12 +44,15 @@
 
 use rand::Rng;
 
+use crate::bounds::Bounds;
+use crate::budget::Budget;
+use crate::check::{check, check_positive_count};
+use crate::cost::CostFunction;
+use crate::error::AcoError;
 use crate::grid::LevelGrid;
-use crate::rng::ant_rng;
+use crate::optimizer::Optimizer;
+use crate::record::{IterationRecord, OptimizationResult};
 use crate::run::Run;
-use crate::{
-    AcoError, Bounds, Budget, CostFunction, IterationRecord, OptimizationResult, Optimizer,
-};
 
 /// Settings of [`GraphAco`]. The defaults ([`GraphAcoSettings::paper`]) are the paper's
 /// 30 ants × 100 iterations at two-decimal resolution; α, β, ρ and N are not given in the paper
@@ -149,34 +152,6 @@ impl Default for GraphAcoSettings {
     }
 }
 
-pub(crate) fn check_positive_count(name: &'static str, value: usize) -> Result<(), AcoError> {
-    if value == 0 {
-        return Err(AcoError::InvalidSetting {
-            name,
-            value: "0".to_owned(),
-            expected: "an integer >= 1",
-        });
-    }
-    Ok(())
-}
-
-pub(crate) fn check(
-    name: &'static str,
-    value: f64,
-    ok: bool,
-    expected: &'static str,
-) -> Result<(), AcoError> {
-    if ok {
-        Ok(())
-    } else {
-        Err(AcoError::InvalidSetting {
-            name,
-            value: value.to_string(),
-            expected,
-        })
-    }
-}
-
 /// The paper's ACO on a discretized grid (method name `"graph"`); see the module docs.
 ///
 /// ```
@@ -238,7 +213,7 @@ impl Optimizer for GraphAco {
             }
             colony.rebuild_cumulative(s.alpha);
             let tours: Vec<Vec<usize>> = (0..ants)
-                .map(|ant| colony.sample_tour(&mut ant_rng(seed, iteration, ant)))
+                .map(|ant| colony.sample_tour(&mut run.stream(iteration, ant)))
                 .collect();
             let points: Vec<Vec<f64>> = tours
                 .iter()
@@ -390,6 +365,7 @@ fn power(x: f64, p: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::rng::ant_rng;
 
     fn colony(levels: usize, beta: f64) -> (Vec<LevelGrid>, Colony) {
         let grids = vec![LevelGrid::new(0, 0.0, (levels - 1) as f64, 1.0).unwrap()];

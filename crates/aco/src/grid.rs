@@ -1,6 +1,6 @@
 //! The discretization of one parameter into levels, the layers of the paper's ant graph.
 
-use crate::AcoError;
+use crate::error::AcoError;
 
 /// The largest number of levels a single parameter may be discretized into (the pheromone of
 /// each level is stored; 10⁷ levels are 80 MB per parameter, beyond any sensible use).

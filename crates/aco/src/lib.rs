@@ -12,16 +12,25 @@
 //!   its published parameters.
 //! - [`RandomSearch`] (`"random"`): uniform sampling, the baseline any tuner must beat at the
 //!   same [`Budget`].
+//! - `ParticleSwarmOptimizer` (`"pso"`, cargo feature `pso`): argmin's particle swarm
+//!   (SPSO 2011), an established method from another crate, run under the same rules.
 //!
-//! All three implement [`Optimizer`] and return an [`OptimizationResult`] with the best point,
-//! evaluation and failure counts, and an [`IterationRecord`] per iteration.
+//! All four implement [`Optimizer`] and return an [`OptimizationResult`] with the best point,
+//! evaluation and failure counts, and an [`IterationRecord`] per iteration. [`Method`] names
+//! them (`--method`) and builds each for a colony of a given size ([`Method::optimizer`]).
+//!
+//! **One run driver.** The rules of a run are written once, in [`Run`], and every method runs
+//! through it: the exact evaluation [`Budget`], parallel guarded evaluation, the best-so-far,
+//! failure counting, the history, the progress callback and the seeded random streams.
 //!
 //! **Failures.** A cost that returns an error, is not finite or panics counts as +∞, is
-//! counted and recorded ([`FailureRecord`]), deposits no pheromone, and never aborts the run.
+//! counted and recorded ([`FailureRecord`] with its [`EvaluationFailure`]), deposits no
+//! pheromone, and never aborts the run.
 //!
 //! **Parallelism and determinism.** The ants of an iteration are evaluated with one rayon
 //! `par_iter` on the current pool; sampling and the pheromone update are serial and cheap.
-//! Each ant draws from its own ChaCha8 stream derived from (seed, iteration, ant), costs are
+//! Each ant draws from its own ChaCha8 stream derived from (seed, iteration, ant)
+//! ([`Run::stream`]; PSO's argmin draws serially from one stream of the seed), costs are
 //! collected by ant index and reduced serially in ant order, ties go to the lowest ant index:
 //! the result is bit-identical for any number of threads, and depends only on the seed
 //! (unless a time budget is set).
@@ -57,11 +66,15 @@
 mod acor;
 mod bounds;
 mod budget;
+mod check;
 mod cost;
 mod error;
 pub mod graph;
 mod grid;
+mod method;
 mod optimizer;
+#[cfg(feature = "pso")]
+mod pso;
 mod random;
 mod record;
 mod rng;
@@ -72,12 +85,16 @@ pub use acor::{AcoR, AcoRSettings};
 pub use bounds::Bounds;
 pub use budget::Budget;
 pub use cost::{CostFunction, evaluate_guarded};
-pub use error::{AcoError, CostError};
+pub use error::{AcoError, CostError, EvaluationFailure};
 pub use graph::{GraphAco, GraphAcoSettings};
 pub use grid::MAX_LEVELS_PER_PARAMETER;
-pub use optimizer::{Method, Optimizer};
+pub use method::Method;
+pub use optimizer::Optimizer;
+#[cfg(feature = "pso")]
+pub use pso::{ParticleSwarmOptimizer, ParticleSwarmSettings};
 pub use random::{RandomSearch, RandomSearchSettings};
 pub use record::{
     FailureRecord, IterationRecord, MAX_FAILURE_RECORDS, OptimizationResult, StopReason,
     population_spread,
 };
+pub use run::{Progress, Run};

@@ -1,9 +1,10 @@
-//! The interface every method implements, and method selection by name.
+//! The interface every method implements.
 
-use std::fmt;
-use std::str::FromStr;
-
-use crate::{AcoError, Bounds, Budget, CostFunction, IterationRecord, OptimizationResult};
+use crate::bounds::Bounds;
+use crate::budget::Budget;
+use crate::cost::CostFunction;
+use crate::error::AcoError;
+use crate::record::{IterationRecord, OptimizationResult};
 
 /// A minimizer of a [`CostFunction`] over [`Bounds`]. Object-safe, so a caller can pick the
 /// method at run time (`Box<dyn Optimizer>`).
@@ -11,7 +12,8 @@ use crate::{AcoError, Bounds, Budget, CostFunction, IterationRecord, Optimizatio
 /// The result depends only on the settings, the cost function and `seed` — not on the number
 /// of rayon threads — unless [`Budget::max_time`] is set.
 pub trait Optimizer: Sync {
-    /// The method's name: `"graph"`, `"acor"` or `"random"`.
+    /// The method's name ([`crate::Method::name`]): `"graph"`, `"acor"`, `"random"` or
+    /// `"pso"`.
     fn name(&self) -> &'static str;
 
     /// Minimizes `cost` over `bounds`. The ants of each iteration are evaluated in parallel
@@ -28,48 +30,4 @@ pub trait Optimizer: Sync {
         seed: u64,
         progress: Option<&mut dyn FnMut(&IterationRecord)>,
     ) -> Result<OptimizationResult, AcoError>;
-}
-
-/// The three methods, by the names used on the command line (`--method graph|acor|random`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Method {
-    /// The paper's ACO on a grid, [`crate::GraphAco`].
-    Graph,
-    /// Continuous ACO_R, [`crate::AcoR`].
-    AcoR,
-    /// Uniform random search, [`crate::RandomSearch`].
-    Random,
-}
-
-impl Method {
-    /// All methods, in a fixed order.
-    pub const ALL: [Method; 3] = [Method::Graph, Method::AcoR, Method::Random];
-
-    /// The name: `"graph"`, `"acor"` or `"random"`.
-    pub fn name(self) -> &'static str {
-        match self {
-            Method::Graph => "graph",
-            Method::AcoR => "acor",
-            Method::Random => "random",
-        }
-    }
-}
-
-impl fmt::Display for Method {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl FromStr for Method {
-    type Err = AcoError;
-
-    fn from_str(name: &str) -> Result<Self, Self::Err> {
-        Method::ALL
-            .into_iter()
-            .find(|m| m.name() == name)
-            .ok_or_else(|| AcoError::UnknownMethod {
-                name: name.to_owned(),
-            })
-    }
 }

@@ -1,11 +1,14 @@
 //! Random search: uniform samples in the box, the baseline any tuner must beat.
 
-use crate::graph::check_positive_count;
-use crate::rng::{ant_rng, uniform};
+use crate::bounds::Bounds;
+use crate::budget::Budget;
+use crate::check::check_positive_count;
+use crate::cost::CostFunction;
+use crate::error::AcoError;
+use crate::optimizer::Optimizer;
+use crate::record::{IterationRecord, OptimizationResult};
+use crate::rng::uniform;
 use crate::run::Run;
-use crate::{
-    AcoError, Bounds, Budget, CostFunction, IterationRecord, OptimizationResult, Optimizer,
-};
 
 /// Settings of [`RandomSearch`]. The default ([`RandomSearchSettings::paper_budget`]) spends
 /// the paper's budget, 30 samples × 100 iterations.
@@ -93,7 +96,7 @@ impl Optimizer for RandomSearch {
             }
             let points: Vec<Vec<f64>> = (0..n)
                 .map(|ant| {
-                    let mut rng = ant_rng(seed, iteration, ant);
+                    let mut rng = run.stream(iteration, ant);
                     (0..bounds.dimension())
                         .map(|i| uniform(&mut rng, bounds.lower()[i], bounds.upper()[i]))
                         .collect()

@@ -2,6 +2,9 @@
 
 use std::time::Duration;
 
+use crate::bounds::Bounds;
+use crate::error::EvaluationFailure;
+
 /// How many failed evaluations are kept with their reason in
 /// [`OptimizationResult::failures`]; all of them are counted in
 /// [`OptimizationResult::failed_evaluations`].
@@ -40,8 +43,9 @@ pub struct FailureRecord {
     pub ant: usize,
     /// The parameters evaluated.
     pub x: Vec<f64>,
-    /// Why it failed: the [`crate::CostError`] message, the non-finite value, or the panic.
-    pub reason: String,
+    /// Why it failed: the [`crate::CostError`], the non-finite value, or the panic's message
+    /// (its `Display` is the text the outputs write).
+    pub reason: EvaluationFailure,
 }
 
 /// Why a run ended.
@@ -58,7 +62,7 @@ pub enum StopReason {
 /// The outcome of a run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct OptimizationResult {
-    /// Method name: `"graph"`, `"acor"` or `"random"`.
+    /// Method name ([`crate::Method::name`]): `"graph"`, `"acor"`, `"random"` or `"pso"`.
     pub method: &'static str,
     /// The seed the run was started with.
     pub seed: u64,
@@ -84,7 +88,7 @@ pub struct OptimizationResult {
 /// Mean over parameters of the population's standard deviation divided by the box width: the
 /// definition of [`IterationRecord::spread`] (about 0.29 for uniform samples, 0 when the
 /// population has collapsed onto one point).
-pub fn population_spread(bounds: &crate::Bounds, population: &[Vec<f64>]) -> f64 {
+pub fn population_spread(bounds: &Bounds, population: &[Vec<f64>]) -> f64 {
     let n = population.len();
     if n < 2 {
         return 0.0;

@@ -1,6 +1,7 @@
 //! Standard test functions with known minima, to check and benchmark the optimizers.
 
-use crate::{CostError, CostFunction};
+use crate::cost::CostFunction;
+use crate::error::CostError;
 
 /// Sphere Σ x_i², minimum 0 at the origin.
 #[derive(Debug, Clone, Copy, Default)]

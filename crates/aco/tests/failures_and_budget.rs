@@ -7,8 +7,8 @@ use std::time::Duration;
 
 use mecanum_aco::test_functions::Sphere;
 use mecanum_aco::{
-    AcoR, AcoRSettings, Bounds, Budget, CostError, CostFunction, IterationRecord,
-    MAX_FAILURE_RECORDS, Optimizer, StopReason,
+    AcoR, AcoRSettings, Bounds, Budget, CostError, CostFunction, EvaluationFailure,
+    IterationRecord, MAX_FAILURE_RECORDS, Optimizer, StopReason,
 };
 
 use common::all_methods;
@@ -46,13 +46,20 @@ fn a_cost_failing_on_half_the_box_is_survived_counted_and_reported() {
             r.failed_evaluations.min(MAX_FAILURE_RECORDS)
         );
         assert!(r.failures.iter().all(|f| f.x[0] < 0.0));
-        let reasons: Vec<&str> = r.failures.iter().map(|f| f.reason.as_str()).collect();
+        // Typed failures: the cost's own error and the non-finite value, each with its text.
+        let reasons: Vec<&EvaluationFailure> = r.failures.iter().map(|f| &f.reason).collect();
         assert!(
-            reasons.iter().any(|m| m.contains("unstable closed loop")),
+            reasons
+                .iter()
+                .any(|f| matches!(f, EvaluationFailure::Cost(e)
+                if e.message.contains("unstable closed loop"))),
             "{name}: {reasons:?}"
         );
         assert!(
-            reasons.iter().any(|m| m.contains("not finite")),
+            reasons.iter().any(
+                |f| matches!(f, EvaluationFailure::NotFinite(c) if !c.is_finite())
+                    && f.to_string().starts_with("cost is not finite: ")
+            ),
             "{name}: {reasons:?}"
         );
         // Failures poisoned nothing: the optimum (1, 1) lies in the good half and is found
@@ -78,10 +85,13 @@ fn a_panicking_cost_is_a_reported_failure() {
         .minimize(&cost, &bounds, &Budget::evaluations(200), 0, None)
         .unwrap();
     assert!(r.failed_evaluations > 0);
-    assert!(
-        r.failures[0].reason.contains("cost blew up"),
-        "{}",
-        r.failures[0].reason
+    assert_eq!(
+        r.failures[0].reason,
+        EvaluationFailure::Panicked("cost blew up".to_owned())
+    );
+    assert_eq!(
+        r.failures[0].reason.to_string(),
+        "cost function panicked: cost blew up"
     );
 }
 

@@ -186,8 +186,38 @@ fn methods_are_named_and_parsed() {
     assert_eq!(
         "ants".parse::<Method>(),
         Err(AcoError::UnknownMethod {
-            name: "ants".to_owned()
+            name: "ants".to_owned(),
+            expected: "graph, acor, random, pso".to_owned(),
         })
     );
     assert_eq!(Method::AcoR.to_string(), "acor");
+    // A caller offering fewer methods (`mecanum tune --method`) names only those.
+    let own = [Method::Graph, Method::AcoR, Method::Random];
+    let refused = Method::parse_among("pso", &own).expect_err("not offered");
+    assert_eq!(
+        refused.to_string(),
+        "unknown optimization method `pso`; expected one of graph, acor, random"
+    );
+    assert_eq!(Method::parse_among("random", &own), Ok(Method::Random));
+}
+
+#[test]
+fn each_method_builds_the_optimizer_of_its_name() {
+    for m in [Method::Graph, Method::AcoR, Method::Random] {
+        let optimizer = m.optimizer(30, 2).expect("valid counts");
+        assert_eq!(optimizer.name(), m.name());
+    }
+    assert!(matches!(
+        Method::Graph.optimizer(0, 2),
+        Err(AcoError::InvalidSetting { name: "ants", .. })
+    ));
+    // Without the `pso` feature the swarm is named but refused, with the feature to enable.
+    #[cfg(not(feature = "pso"))]
+    assert_eq!(
+        Method::ParticleSwarm.optimizer(30, 2).err(),
+        Some(AcoError::MethodNotBuilt {
+            method: "pso",
+            feature: "pso"
+        })
+    );
 }

@@ -21,7 +21,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use crate::CliError;
 use crate::comparison::{
     self, ComparisonError, DEFAULT_BUDGET, DEFAULT_COLONY, DEFAULT_SEEDS, RunOutcome,
-    StudySettings, TunerMethod, figure, report,
+    StudySettings, figure, report,
 };
 use crate::output::OutputSet;
 use crate::scenario::Scenario;
@@ -179,7 +179,7 @@ fn settings(args: &Args) -> Result<StudySettings, CliError> {
     let methods = args
         .methods
         .iter()
-        .map(|name| name.trim().parse::<TunerMethod>())
+        .map(|name| comparison::parse_method(name.trim()))
         .collect::<Result<Vec<_>, _>>()
         .map_err(|e| CliError::input(format!("--methods {}: {e}", args.methods.join(","))))?;
     if args.seeds < 2 {

@@ -96,9 +96,9 @@ fn check_budget(args: &Args) -> Result<(), CliError> {
     }
 }
 
-/// `--method`: one of the names of [`Method`].
+/// `--method`: one of the names of [`crate::tuning::TUNING_METHODS`].
 fn parse_method(name: &str) -> Result<Method, String> {
-    name.parse::<Method>().map_err(|e| e.to_string())
+    Method::parse_among(name, &crate::tuning::TUNING_METHODS).map_err(|e| e.to_string())
 }
 
 /// A finite number > 0.

@@ -4,7 +4,9 @@
 
 use plotters::prelude::*;
 
-use super::{Comparison, TunerMethod};
+use mecanum_aco::Method;
+
+use super::Comparison;
 
 /// Size of the figure, pixels.
 const SIZE: (u32, u32) = (1040, 600);
@@ -30,12 +32,12 @@ pub(crate) fn objective_axis(lowest: f64, highest: f64) -> (f64, f64, usize) {
 
 /// A fixed colour per method (the first four of the usual "tab10" palette), so a method keeps
 /// its colour whichever subset is compared.
-fn colour(method: TunerMethod) -> RGBColor {
+fn colour(method: Method) -> RGBColor {
     match method {
-        TunerMethod::Graph => RGBColor(31, 119, 180),
-        TunerMethod::AcoR => RGBColor(255, 127, 14),
-        TunerMethod::Random => RGBColor(127, 127, 127),
-        TunerMethod::ParticleSwarm => RGBColor(44, 160, 44),
+        Method::Graph => RGBColor(31, 119, 180),
+        Method::AcoR => RGBColor(255, 127, 14),
+        Method::Random => RGBColor(127, 127, 127),
+        Method::ParticleSwarm => RGBColor(44, 160, 44),
     }
 }
 

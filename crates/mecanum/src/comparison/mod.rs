@@ -24,11 +24,11 @@
 //! — and every file written from it — is bit-identical for any number of threads.
 //!
 //! ```
-//! use mecanum::comparison::{StudySettings, TunerMethod, compare_cost};
-//! use mecanum_aco::Bounds;
+//! use mecanum::comparison::{StudySettings, compare_cost};
+//! use mecanum_aco::{Bounds, Method};
 //! use mecanum_aco::test_functions::Sphere;
 //!
-//! let settings = StudySettings::new(&TunerMethod::ALL, &[0, 1, 2], 200);
+//! let settings = StudySettings::new(&Method::ALL, &[0, 1, 2], 200);
 //! let bounds = Bounds::uniform(2, -5.0, 5.0)?;
 //! let comparison = compare_cost(&Sphere, &bounds, &settings, None)?;
 //! assert_eq!(comparison.methods.len(), 4);
@@ -36,34 +36,29 @@
 //!     assert!(method.runs.iter().all(|run| run.evaluations == 200));
 //! }
 //! // Every serious method beats random search on a sphere.
-//! let random = comparison.method(TunerMethod::Random).unwrap().final_objective.mean;
-//! assert_ne!(comparison.verdict.winner, TunerMethod::Random);
+//! let random = comparison.method(Method::Random).unwrap().final_objective.mean;
+//! assert_ne!(comparison.verdict.winner, Method::Random);
 //! assert!(comparison.method(comparison.verdict.winner).unwrap().final_objective.mean < random);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
 mod error;
-mod evaluation;
 pub mod figure;
-mod method;
 pub mod report;
 mod result;
 mod settings;
 pub mod statistics;
-mod swarm;
 
-use mecanum_aco::{Bounds, Budget, CostFunction, Optimizer};
+use mecanum_aco::{Bounds, Budget, CostFunction, Method, Optimizer};
 use rayon::prelude::*;
 
 pub use error::ComparisonError;
-pub use method::TunerMethod;
 pub use result::{
     Comparison, CurvePoint, MethodResult, PairwiseComparison, RunOutcome, SIGNIFICANCE_LEVEL,
     ScenarioEntry, Verdict,
 };
-pub use settings::{DEFAULT_BUDGET, DEFAULT_COLONY, DEFAULT_SEEDS, StudySettings};
+pub use settings::{DEFAULT_BUDGET, DEFAULT_COLONY, DEFAULT_SEEDS, StudySettings, parse_method};
 pub use statistics::{RankSumTest, Summary};
-pub use swarm::{PARTICLE_SWARM_NAME, ParticleSwarmOptimizer, ParticleSwarmSettings};
 
 use crate::scenario::Scenario;
 use crate::tuning::{ControllerCost, paper_bounds};
@@ -86,7 +81,7 @@ pub type RunProgress<'a> = &'a (dyn Fn(&RunOutcome) + Sync);
 /// settings, [`ComparisonError::AllCandidatesFailed`] when a run finds no stable candidate.
 pub fn compare_tuners(
     scenarios: &[Scenario],
-    methods: &[TunerMethod],
+    methods: &[Method],
     seeds: &[u64],
     budget: usize,
 ) -> Result<Comparison, ComparisonError> {
@@ -133,7 +128,7 @@ pub fn compare_cost(
     let optimizers: Vec<Box<dyn Optimizer>> = settings
         .methods
         .iter()
-        .map(|m| m.optimizer(settings.colony, settings.budget))
+        .map(|m| m.optimizer(settings.colony, settings.iterations()))
         .collect::<Result<_, _>>()?;
     let budget = Budget::evaluations(settings.budget);
     let jobs: Vec<(usize, u64)> = (0..settings.methods.len())
@@ -153,7 +148,7 @@ pub fn compare_cost(
                     first_failure: result
                         .failures
                         .first()
-                        .map_or_else(|| "none recorded".to_owned(), |f| f.reason.clone()),
+                        .map_or_else(|| "none recorded".to_owned(), |f| f.reason.to_string()),
                 });
             }
             let outcome = RunOutcome::new(method, &result, &grid);

@@ -3,10 +3,9 @@
 //! the order of the settings; no wall-clock time is kept, so files written from a
 //! [`Comparison`] are byte-identical whatever the number of threads.
 
-use mecanum_aco::{IterationRecord, OptimizationResult};
+use mecanum_aco::{IterationRecord, Method, OptimizationResult};
 use serde::Serialize;
 
-use super::TunerMethod;
 use super::statistics::{PValueMethod, RankSumTest, Summary, format_p_value, rank_sum_test};
 
 /// Significance level of the plain statement (two-sided rank-sum test).
@@ -16,7 +15,7 @@ pub const SIGNIFICANCE_LEVEL: f64 = 0.05;
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RunOutcome {
     /// The method.
-    pub method: TunerMethod,
+    pub method: Method,
     /// The seed.
     pub seed: u64,
     /// The best objective found (finite: a run without any success is an error).
@@ -39,7 +38,7 @@ pub struct RunOutcome {
 
 impl RunOutcome {
     /// The outcome of `result` with its best-so-far sampled on `grid`.
-    pub(crate) fn new(method: TunerMethod, result: &OptimizationResult, grid: &[usize]) -> Self {
+    pub(crate) fn new(method: Method, result: &OptimizationResult, grid: &[usize]) -> Self {
         Self {
             method,
             seed: result.seed,
@@ -48,7 +47,7 @@ impl RunOutcome {
             evaluations: result.evaluations,
             failed_evaluations: result.failed_evaluations,
             iterations: result.history.len(),
-            first_failure: result.failures.first().map(|f| f.reason.clone()),
+            first_failure: result.failures.first().map(|f| f.reason.to_string()),
             best_so_far: grid
                 .iter()
                 .map(|&e| best_so_far_at(&result.history, e))
@@ -82,7 +81,7 @@ pub struct CurvePoint {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct MethodResult {
     /// The method.
-    pub method: TunerMethod,
+    pub method: Method,
     /// Its label in tables and figures.
     pub label: &'static str,
     /// Statistics of the final best objective over the seeds.
@@ -97,7 +96,7 @@ pub struct MethodResult {
 
 impl MethodResult {
     /// The statistics of `runs` (all of `method`, in seed order, finite best objectives).
-    pub(crate) fn new(method: TunerMethod, runs: Vec<RunOutcome>, grid: &[usize]) -> Option<Self> {
+    pub(crate) fn new(method: Method, runs: Vec<RunOutcome>, grid: &[usize]) -> Option<Self> {
         let finals: Vec<f64> = runs.iter().map(|r| r.best_objective).collect();
         let final_objective = Summary::of(&finals)?;
         let curve = grid
@@ -141,9 +140,9 @@ impl MethodResult {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct PairwiseComparison {
     /// The method with the lower mean final objective.
-    pub a: TunerMethod,
+    pub a: Method,
     /// The other.
-    pub b: TunerMethod,
+    pub b: Method,
     /// Mean final best objective of `a`.
     pub mean_a: f64,
     /// Mean final best objective of `b`.
@@ -236,11 +235,11 @@ impl PairwiseComparison {
 pub struct Verdict {
     /// The methods from the lowest mean final best objective to the highest (ties: lower
     /// median first, then the order of the settings).
-    pub ranking: Vec<TunerMethod>,
+    pub ranking: Vec<Method>,
     /// The first of `ranking`.
-    pub winner: TunerMethod,
+    pub winner: Method,
     /// The second.
-    pub runner_up: TunerMethod,
+    pub runner_up: Method,
     /// The winner against the runner-up.
     pub versus_runner_up: PairwiseComparison,
     /// The plain statement: "X wins: mean best objective A vs B for Y (−N %), …".
@@ -321,7 +320,7 @@ pub struct Comparison {
 
 impl Comparison {
     /// The result of `method`, if it was compared.
-    pub fn method(&self, method: TunerMethod) -> Option<&MethodResult> {
+    pub fn method(&self, method: Method) -> Option<&MethodResult> {
         self.methods.iter().find(|m| m.method == method)
     }
 }

@@ -3,7 +3,9 @@
 
 use std::collections::BTreeSet;
 
-use super::{ComparisonError, TunerMethod};
+use mecanum_aco::Method;
+
+use super::ComparisonError;
 
 /// Candidates every method evaluates per iteration by default: the paper's 30 ants
 /// (section 4), so every method keeps the same number of closed-loop runs in flight.
@@ -16,17 +18,28 @@ pub const DEFAULT_BUDGET: usize = 1500;
 /// Default number of seeds of `mecanum compare-tuners` (seeds 0, 1, …, 9).
 pub const DEFAULT_SEEDS: usize = 10;
 
+/// A method of a study by its command-line name (`--methods`): any of [`Method::ALL`].
+///
+/// # Errors
+/// [`ComparisonError::UnknownMethod`] naming it.
+pub fn parse_method(name: &str) -> Result<Method, ComparisonError> {
+    name.parse::<Method>()
+        .map_err(|_| ComparisonError::UnknownMethod {
+            name: name.to_owned(),
+        })
+}
+
 /// The settings of a study: every method in `methods` is run once per seed in `seeds`, each
 /// run spending exactly `budget` evaluations of the cost, `colony` at a time.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct StudySettings {
     /// The methods, at least two, no repeats; outputs keep this order.
-    pub methods: Vec<TunerMethod>,
+    pub methods: Vec<Method>,
     /// The seeds, at least two (a spread needs two runs), no repeats; outputs keep this
     /// order, and per-seed comparisons pair the runs of equal seed.
     pub seeds: Vec<u64>,
     /// Cost evaluations of every run, at least `colony` and each method's
-    /// [`TunerMethod::minimum_budget`].
+    /// [`Method::minimum_budget`] for `colony` candidates.
     pub budget: usize,
     /// Candidates evaluated per iteration by every method, ≥ 2.
     pub colony: usize,
@@ -34,7 +47,7 @@ pub struct StudySettings {
 
 impl StudySettings {
     /// `methods` × `seeds` at `budget` evaluations, with the [`DEFAULT_COLONY`].
-    pub fn new(methods: &[TunerMethod], seeds: &[u64], budget: usize) -> Self {
+    pub fn new(methods: &[Method], seeds: &[u64], budget: usize) -> Self {
         Self {
             methods: methods.to_vec(),
             seeds: seeds.to_vec(),
@@ -101,6 +114,13 @@ impl StudySettings {
             ));
         }
         Ok(())
+    }
+
+    /// Iterations every method is given, ⌈budget / colony⌉ (at least 1): enough to spend the
+    /// whole budget, which then ends every run exactly (ACO_R's archive and PSO's swarm come
+    /// first, so for them the budget ends the run before the iteration count does).
+    pub fn iterations(&self) -> usize {
+        self.budget.div_ceil(self.colony.max(1)).max(1)
     }
 
     /// The evaluation counts at which the convergence curves are given: every multiple of

@@ -11,7 +11,8 @@
 //!   starts at [`R_LOWER_BOUND`] = 0.01 to stay positive definite; [`search_bounds`] adds
 //!   K_p ∈ [[`KINEMATIC_GAIN_LOWER_BOUND`], [`KINEMATIC_GAIN_UPPER_BOUND`]] when it is tuned.
 //! - [`with_horizon`] shortens a scenario to its first seconds (`--horizon`).
-//! - [`tune`] runs one of the three methods of `mecanum-aco` ([`TuningSettings`]) and returns
+//! - [`tune`] runs a method of `mecanum-aco` ([`TuningSettings`]; `mecanum tune` offers
+//!   [`TUNING_METHODS`]) and returns
 //!   a [`TuningResult`]; [`report`] formats it as the `best.json` and `history.csv` of
 //!   `mecanum tune`. There is no I/O here: callers read the scenarios and write the files.
 //!
@@ -64,7 +65,7 @@ pub use cost::ControllerCost;
 pub use error::TuningError;
 pub use objective::{DEFAULT_EFFORT_WEIGHT, OBJECTIVE_NAMES, Objective, RunMeasures};
 pub use result::{ScenarioObjective, TuningResult};
-pub use settings::{DEFAULT_SEED, TuningSettings};
+pub use settings::{DEFAULT_SEED, TUNING_METHODS, TuningSettings};
 
 use crate::scenario::Scenario;
 
@@ -117,7 +118,7 @@ pub fn tune(
         first_failure: optimization
             .failures
             .first()
-            .map_or_else(|| "none recorded".to_owned(), |f| f.reason.clone()),
+            .map_or_else(|| "none recorded".to_owned(), |f| f.reason.to_string()),
     };
     if !optimization.best_cost.is_finite() {
         return Err(all_failed());

@@ -105,13 +105,14 @@ impl From<Objective> for ObjectiveEntry {
 
 /// A failed candidate as listed in `best.json`.
 #[derive(Debug, Serialize)]
-struct FailureEntry<'a> {
+struct FailureEntry {
     iteration: usize,
     ant: usize,
     q: Option<[f64; 4]>,
     r: Option<[f64; 4]>,
     kinematic_gain: Option<f64>,
-    reason: &'a str,
+    /// The failure's text (`EvaluationFailure`'s `Display`).
+    reason: String,
 }
 
 /// `best.json`.
@@ -135,7 +136,7 @@ struct Best<'a> {
     parameters: &'static [&'static str],
     bounds: Bounds,
     scenarios: Vec<ScenarioEntry<'a>>,
-    failures: Vec<FailureEntry<'a>>,
+    failures: Vec<FailureEntry>,
 }
 
 /// The search box, as lists in the order of `parameters`.
@@ -227,7 +228,7 @@ pub fn best_json(result: &TuningResult) -> Result<String, serde_json::Error> {
                     q: candidate.map(|c| c.q),
                     r: candidate.map(|c| c.r),
                     kinematic_gain: candidate.and_then(|c| c.kinematic_gain),
-                    reason: &f.reason,
+                    reason: f.reason.to_string(),
                 }
             })
             .collect(),

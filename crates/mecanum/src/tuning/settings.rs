@@ -2,16 +2,18 @@
 //! what is minimized, which parameters are searched and over what horizon, and how each method
 //! of `mecanum-aco` is built from them.
 
-use mecanum_aco::{
-    AcoR, AcoRSettings, Budget, GraphAco, GraphAcoSettings, Method, Optimizer, RandomSearch,
-    RandomSearchSettings,
-};
+use mecanum_aco::{Budget, Method, Optimizer};
 
 use super::{Objective, TuningError};
 
 /// The seed used when none is given (`mecanum tune` without `--seed`). Any fixed value would
 /// do; a fixed default makes a run without options reproducible.
 pub const DEFAULT_SEED: u64 = 2024;
+
+/// The methods `mecanum tune --method` offers: the paper's graph ACO and the crate's two
+/// references to it. The particle swarm (`pso`) is compared in `mecanum compare-tuners`
+/// only; through the library [`TuningSettings::method`] may be any [`Method`].
+pub const TUNING_METHODS: [Method; 3] = [Method::Graph, Method::AcoR, Method::Random];
 
 /// The settings of a tuning run. [`TuningSettings::paper`] is the paper's colony: graph ACO,
 /// 30 ants × 100 iterations (section 4), on the paper's objective, over Q and R only, on the
@@ -20,14 +22,17 @@ pub const DEFAULT_SEED: u64 = 2024;
 /// Every method spends at most `ants × iterations` evaluations of the cost (an exact budget;
 /// one evaluation is one closed-loop run per scenario), so methods compared at the same
 /// settings get the same budget:
-/// - `graph`: [`GraphAcoSettings::paper`] with these `ants` and `iterations`;
+/// each method is [`Method::optimizer`] with these `ants` and `iterations`:
+/// - `graph`: `GraphAcoSettings::paper` with these `ants` and `iterations`;
 /// - `random`: `ants` uniform samples per iteration for `iterations` iterations;
-/// - `acor`: [`AcoRSettings::published`] (archive of k = 50, q = 10⁻⁴, ξ = 0.85) with
+/// - `acor`: `AcoRSettings::published` (archive of k = 50, q = 10⁻⁴, ξ = 0.85) with
 ///   m = `ants` ants per iteration instead of the published 2, so that an iteration's ants are
 ///   evaluated in parallel like the other methods'. The k = 50 archive is evaluated first (its
 ///   iteration 0 in the history) and counts towards the budget, so ACO_R runs
 ///   ⌈(ants × iterations − 50) / ants⌉ iterations after it, the last one possibly partial;
-///   it needs a budget of at least 50.
+///   it needs a budget of at least 50;
+/// - `pso` (library only): `ants` particles, the swarm's initialization first (iteration 0),
+///   so the budget ends it during its last iteration.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TuningSettings {
     /// The optimizer (`--method`).
@@ -118,23 +123,9 @@ impl TuningSettings {
     /// method rejects its settings.
     pub fn optimizer(&self) -> Result<(Box<dyn Optimizer>, Budget), TuningError> {
         let budget = Budget::evaluations(self.evaluation_budget()?);
-        let optimizer: Box<dyn Optimizer> = match self.method {
-            Method::Graph => Box::new(GraphAco::new(GraphAcoSettings {
-                ants: self.ants,
-                iterations: self.iterations,
-                ..GraphAcoSettings::paper()
-            })?),
-            Method::Random => Box::new(RandomSearch::new(RandomSearchSettings {
-                samples_per_iteration: self.ants,
-                iterations: self.iterations,
-            })?),
-            // The budget, not the iteration count, ends ACO_R's run (the archive comes first).
-            Method::AcoR => Box::new(AcoR::new(AcoRSettings {
-                ants: self.ants,
-                iterations: self.iterations,
-                ..AcoRSettings::published()
-            })?),
-        };
+        // The budget, not the iteration count, ends ACO_R's and PSO's runs (their archive or
+        // swarm comes first).
+        let optimizer = self.method.optimizer(self.ants, self.iterations)?;
         Ok((optimizer, budget))
     }
 }

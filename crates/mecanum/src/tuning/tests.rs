@@ -236,7 +236,7 @@ fn invalid_settings_name_the_setting() {
 #[test]
 fn every_method_spends_exactly_the_budget() {
     let scenarios = [short_circle()];
-    for method in Method::ALL {
+    for method in TUNING_METHODS {
         let settings = TuningSettings {
             method,
             ants: 7,

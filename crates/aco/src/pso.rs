@@ -1,6 +1,6 @@
-//! Particle swarm optimization (argmin's `ParticleSwarm`) behind `mecanum-aco`'s
-//! [`Optimizer`] interface, so that it runs under the same budget, failure and determinism
-//! rules as the crate's own methods.
+//! Particle swarm optimization (argmin's `ParticleSwarm`, feature `pso`) behind the crate's
+//! [`Optimizer`] interface, run by the same driver ([`Run`]) as the crate's own methods, so
+//! that it follows the same budget, failure and determinism rules.
 //!
 //! argmin implements the canonical PSO of Zambrano-Bigiarini, Clerc & Rojas, "Standard
 //! Particle Swarm Optimisation 2011 at CEC-2013" (IEEE CEC 2013, doi:10.1109/CEC.2013.6557848),
@@ -11,37 +11,42 @@
 //! The adapter drives argmin's solver itself (`Solver::init`, then `Solver::next_iter` once
 //! per iteration, with `State::update` after each, as argmin's `Executor` does) instead of
 //! using the `Executor`, so that it can
-//! - stop exactly at the evaluation budget: before each iteration it allows the swarm's cost
-//!   calls only what remains; candidates beyond that get +∞ without being evaluated, and the
-//!   run ends;
-//! - evaluate a swarm's particles in parallel (rayon, collected by particle index) although
+//! - stop exactly at the evaluation budget: before each iteration it asks the driver what
+//!   remains ([`Run::allowance`]); particles beyond that get +∞ without being evaluated, and
+//!   the run ends;
+//! - evaluate a swarm's particles through the driver ([`Run::evaluate`]: in parallel with
+//!   rayon, collected by particle index, failures as +∞, counted and recorded) although
 //!   argmin is built without its `rayon` feature, by overriding `bulk_cost`;
-//! - map failed costs to +∞, record the history and call `progress` after every iteration.
+//! - record the history and call `progress` after every iteration ([`Run::record`]).
 //!
-//! Randomness: one ChaCha8 stream seeded with `seed`, drawn only by argmin's serial code
-//! (initial positions and velocities, then the two uniform factors per particle and
-//! parameter), so the result depends on the seed only, never on the thread count.
+//! Randomness: argmin draws every random number itself, serially (initial positions and
+//! velocities, then the two uniform factors per particle and parameter), from one generator,
+//! so the adapter gives it one ChaCha8 stream seeded with `seed` instead of the driver's
+//! per-candidate streams ([`Run::stream`]); the result still depends on the seed only, never
+//! on the thread count.
 //! The swarm's initialization is iteration 0 of the history, like ACO_R's archive.
 
-use std::sync::{Mutex, PoisonError};
-use std::time::Instant;
+use std::cell::RefCell;
 
 use argmin::core::{
     CostFunction as ArgminCostFunction, Error as ArgminError, PopulationState, Problem, SendAlias,
     Solver, State, SyncAlias,
 };
 use argmin::solver::particleswarm::{Particle, ParticleSwarm};
-use mecanum_aco::{
-    AcoError, Bounds, Budget, CostFunction, IterationRecord, OptimizationResult, Optimizer,
-    StopReason,
-};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use rand_chacha::rand_core::SeedableRng;
 
-use super::evaluation::Ledger;
+use crate::bounds::Bounds;
+use crate::budget::Budget;
+use crate::check::{check, check_positive_count};
+use crate::cost::CostFunction;
+use crate::error::AcoError;
+use crate::optimizer::Optimizer;
+use crate::record::{IterationRecord, OptimizationResult};
+use crate::run::Run;
 
-/// The method name of [`ParticleSwarmOptimizer`], as used on the command line.
-pub const PARTICLE_SWARM_NAME: &str = "pso";
+/// The method's name, [`crate::Method::ParticleSwarm`]'s (a test checks that they agree).
+const NAME: &str = "pso";
 
 /// Settings of [`ParticleSwarmOptimizer`].
 #[derive(Debug, Clone, PartialEq)]
@@ -86,25 +91,18 @@ impl ParticleSwarmSettings {
                 expected: "an integer >= 2",
             });
         }
-        if self.iterations == 0 {
-            return Err(AcoError::InvalidSetting {
-                name: "iterations",
-                value: "0".to_owned(),
-                expected: "an integer >= 1",
-            });
-        }
+        check_positive_count("iterations", self.iterations)?;
         for (name, value) in [
             ("inertia", self.inertia),
             ("cognitive", self.cognitive),
             ("social", self.social),
         ] {
-            if !(value.is_finite() && value >= 0.0) {
-                return Err(AcoError::InvalidSetting {
-                    name,
-                    value: value.to_string(),
-                    expected: "a finite number >= 0",
-                });
-            }
+            check(
+                name,
+                value,
+                value.is_finite() && value >= 0.0,
+                "a finite number >= 0",
+            )?;
         }
         Ok(())
     }
@@ -117,13 +115,12 @@ impl Default for ParticleSwarmSettings {
     }
 }
 
-/// Particle swarm optimization (method name `"pso"`), argmin's `ParticleSwarm` run under
-/// `mecanum-aco`'s rules; see the module docs.
+/// Particle swarm optimization (method name `"pso"`), argmin's `ParticleSwarm` run by the
+/// crate's driver; see the module docs.
 ///
 /// ```
-/// use mecanum::comparison::{ParticleSwarmOptimizer, ParticleSwarmSettings};
 /// use mecanum_aco::test_functions::Sphere;
-/// use mecanum_aco::{Bounds, Budget, Optimizer};
+/// use mecanum_aco::{Bounds, Budget, Optimizer, ParticleSwarmOptimizer, ParticleSwarmSettings};
 ///
 /// let pso = ParticleSwarmOptimizer::new(ParticleSwarmSettings::spso2011())?;
 /// let bounds = Bounds::uniform(3, -5.0, 5.0)?;
@@ -153,28 +150,70 @@ impl ParticleSwarmOptimizer {
     }
 }
 
-/// The cost as argmin sees it: every call goes through the run's [`Ledger`].
-struct SwarmCost<'a> {
-    cost: &'a dyn CostFunction,
-    ledger: &'a Mutex<Ledger>,
+/// The run as argmin's cost calls see it: the driver, and the batch of the current iteration
+/// (what the budget allows it, and what it evaluated, for its record).
+struct SwarmRun<'a, 'p> {
+    run: Run<'a, 'p>,
+    iteration: usize,
+    allowance: usize,
+    points: Vec<Vec<f64>>,
+    costs: Vec<f64>,
 }
 
-impl ArgminCostFunction for SwarmCost<'_> {
+impl<'a, 'p> SwarmRun<'a, 'p> {
+    /// Opens `iteration` with up to `particles` evaluations; `false` when the budget is spent
+    /// (the driver keeps the stop reason).
+    fn allow(&mut self, iteration: usize, particles: usize) -> bool {
+        self.iteration = iteration;
+        self.allowance = self.run.allowance(particles);
+        self.allowance > 0
+    }
+
+    /// Evaluates the first points the allowance covers through the driver and returns a cost
+    /// for every point: theirs (failures as +∞), then +∞ for the rest, which are neither
+    /// evaluated nor counted. Spends the allowance.
+    fn evaluate(&mut self, mut points: Vec<Vec<f64>>) -> Vec<f64> {
+        let total = points.len();
+        points.truncate(self.allowance.min(total));
+        self.allowance = 0;
+        let mut costs = self.run.evaluate(self.iteration, &points);
+        self.costs.clone_from(&costs);
+        self.points = points;
+        costs.resize(total, f64::INFINITY);
+        costs
+    }
+
+    /// The iteration's record: the population whose spread is measured is the evaluated
+    /// particles.
+    fn record(&mut self) {
+        self.run.record(self.iteration, &self.costs, &self.points);
+    }
+}
+
+/// The cost as argmin sees it: every call goes through the run's driver. A `RefCell`, not a
+/// lock: argmin (built without its `rayon` feature) calls the cost from this thread only, and
+/// never while an earlier call is running.
+struct SwarmCost<'r, 'a, 'p> {
+    run: &'r RefCell<SwarmRun<'a, 'p>>,
+}
+
+impl ArgminCostFunction for SwarmCost<'_, '_, '_> {
     type Param = Vec<f64>;
     type Output = f64;
 
     /// One candidate, within the budget like [`SwarmCost::bulk_cost`] (argmin's particle swarm
     /// only calls `bulk_cost`).
     fn cost(&self, param: &Vec<f64>) -> Result<f64, ArgminError> {
-        let mut ledger = self.ledger.lock().unwrap_or_else(PoisonError::into_inner);
-        Ok(ledger
-            .evaluate(self.cost, vec![param.clone()])
+        Ok(self
+            .run
+            .borrow_mut()
+            .evaluate(vec![param.clone()])
             .first()
             .copied()
             .unwrap_or(f64::INFINITY))
     }
 
-    /// The swarm's particles, evaluated in parallel within the budget (see [`Ledger`]).
+    /// The swarm's particles, evaluated in parallel within the budget (see [`SwarmRun`]).
     fn bulk_cost<P>(&self, params: &[P]) -> Result<Vec<f64>, ArgminError>
     where
         P: std::borrow::Borrow<Vec<f64>> + SyncAlias,
@@ -182,8 +221,7 @@ impl ArgminCostFunction for SwarmCost<'_> {
         Self: SyncAlias,
     {
         let points: Vec<Vec<f64>> = params.iter().map(|p| p.borrow().clone()).collect();
-        let mut ledger = self.ledger.lock().unwrap_or_else(PoisonError::into_inner);
-        Ok(ledger.evaluate(self.cost, points))
+        Ok(self.run.borrow_mut().evaluate(points))
     }
 }
 
@@ -203,7 +241,7 @@ type SwarmState = PopulationState<Particle<Vec<f64>, f64>, f64>;
 
 impl Optimizer for ParticleSwarmOptimizer {
     fn name(&self) -> &'static str {
-        PARTICLE_SWARM_NAME
+        NAME
     }
 
     fn minimize(
@@ -212,7 +250,7 @@ impl Optimizer for ParticleSwarmOptimizer {
         bounds: &Bounds,
         budget: &Budget,
         seed: u64,
-        mut progress: Option<&mut dyn FnMut(&IterationRecord)>,
+        progress: Option<&mut dyn FnMut(&IterationRecord)>,
     ) -> Result<OptimizationResult, AcoError> {
         budget.validate()?;
         let s = &self.settings;
@@ -220,17 +258,19 @@ impl Optimizer for ParticleSwarmOptimizer {
             && max < s.particles
         {
             return Err(AcoError::BudgetTooSmall {
-                method: PARTICLE_SWARM_NAME,
+                method: NAME,
                 needed: s.particles,
                 max_evaluations: max,
             });
         }
-        let start = Instant::now();
-        let ledger = Mutex::new(Ledger::new());
-        let mut problem = Problem::new(SwarmCost {
-            cost,
-            ledger: &ledger,
+        let swarm_run = RefCell::new(SwarmRun {
+            run: Run::new(NAME, seed, cost, bounds, *budget, progress),
+            iteration: 0,
+            allowance: 0,
+            points: Vec::new(),
+            costs: Vec::new(),
         });
+        let mut problem = Problem::new(SwarmCost { run: &swarm_run });
         let mut solver = ParticleSwarm::new(
             (bounds.lower().to_vec(), bounds.upper().to_vec()),
             s.particles,
@@ -241,25 +281,11 @@ impl Optimizer for ParticleSwarmOptimizer {
         .map_err(|e| argmin_failure(&e))?
         .with_rng_generator(ChaCha8Rng::seed_from_u64(seed));
 
-        let mut history = Vec::new();
-        let mut stop_reason = StopReason::IterationsCompleted;
         let mut state: Option<SwarmState> = None;
         for iteration in 0..=s.iterations {
-            let allowance = {
-                let ledger = ledger.lock().unwrap_or_else(PoisonError::into_inner);
-                allowance(budget, start, ledger.evaluations, s.particles)
-            };
-            let allowed = match allowance {
-                Ok(n) => n,
-                Err(reason) => {
-                    stop_reason = reason;
-                    break;
-                }
-            };
-            ledger
-                .lock()
-                .unwrap_or_else(PoisonError::into_inner)
-                .allow(iteration, allowed);
+            if !swarm_run.borrow_mut().allow(iteration, s.particles) {
+                break;
+            }
             let (mut next, _) = match state.take() {
                 None => solver.init(&mut problem, PopulationState::new()),
                 Some(current) => solver.next_iter(&mut problem, current),
@@ -267,48 +293,9 @@ impl Optimizer for ParticleSwarmOptimizer {
             .map_err(|e| argmin_failure(&e))?;
             next.update();
             state = Some(next);
-            let record = ledger
-                .lock()
-                .unwrap_or_else(PoisonError::into_inner)
-                .record(iteration, bounds);
-            if let Some(progress) = progress.as_mut() {
-                progress(&record);
-            }
-            history.push(record);
+            swarm_run.borrow_mut().record();
         }
-        // As in `mecanum-aco`: a budget spent exactly by the last iteration ends the run as
-        // `IterationsCompleted`, since the budget was never found exhausted before one.
-        let ledger = ledger.into_inner().unwrap_or_else(PoisonError::into_inner);
-        Ok(OptimizationResult {
-            method: PARTICLE_SWARM_NAME,
-            seed,
-            best_x: ledger.best_x.unwrap_or_default(),
-            best_cost: ledger.best_cost,
-            evaluations: ledger.evaluations,
-            failed_evaluations: ledger.failed_evaluations,
-            failures: ledger.failures,
-            history,
-            stop_reason,
-            elapsed: start.elapsed(),
-        })
-    }
-}
-
-/// How many of `wanted` candidates the budget allows now, or why the run must stop.
-fn allowance(
-    budget: &Budget,
-    start: Instant,
-    evaluations: usize,
-    wanted: usize,
-) -> Result<usize, StopReason> {
-    if let Some(max_time) = budget.max_time
-        && start.elapsed() >= max_time
-    {
-        return Err(StopReason::TimeBudget);
-    }
-    match budget.max_evaluations {
-        Some(max) if evaluations >= max => Err(StopReason::EvaluationBudget),
-        Some(max) => Ok(wanted.min(max - evaluations)),
-        None => Ok(wanted),
+        drop(problem);
+        Ok(swarm_run.into_inner().run.finish())
     }
 }
