@@ -139,15 +139,7 @@ impl Optimizer for AcoR {
         budget.validate()?;
         let s = &self.settings;
         let k = s.archive_size;
-        if let Some(max) = budget.max_evaluations
-            && max < k
-        {
-            return Err(AcoError::BudgetTooSmall {
-                method: self.name(),
-                needed: k,
-                max_evaluations: max,
-            });
-        }
+        budget.require_at_least(self.name(), k)?;
         let mut run = Run::new(self.name(), seed, cost, bounds, *budget, progress);
 
         // Iteration 0: k uniform samples.

@@ -34,6 +34,22 @@ impl Budget {
         }
     }
 
+    /// Checks that an evaluation limit, if any, pays for the `needed` evaluations `method`
+    /// makes before it can start (ACO_R's archive, PSO's swarm).
+    ///
+    /// # Errors
+    /// [`AcoError::BudgetTooSmall`] naming the method.
+    pub fn require_at_least(&self, method: &'static str, needed: usize) -> Result<(), AcoError> {
+        match self.max_evaluations {
+            Some(max) if max < needed => Err(AcoError::BudgetTooSmall {
+                method,
+                needed,
+                max_evaluations: max,
+            }),
+            _ => Ok(()),
+        }
+    }
+
     /// Checks that an evaluation limit, if any, is positive.
     pub fn validate(&self) -> Result<(), AcoError> {
         if self.max_evaluations == Some(0) {

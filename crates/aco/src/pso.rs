@@ -254,15 +254,7 @@ impl Optimizer for ParticleSwarmOptimizer {
     ) -> Result<OptimizationResult, AcoError> {
         budget.validate()?;
         let s = &self.settings;
-        if let Some(max) = budget.max_evaluations
-            && max < s.particles
-        {
-            return Err(AcoError::BudgetTooSmall {
-                method: NAME,
-                needed: s.particles,
-                max_evaluations: max,
-            });
-        }
+        budget.require_at_least(NAME, s.particles)?;
         let swarm_run = RefCell::new(SwarmRun {
             run: Run::new(NAME, seed, cost, bounds, *budget, progress),
             iteration: 0,
