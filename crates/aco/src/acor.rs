@@ -20,7 +20,7 @@ use rand::Rng;
 
 use crate::bounds::Bounds;
 use crate::budget::Budget;
-use crate::check::{check, check_positive_count};
+use crate::check::{check, check_at_least_two, check_positive_count};
 use crate::cost::CostFunction;
 use crate::error::AcoError;
 use crate::optimizer::Optimizer;
@@ -62,13 +62,7 @@ impl AcoRSettings {
 
     /// Checks every field.
     pub fn validate(&self) -> Result<(), AcoError> {
-        if self.archive_size < 2 {
-            return Err(AcoError::InvalidSetting {
-                name: "archive_size",
-                value: self.archive_size.to_string(),
-                expected: "an integer >= 2",
-            });
-        }
+        check_at_least_two("archive_size", self.archive_size)?;
         check_positive_count("ants", self.ants)?;
         check_positive_count("iterations", self.iterations)?;
         check(
@@ -136,11 +130,10 @@ impl Optimizer for AcoR {
         seed: u64,
         progress: Option<&mut dyn FnMut(&IterationRecord)>,
     ) -> Result<OptimizationResult, AcoError> {
-        budget.validate()?;
         let s = &self.settings;
         let k = s.archive_size;
+        let mut run = Run::new(self.name(), seed, cost, bounds, *budget, progress)?;
         budget.require_at_least(self.name(), k)?;
-        let mut run = Run::new(self.name(), seed, cost, bounds, *budget, progress);
 
         // Iteration 0: k uniform samples.
         let initial: Vec<Vec<f64>> = (0..k)

@@ -15,6 +15,18 @@ pub(crate) fn check_positive_count(name: &'static str, value: usize) -> Result<(
     Ok(())
 }
 
+/// `value` must be at least 2 (an archive or a swarm: a spread needs two members).
+pub(crate) fn check_at_least_two(name: &'static str, value: usize) -> Result<(), AcoError> {
+    if value < 2 {
+        return Err(AcoError::InvalidSetting {
+            name,
+            value: value.to_string(),
+            expected: "an integer >= 2",
+        });
+    }
+    Ok(())
+}
+
 /// `value` must satisfy `ok`, which the caller computed; otherwise the error says `expected`.
 pub(crate) fn check(
     name: &'static str,

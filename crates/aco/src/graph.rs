@@ -198,12 +198,11 @@ impl Optimizer for GraphAco {
         seed: u64,
         progress: Option<&mut dyn FnMut(&IterationRecord)>,
     ) -> Result<OptimizationResult, AcoError> {
-        budget.validate()?;
+        let mut run = Run::new(self.name(), seed, cost, bounds, *budget, progress)?;
         let s = &self.settings;
         let grids = (0..bounds.dimension())
             .map(|i| LevelGrid::new(i, bounds.lower()[i], bounds.upper()[i], s.resolution))
             .collect::<Result<Vec<_>, _>>()?;
-        let mut run = Run::new(self.name(), seed, cost, bounds, *budget, progress);
         let mut colony = Colony::new(&grids, s.beta);
 
         for iteration in 1..=s.iterations {

@@ -38,7 +38,7 @@ use rand_chacha::ChaCha8Rng;
 
 use crate::bounds::Bounds;
 use crate::budget::Budget;
-use crate::check::{check, check_positive_count};
+use crate::check::{check, check_at_least_two, check_positive_count};
 use crate::cost::CostFunction;
 use crate::error::AcoError;
 use crate::optimizer::Optimizer;
@@ -84,13 +84,7 @@ impl ParticleSwarmSettings {
     /// # Errors
     /// [`AcoError::InvalidSetting`] naming the first field out of range.
     pub fn validate(&self) -> Result<(), AcoError> {
-        if self.particles < 2 {
-            return Err(AcoError::InvalidSetting {
-                name: "particles",
-                value: self.particles.to_string(),
-                expected: "an integer >= 2",
-            });
-        }
+        check_at_least_two("particles", self.particles)?;
         check_positive_count("iterations", self.iterations)?;
         for (name, value) in [
             ("inertia", self.inertia),
@@ -252,11 +246,11 @@ impl Optimizer for ParticleSwarmOptimizer {
         seed: u64,
         progress: Option<&mut dyn FnMut(&IterationRecord)>,
     ) -> Result<OptimizationResult, AcoError> {
-        budget.validate()?;
         let s = &self.settings;
+        let run = Run::new(NAME, seed, cost, bounds, *budget, progress)?;
         budget.require_at_least(NAME, s.particles)?;
         let swarm_run = RefCell::new(SwarmRun {
-            run: Run::new(NAME, seed, cost, bounds, *budget, progress),
+            run,
             iteration: 0,
             allowance: 0,
             points: Vec::new(),

@@ -86,9 +86,8 @@ impl Optimizer for RandomSearch {
         seed: u64,
         progress: Option<&mut dyn FnMut(&IterationRecord)>,
     ) -> Result<OptimizationResult, AcoError> {
-        budget.validate()?;
         let s = &self.settings;
-        let mut run = Run::new(self.name(), seed, cost, bounds, *budget, progress);
+        let mut run = Run::new(self.name(), seed, cost, bounds, *budget, progress)?;
         for iteration in 1..=s.iterations {
             let n = run.allowance(s.samples_per_iteration);
             if n == 0 {

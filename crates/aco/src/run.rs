@@ -15,7 +15,7 @@ use rayon::prelude::*;
 use crate::bounds::Bounds;
 use crate::budget::Budget;
 use crate::cost::{CostFunction, evaluate_guarded};
-use crate::error::EvaluationFailure;
+use crate::error::{AcoError, EvaluationFailure};
 use crate::record::{
     FailureRecord, IterationRecord, MAX_FAILURE_RECORDS, OptimizationResult, StopReason,
     population_spread,
@@ -40,7 +40,7 @@ pub type Progress<'p> = Option<&'p mut dyn FnMut(&IterationRecord)>;
 ///
 /// // Random search in six lines: 3 iterations of 4 candidates, stopped at 10 evaluations.
 /// let bounds = Bounds::uniform(2, -1.0, 1.0)?;
-/// let mut run = Run::new("sketch", 7, &Sphere, &bounds, Budget::evaluations(10), None);
+/// let mut run = Run::new("sketch", 7, &Sphere, &bounds, Budget::evaluations(10), None)?;
 /// for iteration in 1..=3 {
 ///     let n = run.allowance(4);
 ///     if n == 0 {
@@ -79,8 +79,11 @@ pub struct Run<'a, 'p> {
 
 impl<'a, 'p> Run<'a, 'p> {
     /// A run of `method` (its name, kept in the result) minimizing `cost` over `bounds` with
-    /// `seed`, stopped by `budget` (validated by the caller, [`Budget::validate`]);
-    /// `progress` is called by [`Run::record`]. The clock of a time budget starts here.
+    /// `seed`, stopped by `budget`; `progress` is called by [`Run::record`]. The clock of a
+    /// time budget starts here.
+    ///
+    /// # Errors
+    /// As [`Budget::validate`] (an evaluation budget of 0).
     pub fn new(
         method: &'static str,
         seed: u64,
@@ -88,8 +91,9 @@ impl<'a, 'p> Run<'a, 'p> {
         bounds: &'a Bounds,
         budget: Budget,
         progress: Progress<'p>,
-    ) -> Self {
-        Self {
+    ) -> Result<Self, AcoError> {
+        budget.validate()?;
+        Ok(Self {
             method,
             seed,
             cost,
@@ -104,7 +108,7 @@ impl<'a, 'p> Run<'a, 'p> {
             best_x: None,
             best_cost: f64::INFINITY,
             stop_reason: None,
-        }
+        })
     }
 
     /// How many of `wanted` candidates the budget allows in the next iteration: `wanted`, or
