@@ -110,7 +110,10 @@ impl CostError {
 /// error, returned a value that is not finite, or panicked. The evaluation then counts as +∞;
 /// the failure is kept in [`crate::FailureRecord::reason`], and its text (`Display`) is what
 /// the outputs of a run write.
-#[derive(Debug, Clone, PartialEq, Error)]
+///
+/// Equality compares the non-finite value by its bits, so a NaN failure equals itself and two
+/// identical runs have equal [`crate::OptimizationResult`]s.
+#[derive(Debug, Clone, Error)]
 pub enum EvaluationFailure {
     /// The cost function returned an error.
     #[error("cost error: {0}")]
@@ -122,3 +125,16 @@ pub enum EvaluationFailure {
     #[error("cost function panicked: {0}")]
     Panicked(String),
 }
+
+impl PartialEq for EvaluationFailure {
+    fn eq(&self, other: &Self) -> bool {
+        match (self, other) {
+            (Self::Cost(a), Self::Cost(b)) => a == b,
+            (Self::NotFinite(a), Self::NotFinite(b)) => a.to_bits() == b.to_bits(),
+            (Self::Panicked(a), Self::Panicked(b)) => a == b,
+            _ => false,
+        }
+    }
+}
+
+impl Eq for EvaluationFailure {}
