@@ -1,6 +1,9 @@
 //! An honest comparison of tuners: the paper's graph ACO, ACO_R, random search and particle
 //! swarm optimization (argmin's SPSO 2011, an established derivative-free method from a
 //! maintained crate), each run over many seeds at the same exact budget of cost evaluations.
+//! The methods are `mecanum-aco`'s ([`mecanum_aco::Method`]), all run by its one driver
+//! ([`mecanum_aco::Run`]: budget, failures, determinism); this module adds the study, its
+//! statistics and its reports.
 //!
 //! A study ([`StudySettings`]) runs every method with every seed, each run spending exactly
 //! `budget` evaluations, `colony` candidates per iteration for every method. It reports
