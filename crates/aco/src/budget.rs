@@ -2,7 +2,7 @@
 
 use std::time::Duration;
 
-use crate::AcoError;
+use crate::error::AcoError;
 
 /// A stop after a number of cost evaluations and/or an amount of wall-clock time, checked
 /// between iterations; whichever comes first (or the method's `iterations`) ends the run.
@@ -31,6 +31,22 @@ impl Budget {
         Self {
             max_evaluations: Some(max_evaluations),
             max_time: None,
+        }
+    }
+
+    /// Checks that an evaluation limit, if any, pays for the `needed` evaluations `method`
+    /// makes before it can start (ACO_R's archive, PSO's swarm).
+    ///
+    /// # Errors
+    /// [`AcoError::BudgetTooSmall`] naming the method.
+    pub fn require_at_least(&self, method: &'static str, needed: usize) -> Result<(), AcoError> {
+        match self.max_evaluations {
+            Some(max) if max < needed => Err(AcoError::BudgetTooSmall {
+                method,
+                needed,
+                max_evaluations: max,
+            }),
+            _ => Ok(()),
         }
     }
 

@@ -19,7 +19,7 @@ use crate::CliError;
 use crate::progress::progress_bar;
 use mecanum::comparison::{
     self, ComparisonError, DEFAULT_BUDGET, DEFAULT_COLONY, DEFAULT_SEEDS, RunOutcome,
-    StudySettings, TunerMethod, figure, report,
+    StudySettings, figure, report,
 };
 use mecanum::output::OutputSet;
 use mecanum::scenario::Scenario;
@@ -163,7 +163,7 @@ fn settings(args: &Args) -> Result<StudySettings, CliError> {
     let methods = args
         .methods
         .iter()
-        .map(|name| name.trim().parse::<TunerMethod>())
+        .map(|name| comparison::parse_method(name.trim()))
         .collect::<Result<Vec<_>, _>>()
         .map_err(|e| CliError::input(format!("--methods {}: {e}", args.methods.join(","))))?;
     if args.seeds < 2 {
