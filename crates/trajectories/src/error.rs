@@ -36,6 +36,33 @@ pub enum TrajectoryError {
         /// How many are needed (2).
         needed: usize,
     },
+    /// A polyline's point is not finite, or repeats the previous point (a segment of zero
+    /// length has no direction).
+    #[error("point {index} = [{x}, {y}]: expected {expected}")]
+    InvalidPoint {
+        /// Zero-based index of the point.
+        index: usize,
+        /// Its x, m.
+        x: f64,
+        /// Its y, m.
+        y: f64,
+        /// What would have been accepted.
+        expected: &'static str,
+    },
+    /// A polyline needs at least two points.
+    #[error("found {found} point(s), a polyline needs at least 2")]
+    TooFewPoints {
+        /// How many points were given.
+        found: usize,
+    },
+    /// The rows of a waypoint heading column do not match the waypoints.
+    #[error("found {found} heading(s) for {waypoints} waypoints, expected one per waypoint")]
+    HeadingCount {
+        /// How many headings were given.
+        found: usize,
+        /// How many waypoints there are.
+        waypoints: usize,
+    },
     /// Waypoint times must increase strictly.
     #[error(
         "waypoint {index}: time {time} s is not greater than the previous time {previous} s \

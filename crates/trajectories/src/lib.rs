@@ -8,9 +8,11 @@
 //! - the "infinity shape" x_d = sin(0.2t), y_d = sin(0.4t) (equations 39–40):
 //!   [`Lissajous::paper_infinity`].
 //!
-//! Both are parameterized ([`Circle::new`], [`Lissajous::new`]); [`Line`] and [`Spline`] (a C²
-//! cubic spline through timed waypoints, from code or from a CSV file) let users track their
-//! own paths. Every kind implements [`Trajectory`], whose [`Trajectory::reference`] returns a
+//! Both are parameterized ([`Circle::new`], [`Lissajous::new`]); [`Line`], [`Polyline`]
+//! (straight segments driven rest to rest with a trapezoidal speed profile, stopping at every
+//! corner), [`Spline`] (a C² cubic spline through timed waypoints, from code or from a CSV
+//! file, optionally with headings and with ends at rest) and [`TwistTrajectory`] (body twists)
+//! let users track their own paths. Every kind implements [`Trajectory`], whose [`Trajectory::reference`] returns a
 //! [`Reference`]: pose, velocity and acceleration.
 //!
 //! # Heading
@@ -35,9 +37,11 @@
 //! 4.0, 2.0, 0.0
 //! ```
 //!
-//! The header `t,x,y` is required (exact names, spaces allowed); `#` comment lines and blank
-//! lines are ignored; at least two rows, finite numbers, strictly increasing times. Errors name
-//! the file (when read from one), the line and what was expected, e.g.
+//! The header `t,x,y` is required (exact names, spaces allowed), or `t,x,y,theta` with a
+//! heading (rad) per waypoint, which θ_d then follows ([`Spline::with_headings`]) instead of
+//! the heading rule; `#` comment lines and blank lines are ignored; at least two rows, finite
+//! numbers, strictly increasing times. Errors name the file (when read from one), the line,
+//! the column and what was expected, e.g.
 //! `waypoints.csv line 4: column `x`: `abc` is not a number`.
 //!
 //! # Example
@@ -67,6 +71,8 @@ mod error;
 mod heading;
 mod line;
 mod lissajous;
+mod polyline;
+mod profile;
 mod ratio;
 mod read;
 mod reference;
@@ -79,7 +85,8 @@ pub use error::TrajectoryError;
 pub use heading::Heading;
 pub use line::Line;
 pub use lissajous::Lissajous;
+pub use polyline::{Polyline, PolylineHeading, PolylineLimits};
 pub use read::MAX_CSV_BYTES;
 pub use reference::{Reference, Trajectory};
-pub use spline::{Spline, SplineEnds, Waypoint};
+pub use spline::{Spline, SplineEnds, Waypoint, WaypointRows};
 pub use twist::{TwistSample, TwistTrajectory};

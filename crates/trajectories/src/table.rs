@@ -14,6 +14,22 @@ pub(crate) struct Table<const N: usize> {
     pub(crate) last_line: usize,
 }
 
+/// The lines of `text` that carry content, numbered from 1 and trimmed: blank lines and `#`
+/// comments are skipped, and a leading byte-order mark is dropped.
+pub(crate) fn content_lines(text: &str) -> impl Iterator<Item = (usize, &str)> {
+    text.strip_prefix('\u{feff}')
+        .unwrap_or(text)
+        .lines()
+        .enumerate()
+        .map(|(index, line)| (index + 1, line.trim()))
+        .filter(|(_, line)| !line.is_empty() && !line.starts_with('#'))
+}
+
+/// The column names of `header` (a header line), trimmed.
+pub(crate) fn column_names(header: &str) -> Vec<&str> {
+    header.split(',').map(str::trim).collect()
+}
+
 /// Parses `text` with the header `columns` (exactly these names, in this order; spaces around
 /// them are allowed); `path` only labels the errors, which name the line and the column.
 pub(crate) fn parse<const N: usize>(
@@ -26,12 +42,7 @@ pub(crate) fn parse<const N: usize>(
         line,
         message,
     };
-    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let mut lines = text
-        .lines()
-        .enumerate()
-        .map(|(index, line)| (index + 1, line.trim()))
-        .filter(|(_, line)| !line.is_empty() && !line.starts_with('#'));
+    let mut lines = content_lines(text);
     let last_line = text.lines().count().max(1);
     let header = columns.join(",");
     match lines.next() {
@@ -42,8 +53,7 @@ pub(crate) fn parse<const N: usize>(
             ));
         }
         Some((line, found)) => {
-            let names: Vec<&str> = found.split(',').map(str::trim).collect();
-            if names != columns {
+            if column_names(found) != columns {
                 return Err(error(
                     line,
                     format!("expected the header `{header}`, found `{found}`"),

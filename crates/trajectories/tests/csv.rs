@@ -35,7 +35,10 @@ fn accepts_a_byte_order_mark() {
 fn header_is_required_with_exact_names() {
     assert_eq!(
         csv_error("0,0,0\n1,1,1\n"),
-        (1, "expected the header `t,x,y`, found `0,0,0`".into())
+        (
+            1,
+            "expected the header `t,x,y` or `t,x,y,theta`, found `0,0,0`".into()
+        )
     );
     assert_eq!(csv_error("# c\ntime,x,y\n0,0,0\n").0, 2);
     assert_eq!(csv_error("t,y,x\n0,0,0\n1,1,1\n").0, 1);
@@ -146,7 +149,49 @@ fn a_good_file_loads() {
     assert_eq!(
         Spline::parse_csv("t,x,y\n0,0,0\n2,1,0.5\n4,2,0\n")
             .unwrap()
+            .points
             .len(),
         3
     );
+}
+
+#[test]
+fn a_theta_column_is_read_and_its_errors_name_line_and_column() {
+    let rows = Spline::parse_csv("t, x, y, theta\n0,0,0,0.5\n1,1,0,-3.1\n").unwrap();
+    assert_eq!(rows.points.len(), 2);
+    assert_eq!(rows.theta, Some(vec![0.5, -3.1]));
+    assert_eq!(
+        Spline::parse_csv("t,x,y\n0,0,0\n1,1,0\n").unwrap().theta,
+        None
+    );
+    let cases = [
+        (
+            "t,x,y,theta\n0,0,0,0\n1,1,1,east\n",
+            3,
+            "column `theta`: `east` is not a number",
+        ),
+        (
+            "t,x,y,theta\n0,0,0,inf\n1,1,1,0\n",
+            2,
+            "column `theta`: `inf` is not a finite number",
+        ),
+        (
+            "t,x,y,theta\n0,0,0,0\n1,1,1\n",
+            3,
+            "expected 4 columns `t,x,y,theta`, found 3 in `1,1,1`",
+        ),
+        (
+            "t,x,y,heading\n0,0,0,0\n1,1,1,0\n",
+            1,
+            "expected the header `t,x,y` or `t,x,y,theta`, found `t,x,y,heading`",
+        ),
+        (
+            "t,x,y,theta\n0,0,0,0\n",
+            2,
+            "found 1 waypoint row(s), at least 2 are needed",
+        ),
+    ];
+    for (text, line, message) in cases {
+        assert_eq!(csv_error(text), (line, message.to_string()), "for {text:?}");
+    }
 }

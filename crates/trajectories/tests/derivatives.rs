@@ -6,7 +6,10 @@ mod common;
 use std::f64::consts::PI;
 
 use common::{assert_derivatives_consistent, assert_heading_along_velocity, min_speed_near};
-use mecanum_trajectories::{Circle, Heading, Line, Lissajous, Spline, Trajectory, Waypoint};
+use mecanum_trajectories::{
+    Circle, Heading, Line, Lissajous, Polyline, PolylineHeading, PolylineLimits, Spline,
+    SplineEnds, Trajectory, Waypoint,
+};
 use proptest::prelude::*;
 
 fn heading() -> impl Strategy<Value = Heading> {
@@ -81,6 +84,45 @@ proptest! {
         if heading == Heading::Tangent {
             assert_heading_along_velocity(&spline, t);
         }
+    }
+
+    #[test]
+    fn spline_with_waypoint_headings(steps in prop::collection::vec((0.3..3.0f64, -3.0..3.0f64, -3.0..3.0f64, -4.0..4.0f64), 2..9),
+                                     rest in any::<bool>(), fraction in 0.0..1.0f64) {
+        let mut t = -1.0;
+        let points: Vec<Waypoint> = steps.iter().map(|&(dt, x, y, _)| { t += dt; Waypoint { t, x, y } }).collect();
+        let theta: Vec<f64> = steps.iter().map(|&(.., theta)| theta).collect();
+        let ends = if rest { SplineEnds::rest() } else { SplineEnds::Natural };
+        let spline = Spline::with_headings(&points, &theta, ends).unwrap();
+        // Inside the span and away from the knots, as for the position spline: θ is a cubic
+        // per segment, its θ̈ is continuous but its jerk jumps at the knots.
+        let margin = 3.0 * common::STEP;
+        let t = spline.start_time() + margin + fraction * (spline.end_time() - spline.start_time() - 2.0 * margin);
+        prop_assume!(points.iter().all(|p| (p.t - t).abs() > 3.0 * common::STEP));
+        assert_derivatives_consistent(&spline, t);
+    }
+
+    #[test]
+    fn polyline(points in prop::collection::vec((-3.0..3.0f64, -3.0..3.0f64), 2..7),
+                speed in 0.1..2.0f64, accel in 0.1..3.0f64, tangent in any::<bool>(),
+                turn_rate in 0.2..3.0f64, turn_accel in 0.2..5.0f64, fraction in -0.1..1.1f64) {
+        let points: Vec<[f64; 2]> = points.iter().map(|&(x, y)| [x, y]).collect();
+        prop_assume!(points.windows(2).all(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]) > 0.05));
+        let heading = if tangent {
+            PolylineHeading::Tangent { max_rate: turn_rate, max_acceleration: turn_accel }
+        } else {
+            PolylineHeading::Fixed(0.4)
+        };
+        let limits = PolylineLimits { max_speed: speed, max_acceleration: accel };
+        let path = Polyline::new(&points, limits, heading).unwrap();
+        let t = fraction * path.duration();
+        // The acceleration is piecewise constant: it jumps where a ramp starts or ends, and a
+        // central difference of the velocity across a jump is off by O(1). Away from jumps
+        // (the same acceleration over the whole stencil, sampled every h/2) pose and velocity
+        // are polynomials of degree ≤ 2, which the central difference matches exactly.
+        let accel_at = |s: f64| path.reference(s).acceleration;
+        prop_assume!((-4..=4).all(|k| accel_at(t + f64::from(k) * 0.5 * common::STEP) == accel_at(t)));
+        assert_derivatives_consistent(&path, t);
     }
 }
 

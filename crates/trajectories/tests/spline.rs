@@ -282,3 +282,89 @@ fn endless_csv_file_is_refused_at_the_size_bound() {
         "{error}"
     );
 }
+
+/// Three waypoints of an S-curve, 2 s apart.
+fn s_curve() -> Vec<Waypoint> {
+    [(0.0, 0.0, 0.0), (2.0, 1.0, 0.5), (4.0, 2.0, 0.0)]
+        .iter()
+        .map(|&(t, x, y)| Waypoint { t, x, y })
+        .collect()
+}
+
+#[test]
+fn waypoint_headings_are_interpolated_through_their_unwrapped_values() {
+    // 3.0 → −3.0 is a turn of 2π − 6 ≈ 0.28 rad counterclockwise, not −6 rad.
+    let theta = [0.0, 3.0, -3.0];
+    let spline = Spline::with_headings(&s_curve(), &theta, SplineEnds::Natural).unwrap();
+    assert_eq!(spline.heading(), None);
+    let unwrapped = [0.0, 3.0, 2.0 * std::f64::consts::PI - 3.0];
+    for (k, expected) in unwrapped.into_iter().enumerate() {
+        let r = spline.reference(2.0 * k as f64);
+        // A 3×3 tridiagonal solve on values of order 3: rounding only.
+        assert!(
+            (r.pose.z - expected).abs() < 1e-12,
+            "knot {k}: {}",
+            r.pose.z
+        );
+    }
+    // The position spline is the one without headings.
+    let plain = Spline::from_waypoints(&s_curve(), Heading::Fixed(0.0)).unwrap();
+    for t in [0.3, 1.7, 3.9] {
+        assert_eq!(spline.reference(t).pose.xy(), plain.reference(t).pose.xy());
+    }
+    // Held outside the span, at rest.
+    let after = spline.reference(10.0);
+    assert!((after.pose.z - unwrapped[2]).abs() < 1e-12 && after.velocity.z == 0.0);
+    assert!(matches!(
+        Spline::with_headings(&s_curve(), &[0.0, 1.0], SplineEnds::Natural),
+        Err(TrajectoryError::HeadingCount {
+            found: 2,
+            waypoints: 3
+        })
+    ));
+    assert!(matches!(
+        Spline::with_headings(&s_curve(), &[0.0, f64::NAN, 1.0], SplineEnds::Natural),
+        Err(TrajectoryError::NonFiniteWaypoint {
+            index: 1,
+            field: "theta",
+            ..
+        })
+    ));
+}
+
+#[test]
+fn rest_ends_make_pose_rate_continuous_and_zero_at_both_ends() {
+    for theta in [None, Some([0.5, 1.0, 0.2])] {
+        let rows = mecanum_trajectories::WaypointRows {
+            points: s_curve(),
+            theta: theta.map(|t| t.to_vec()),
+        };
+        let natural = Spline::from_rows(&rows, Heading::Tangent, SplineEnds::Natural).unwrap();
+        let rest = Spline::from_rows(&rows, Heading::Tangent, SplineEnds::rest()).unwrap();
+        for end in [0.0, 4.0] {
+            // One-sided values a nanosecond away: the jump, if any, is the end velocity.
+            let before = rest.reference(end - 1e-9).velocity;
+            let after = rest.reference(end + 1e-9).velocity;
+            // With waypoint headings the turn rate is clamped to zero too; a tangent heading's
+            // rate is not (near a rest end it tends to the path's curvature times the ratio
+            // of jerk to acceleration, a finite value): only (ẋ, ẏ) is checked then.
+            let moving = |v: nalgebra::Vector3<f64>| {
+                if theta.is_some() {
+                    v.norm()
+                } else {
+                    v.xy().norm()
+                }
+            };
+            // Within a nanosecond of rest the velocity is at most |acceleration|·1e-9 ≈ 1e-9.
+            assert!(
+                moving(before) < 1e-8 && moving(after) < 1e-8,
+                "{before} {after}"
+            );
+            assert!(moving(rest.reference(end).velocity) < 1e-15);
+            // The natural spline's velocity steps there (what `ends = "rest"` fixes).
+            let step =
+                natural.reference(end - 1e-9).velocity - natural.reference(end + 1e-9).velocity;
+            assert!(step.xy().norm() > 0.1, "{step}");
+        }
+    }
+}

@@ -6,6 +6,7 @@ mod tangent;
 
 use std::path::Path;
 
+pub use csv::WaypointRows;
 pub use cubic::SplineEnds;
 
 use crate::heading::{self, Heading, PlanarMotion, nearest_representative};
@@ -34,21 +35,56 @@ pub struct Waypoint {
 /// - Before the first waypoint time the reference holds the first waypoint at rest, and after
 ///   the last it holds the last one at rest (zero velocity and acceleration, heading frozen at
 ///   its value at the end). With natural ends the velocity therefore jumps at those two
-///   instants; clamp both end velocities to zero for a motion that is continuous in velocity.
+///   instants (from the spline's end velocity to zero); clamp both end velocities to zero
+///   ([`SplineEnds::rest`]) for a motion that is continuous in velocity.
 /// - [`Heading::Tangent`] is unwrapped at construction (see the crate docs); where the spline
 ///   starts or ends at rest the heading there is the one-sided limit of the direction of
 ///   motion. A spline that stops in between is rejected with
 ///   [`TrajectoryError::TangentUndefined`].
+/// - Waypoint headings ([`Spline::with_headings`], a CSV `theta` column) replace the heading
+///   rule: θ_d is a C² cubic spline through the unwrapped headings at the waypoint times, with
+///   natural ends for [`SplineEnds::Natural`] and zero turn rate at both ends for
+///   [`SplineEnds::Clamped`], held outside the waypoint times like the position.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Spline {
     /// Waypoint times t₀ < … < tₙ, s.
     times: Vec<f64>,
     /// The cubic pieces (x, y) on [tᵢ, tᵢ₊₁].
     segments: Vec<[Cubic; 2]>,
-    heading: Heading,
-    /// The unwrapped tangent heading (`None` for a fixed heading).
-    tangent: Option<Unwrapped>,
+    heading: SplineHeading,
     ends: SplineEnds,
+}
+
+/// Where θ_d comes from.
+#[derive(Debug, Clone, PartialEq)]
+enum SplineHeading {
+    /// A constant, rad.
+    Fixed(f64),
+    /// The direction of motion, unwrapped once.
+    Tangent(Unwrapped),
+    /// The cubic pieces of the spline through the waypoints' headings, on [tᵢ, tᵢ₊₁].
+    Waypoints(Vec<Cubic>),
+}
+
+/// Where a time falls relative to the waypoint times.
+enum Span {
+    /// Before t₀: the first waypoint is held.
+    Before,
+    /// In segment `i`, at local time τ = t − tᵢ.
+    Inside(usize, f64),
+    /// After tₙ: the last waypoint is held (at local time hₙ₋₁ of the last segment).
+    After(f64),
+}
+
+impl SplineEnds {
+    /// Clamped ends at rest: zero velocity at the first and the last waypoint, so that the
+    /// motion is continuous in velocity with the holds before and after.
+    pub const fn rest() -> Self {
+        SplineEnds::Clamped {
+            start_velocity: [0.0, 0.0],
+            end_velocity: [0.0, 0.0],
+        }
+    }
 }
 
 impl Spline {
@@ -64,62 +100,98 @@ impl Spline {
         heading: Heading,
         ends: SplineEnds,
     ) -> Result<Self, TrajectoryError> {
-        validate(points)?;
-        let heading = heading::validate(heading)?;
-        let (clamp_x, clamp_y) = match ends {
-            SplineEnds::Natural => (None, None),
-            SplineEnds::Clamped {
-                start_velocity,
-                end_velocity,
-            } => {
-                for (name, value) in [
-                    ("start_velocity.x", start_velocity[0]),
-                    ("start_velocity.y", start_velocity[1]),
-                    ("end_velocity.x", end_velocity[0]),
-                    ("end_velocity.y", end_velocity[1]),
-                ] {
-                    crate::error::finite(name, value)?;
-                }
-                (
-                    Some((start_velocity[0], end_velocity[0])),
-                    Some((start_velocity[1], end_velocity[1])),
-                )
-            }
-        };
-        let times: Vec<f64> = points.iter().map(|p| p.t).collect();
-        let xs: Vec<f64> = points.iter().map(|p| p.x).collect();
-        let ys: Vec<f64> = points.iter().map(|p| p.y).collect();
-        let segments: Vec<[Cubic; 2]> = cubic::pieces(&times, &xs, clamp_x)
-            .into_iter()
-            .zip(cubic::pieces(&times, &ys, clamp_y))
-            .map(|(x, y)| [x, y])
-            .collect();
-        let tangent = match heading {
-            Heading::Tangent => Some(tangent::unwrap_heading(&times, &segments)?),
-            Heading::Fixed(_) => None,
+        let (times, segments) = position_pieces(points, ends)?;
+        let heading = match heading::validate(heading)? {
+            Heading::Tangent => SplineHeading::Tangent(tangent::unwrap_heading(&times, &segments)?),
+            Heading::Fixed(theta) => SplineHeading::Fixed(theta),
         };
         Ok(Self {
             times,
             segments,
             heading,
-            tangent,
             ends,
         })
     }
 
-    /// A natural spline through the waypoints of CSV `text` (format in the crate docs).
-    pub fn from_csv_str(text: &str, heading: Heading) -> Result<Self, TrajectoryError> {
-        Self::from_waypoints(&csv::parse(text, None)?, heading)
+    /// A spline through `points` whose heading follows `theta` (rad, one per waypoint):
+    /// consecutive headings are unwrapped to differ by at most π (the shorter turn; write
+    /// intermediate rows for a larger one), then interpolated by a C² cubic spline (natural
+    /// for [`SplineEnds::Natural`], with zero turn rate at both ends for
+    /// [`SplineEnds::Clamped`]).
+    ///
+    /// # Errors
+    /// As [`Spline::with_ends`], and [`TrajectoryError::HeadingCount`] or
+    /// [`TrajectoryError::NonFiniteWaypoint`] (field `theta`) for bad headings.
+    pub fn with_headings(
+        points: &[Waypoint],
+        theta: &[f64],
+        ends: SplineEnds,
+    ) -> Result<Self, TrajectoryError> {
+        let (times, segments) = position_pieces(points, ends)?;
+        if theta.len() != points.len() {
+            return Err(TrajectoryError::HeadingCount {
+                found: theta.len(),
+                waypoints: points.len(),
+            });
+        }
+        let mut unwrapped: Vec<f64> = Vec::with_capacity(theta.len());
+        for (index, &value) in theta.iter().enumerate() {
+            if !value.is_finite() {
+                return Err(TrajectoryError::NonFiniteWaypoint {
+                    index,
+                    field: "theta",
+                    value,
+                });
+            }
+            unwrapped.push(match unwrapped.last() {
+                Some(&previous) => nearest_representative(value, previous),
+                None => value,
+            });
+        }
+        let clamp = match ends {
+            SplineEnds::Natural => None,
+            SplineEnds::Clamped { .. } => Some((0.0, 0.0)),
+        };
+        Ok(Self {
+            heading: SplineHeading::Waypoints(cubic::pieces(&times, &unwrapped, clamp)),
+            times,
+            segments,
+            ends,
+        })
     }
 
-    /// A natural spline through the waypoints of the CSV file at `path`; errors name the file.
+    /// A spline through the rows of a waypoint CSV: with its `theta` column when it has one
+    /// (then `heading` is not used), otherwise with `heading`.
+    pub fn from_rows(
+        rows: &WaypointRows,
+        heading: Heading,
+        ends: SplineEnds,
+    ) -> Result<Self, TrajectoryError> {
+        match &rows.theta {
+            Some(theta) => Self::with_headings(&rows.points, theta, ends),
+            None => Self::with_ends(&rows.points, heading, ends),
+        }
+    }
+
+    /// A natural spline through the waypoints of CSV `text` (format in the crate docs); a
+    /// `theta` column, when present, gives the heading instead of `heading`.
+    pub fn from_csv_str(text: &str, heading: Heading) -> Result<Self, TrajectoryError> {
+        Self::from_rows(&csv::parse(text, None)?, heading, SplineEnds::Natural)
+    }
+
+    /// As [`Spline::from_csv_str`], from the CSV file at `path`; errors name the file.
     pub fn from_csv_path(path: &Path, heading: Heading) -> Result<Self, TrajectoryError> {
         let text = crate::read::read_bounded(path)?;
-        Self::from_waypoints(&csv::parse(&text, Some(path))?, heading)
+        Self::from_rows(
+            &csv::parse(&text, Some(path))?,
+            heading,
+            SplineEnds::Natural,
+        )
     }
 
-    /// Parses waypoint CSV text without building a spline (for example to use other ends).
-    pub fn parse_csv(text: &str) -> Result<Vec<Waypoint>, TrajectoryError> {
+    /// Parses waypoint CSV text without building a spline (for example to use other ends,
+    /// with [`Spline::from_rows`]).
+    pub fn parse_csv(text: &str) -> Result<WaypointRows, TrajectoryError> {
         csv::parse(text, None)
     }
 
@@ -138,42 +210,57 @@ impl Spline {
         self.ends
     }
 
-    /// The heading mode.
-    pub fn heading(&self) -> Heading {
-        self.heading
+    /// The heading rule, or `None` when θ_d follows waypoint headings.
+    pub fn heading(&self) -> Option<Heading> {
+        match self.heading {
+            SplineHeading::Fixed(theta) => Some(Heading::Fixed(theta)),
+            SplineHeading::Tangent(_) => Some(Heading::Tangent),
+            SplineHeading::Waypoints(_) => None,
+        }
+    }
+
+    /// Where `t` falls (the last segment also owns t = tₙ).
+    fn span(&self, t: f64) -> Span {
+        let last = self.segments.len() - 1;
+        if t < self.start_time() {
+            Span::Before
+        } else if t > self.end_time() {
+            Span::After(self.end_time() - self.times[last])
+        } else {
+            // Segment i with tᵢ ≤ t.
+            let i = (self.times.partition_point(|&knot| knot <= t) - 1).min(last);
+            Span::Inside(i, t - self.times[i])
+        }
     }
 
     /// Position, velocity, acceleration and jerk at t, holding the ends at rest.
-    fn motion(&self, t: f64) -> PlanarMotion {
+    fn motion(&self, span: &Span) -> PlanarMotion {
         let last = self.segments.len() - 1;
-        if t < self.start_time() {
-            let [x, y] = &self.segments[0];
-            return PlanarMotion::at_rest([x.a, y.a]);
-        }
-        if t > self.end_time() {
-            let [x, y] = &self.segments[last];
-            let h = self.end_time() - self.times[last];
-            return PlanarMotion::at_rest([x.eval(h)[0], y.eval(h)[0]]);
-        }
-        // Segment i with tᵢ ≤ t (the last segment also owns t = tₙ).
-        let i = (self.times.partition_point(|&knot| knot <= t) - 1).min(last);
-        let tau = t - self.times[i];
-        let [x, y] = [self.segments[i][0].eval(tau), self.segments[i][1].eval(tau)];
-        PlanarMotion {
-            position: [x[0], y[0]],
-            velocity: [x[1], y[1]],
-            acceleration: [x[2], y[2]],
-            jerk: [x[3], y[3]],
+        match *span {
+            Span::Before => {
+                let [x, y] = &self.segments[0];
+                PlanarMotion::at_rest([x.a, y.a])
+            }
+            Span::After(h) => {
+                let [x, y] = &self.segments[last];
+                PlanarMotion::at_rest([x.eval(h)[0], y.eval(h)[0]])
+            }
+            Span::Inside(i, tau) => {
+                let [x, y] = [self.segments[i][0].eval(tau), self.segments[i][1].eval(tau)];
+                PlanarMotion {
+                    position: [x[0], y[0]],
+                    velocity: [x[1], y[1]],
+                    acceleration: [x[2], y[2]],
+                    jerk: [x[3], y[3]],
+                }
+            }
         }
     }
 
-    /// The heading at t: `Fixed(θ)` with θ the one-sided limit where the spline is at rest
-    /// (before t₀, after tₙ, or where the speed is within rounding of zero at t₀ or tₙ), or
-    /// `Tangent` with the unwrapped atan2 otherwise.
-    fn heading_at(&self, t: f64, motion: &PlanarMotion) -> (Heading, f64) {
-        let Some(tangent) = &self.tangent else {
-            return (self.heading, 0.0);
-        };
+    /// The tangent heading at t: `Fixed(θ)` with θ the one-sided limit where the spline is at
+    /// rest (before t₀, after tₙ, or where the speed is within rounding of zero at t₀ or tₙ),
+    /// or `Tangent` with the unwrapped atan2 otherwise.
+    fn tangent_at(&self, tangent: &Unwrapped, t: f64, motion: &PlanarMotion) -> (Heading, f64) {
         let anchors = &tangent.anchors;
         let [vx, vy] = motion.velocity;
         if vx.hypot(vy) <= tangent.rest_speed {
@@ -194,12 +281,72 @@ impl Spline {
     }
 }
 
+/// (θ, θ̇, θ̈) of the waypoint-heading spline `pieces` in `span`.
+fn heading_of(pieces: &[Cubic], span: &Span) -> [f64; 3] {
+    let [theta, rate, accel, _] = match *span {
+        Span::Before => [pieces[0].a, 0.0, 0.0, 0.0],
+        Span::After(h) => [pieces[pieces.len() - 1].eval(h)[0], 0.0, 0.0, 0.0],
+        Span::Inside(i, tau) => pieces[i].eval(tau),
+    };
+    [theta, rate, accel]
+}
+
 impl Trajectory for Spline {
     fn reference(&self, t: f64) -> Reference {
-        let motion = self.motion(t);
-        let (heading, angle) = self.heading_at(t, &motion);
-        motion.reference(heading, || angle)
+        let span = self.span(t);
+        let motion = self.motion(&span);
+        match &self.heading {
+            SplineHeading::Fixed(theta) => motion.reference(Heading::Fixed(*theta), || *theta),
+            SplineHeading::Tangent(tangent) => {
+                let (heading, angle) = self.tangent_at(tangent, t, &motion);
+                motion.reference(heading, || angle)
+            }
+            SplineHeading::Waypoints(pieces) => {
+                let [theta, rate, accel] = heading_of(pieces, &span);
+                let mut reference = motion.reference(Heading::Fixed(theta), || theta);
+                reference.velocity.z = rate;
+                reference.acceleration.z = accel;
+                reference
+            }
+        }
     }
+}
+
+/// The validated waypoint times and the cubic pieces (x, y) of the spline through `points`.
+fn position_pieces(
+    points: &[Waypoint],
+    ends: SplineEnds,
+) -> Result<(Vec<f64>, Vec<[Cubic; 2]>), TrajectoryError> {
+    validate(points)?;
+    let (clamp_x, clamp_y) = match ends {
+        SplineEnds::Natural => (None, None),
+        SplineEnds::Clamped {
+            start_velocity,
+            end_velocity,
+        } => {
+            for (name, value) in [
+                ("start_velocity.x", start_velocity[0]),
+                ("start_velocity.y", start_velocity[1]),
+                ("end_velocity.x", end_velocity[0]),
+                ("end_velocity.y", end_velocity[1]),
+            ] {
+                crate::error::finite(name, value)?;
+            }
+            (
+                Some((start_velocity[0], end_velocity[0])),
+                Some((start_velocity[1], end_velocity[1])),
+            )
+        }
+    };
+    let times: Vec<f64> = points.iter().map(|p| p.t).collect();
+    let xs: Vec<f64> = points.iter().map(|p| p.x).collect();
+    let ys: Vec<f64> = points.iter().map(|p| p.y).collect();
+    let segments: Vec<[Cubic; 2]> = cubic::pieces(&times, &xs, clamp_x)
+        .into_iter()
+        .zip(cubic::pieces(&times, &ys, clamp_y))
+        .map(|(x, y)| [x, y])
+        .collect();
+    Ok((times, segments))
 }
 
 /// At least two waypoints, finite values, strictly increasing times.
