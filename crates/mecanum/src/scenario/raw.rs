@@ -82,7 +82,8 @@ pub(crate) struct RawRobot {
 #[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawTrajectory {
-    /// "circle" | "infinity" | "lissajous" | "line" | "waypoints" | "twist"; default "circle".
+    /// "circle" | "infinity" | "lissajous" | "line" | "waypoints" | "twist" | "polyline";
+    /// default "circle".
     pub(crate) kind: Option<String>,
     /// "tangent" or a fixed angle in rad.
     pub(crate) heading: Option<toml::Value>,
@@ -104,6 +105,18 @@ pub(crate) struct RawTrajectory {
     pub(crate) velocity: Option<Vec<f64>>,
     /// waypoints: CSV file, relative to the scenario file's directory.
     pub(crate) file: Option<String>,
+    /// waypoints: "natural" | "rest" (the spline's end conditions); default "natural".
+    pub(crate) ends: Option<String>,
+    /// polyline: the corners [x, y], m, in driving order.
+    pub(crate) points: Option<Vec<Vec<f64>>>,
+    /// polyline: largest speed along a segment, m/s.
+    pub(crate) max_speed: Option<f64>,
+    /// polyline: largest acceleration along a segment, m/s².
+    pub(crate) max_acceleration: Option<f64>,
+    /// polyline, tangent heading: largest turn rate at a corner, rad/s.
+    pub(crate) max_turn_rate: Option<f64>,
+    /// polyline, tangent heading: largest angular acceleration at a corner, rad/s².
+    pub(crate) max_turn_acceleration: Option<f64>,
 }
 
 /// `[initial]`.

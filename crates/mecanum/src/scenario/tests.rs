@@ -293,7 +293,7 @@ fn step_longer_than_duration_and_settling_after_the_end_are_rejected() {
 fn unknown_kinds_list_the_accepted_ones() {
     assert_eq!(
         message("[trajectory]\nkind = \"square\"\n"),
-        "x.toml: key `trajectory.kind` = \"square\": expected one of \"circle\", \"infinity\", \"lissajous\", \"line\", \"waypoints\", \"twist\""
+        "x.toml: key `trajectory.kind` = \"square\": expected one of \"circle\", \"infinity\", \"lissajous\", \"line\", \"waypoints\", \"twist\", \"polyline\""
     );
     assert_eq!(
         message("[controller]\nkind = \"pid\"\n"),

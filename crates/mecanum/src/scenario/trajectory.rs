@@ -1,11 +1,15 @@
 //! `[trajectory]`: which kinds exist, which keys each accepts, and how a table becomes a
 //! validated trajectory of `mecanum-trajectories`.
 
+mod polyline;
+mod waypoints;
+
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use mecanum_trajectories::{
-    Circle, Heading, Line, Lissajous, Spline, Trajectory, TrajectoryError, TwistTrajectory,
+    Circle, Heading, Line, Lissajous, Polyline, Spline, Trajectory, TrajectoryError,
+    TwistTrajectory,
 };
 
 use super::ScenarioError;
@@ -13,13 +17,14 @@ use super::check::{Checker, Range};
 use super::raw::RawTrajectory;
 
 /// The accepted values of `trajectory.kind`.
-pub const TRAJECTORY_KINDS: [&str; 6] = [
+pub const TRAJECTORY_KINDS: [&str; 7] = [
     "circle",
     "infinity",
     "lissajous",
     "line",
     "waypoints",
     "twist",
+    "polyline",
 ];
 
 /// A validated desired motion, as chosen by `trajectory.kind`.
@@ -33,6 +38,9 @@ pub enum TrajectorySpec {
     Lissajous(Lissajous),
     /// `kind = "line"`: constant velocity from a start point.
     Line(Line),
+    /// `kind = "polyline"`: straight segments between points, driven rest to rest under speed
+    /// and acceleration limits.
+    Polyline(Polyline),
     /// `kind = "waypoints"`: a spline through timed waypoints read from a CSV file.
     Waypoints {
         /// The CSV file, resolved against the scenario file's directory.
@@ -58,6 +66,7 @@ impl TrajectorySpec {
             TrajectorySpec::Infinity(_) => "infinity",
             TrajectorySpec::Lissajous(_) => "lissajous",
             TrajectorySpec::Line(_) => "line",
+            TrajectorySpec::Polyline(_) => "polyline",
             TrajectorySpec::Waypoints { .. } => "waypoints",
             TrajectorySpec::Twist { .. } => "twist",
         }
@@ -69,6 +78,7 @@ impl TrajectorySpec {
             TrajectorySpec::Circle(circle) => circle,
             TrajectorySpec::Infinity(curve) | TrajectorySpec::Lissajous(curve) => curve,
             TrajectorySpec::Line(line) => line,
+            TrajectorySpec::Polyline(path) => path,
             TrajectorySpec::Waypoints { spline, .. } => spline.as_ref(),
             TrajectorySpec::Twist { twist, .. } => twist.as_ref(),
         }
@@ -81,15 +91,22 @@ fn kind_keys(kind: &str) -> &'static [&'static str] {
         "circle" => &["center", "radius", "angular_rate", "phase"],
         "infinity" | "lissajous" => &["center", "amplitude", "rate", "phase"],
         "line" => &["start", "velocity"],
-        "waypoints" => &["file"],
+        "waypoints" => &["file", "ends"],
         "twist" => &["file", "start"],
+        "polyline" => &[
+            "points",
+            "max_speed",
+            "max_acceleration",
+            "max_turn_rate",
+            "max_turn_acceleration",
+        ],
         _ => &[],
     }
 }
 
 /// Every kind-specific key of the raw table with whether the file gives it, in a fixed order
 /// (so the first offending key reported does not depend on anything but the file).
-fn given_keys(raw: &RawTrajectory) -> [(&'static str, bool); 9] {
+fn given_keys(raw: &RawTrajectory) -> [(&'static str, bool); 15] {
     [
         ("center", raw.center.is_some()),
         ("radius", raw.radius.is_some()),
@@ -100,6 +117,12 @@ fn given_keys(raw: &RawTrajectory) -> [(&'static str, bool); 9] {
         ("start", raw.start.is_some()),
         ("velocity", raw.velocity.is_some()),
         ("file", raw.file.is_some()),
+        ("ends", raw.ends.is_some()),
+        ("points", raw.points.is_some()),
+        ("max_speed", raw.max_speed.is_some()),
+        ("max_acceleration", raw.max_acceleration.is_some()),
+        ("max_turn_rate", raw.max_turn_rate.is_some()),
+        ("max_turn_acceleration", raw.max_turn_acceleration.is_some()),
     ]
 }
 
@@ -270,31 +293,9 @@ pub(crate) fn build(
                 twist: Arc::new(twist),
             }
         }
+        "polyline" => TrajectorySpec::Polyline(polyline::build(raw, heading, check)?),
         // "waypoints", the last of the kinds checked above.
-        _ => {
-            let Some(file) = &raw.file else {
-                return Err(check.missing(
-                    "trajectory.file",
-                    "the path of a waypoint CSV file (t,x,y), relative to the scenario file",
-                ));
-            };
-            let path = base_dir.join(file);
-            let waypoint_error = |message: String| ScenarioError::Waypoints {
-                file: check.file.to_owned(),
-                csv: path.display().to_string(),
-                message,
-            };
-            // Read here rather than with `Spline::from_csv_path`, so that the CSV's path is named
-            // once (by this error) rather than twice.
-            let text = std::fs::read_to_string(&path)
-                .map_err(|e| waypoint_error(format!("cannot read the waypoint file: {e}")))?;
-            let spline =
-                Spline::from_csv_str(&text, heading).map_err(|e| waypoint_error(e.to_string()))?;
-            TrajectorySpec::Waypoints {
-                file: path,
-                spline: Arc::new(spline),
-            }
-        }
+        _ => waypoints::build(raw, heading, check, base_dir)?,
     };
     Ok(spec)
 }
@@ -317,7 +318,7 @@ fn heading(value: Option<&toml::Value>, check: Checker<'_>) -> Result<Heading, S
 
 /// A constructor's rejection (the values passed the range checks above, so this is a
 /// combination the trajectory crate refuses, such as a tangent heading on a path that stops).
-fn trajectory_error(check: Checker<'_>, error: TrajectoryError) -> ScenarioError {
+pub(super) fn trajectory_error(check: Checker<'_>, error: TrajectoryError) -> ScenarioError {
     match &error {
         TrajectoryError::InvalidParameter {
             name,
