@@ -107,6 +107,31 @@ fn each_malformed_row_is_reported_with_its_line_and_column() {
             1,
             "found 0 waypoint row(s), at least 2 are needed",
         ),
+        (
+            "t,x,y,theta\n0,0,0,0\n1,1,1,east\n",
+            3,
+            "column `theta`: `east` is not a number",
+        ),
+        (
+            "t,x,y,theta\n0,0,0,inf\n1,1,1,0\n",
+            2,
+            "column `theta`: `inf` is not a finite number",
+        ),
+        (
+            "t,x,y,theta\n0,0,0,0\n1,1,1\n",
+            3,
+            "expected 4 columns `t,x,y,theta`, found 3 in `1,1,1`",
+        ),
+        (
+            "t,x,y,heading\n0,0,0,0\n1,1,1,0\n",
+            1,
+            "expected the header `t,x,y` or `t,x,y,theta`, found `t,x,y,heading`",
+        ),
+        (
+            "t,x,y,theta\n0,0,0,0\n",
+            2,
+            "found 1 waypoint row(s), at least 2 are needed",
+        ),
     ];
     for (text, line, message) in cases {
         assert_eq!(csv_error(text), (line, message.to_string()), "for {text:?}");
@@ -156,7 +181,7 @@ fn a_good_file_loads() {
 }
 
 #[test]
-fn a_theta_column_is_read_and_its_errors_name_line_and_column() {
+fn a_theta_column_is_read_with_the_waypoints() {
     let rows = Spline::parse_csv("t, x, y, theta\n0,0,0,0.5\n1,1,0,-3.1\n").unwrap();
     assert_eq!(rows.points.len(), 2);
     assert_eq!(rows.theta, Some(vec![0.5, -3.1]));
@@ -164,34 +189,4 @@ fn a_theta_column_is_read_and_its_errors_name_line_and_column() {
         Spline::parse_csv("t,x,y\n0,0,0\n1,1,0\n").unwrap().theta,
         None
     );
-    let cases = [
-        (
-            "t,x,y,theta\n0,0,0,0\n1,1,1,east\n",
-            3,
-            "column `theta`: `east` is not a number",
-        ),
-        (
-            "t,x,y,theta\n0,0,0,inf\n1,1,1,0\n",
-            2,
-            "column `theta`: `inf` is not a finite number",
-        ),
-        (
-            "t,x,y,theta\n0,0,0,0\n1,1,1\n",
-            3,
-            "expected 4 columns `t,x,y,theta`, found 3 in `1,1,1`",
-        ),
-        (
-            "t,x,y,heading\n0,0,0,0\n1,1,1,0\n",
-            1,
-            "expected the header `t,x,y` or `t,x,y,theta`, found `t,x,y,heading`",
-        ),
-        (
-            "t,x,y,theta\n0,0,0,0\n",
-            2,
-            "found 1 waypoint row(s), at least 2 are needed",
-        ),
-    ];
-    for (text, line, message) in cases {
-        assert_eq!(csv_error(text), (line, message.to_string()), "for {text:?}");
-    }
 }

@@ -278,18 +278,11 @@ pub(crate) fn build(
                     ));
                 }
             };
-            let path = base_dir.join(file);
-            let twist_error = |message: String| ScenarioError::Waypoints {
-                file: check.file.to_owned(),
-                csv: path.display().to_string(),
-                message,
-            };
-            let text = std::fs::read_to_string(&path)
-                .map_err(|e| twist_error(format!("cannot read the twist file: {e}")))?;
-            let twist = TwistTrajectory::from_csv_str(&text, [start[0], start[1], theta])
-                .map_err(|e| twist_error(e.to_string()))?;
+            let csv = CsvFile::read(check, base_dir, file, "twist")?;
+            let twist = TwistTrajectory::from_csv_str(&csv.text, [start[0], start[1], theta])
+                .map_err(|e| csv.error(e.to_string()))?;
             TrajectorySpec::Twist {
-                file: path,
+                file: csv.path,
                 twist: Arc::new(twist),
             }
         }
@@ -298,6 +291,44 @@ pub(crate) fn build(
         _ => waypoints::build(raw, heading, check, base_dir)?,
     };
     Ok(spec)
+}
+
+/// The CSV file named by `trajectory.file`, read, and the file's name for its errors.
+pub(super) struct CsvFile<'a> {
+    /// The file, resolved against the scenario file's directory.
+    pub(super) path: PathBuf,
+    /// Its text.
+    pub(super) text: String,
+    check: Checker<'a>,
+}
+
+impl<'a> CsvFile<'a> {
+    /// Reads `file` (relative to `base_dir`); `what` names the kind of file in the message of
+    /// a failed read ("waypoint", "twist"). Read here rather than by the trajectory crate's
+    /// `from_csv_path`, so that the CSV's path is named once (by [`CsvFile::error`]).
+    pub(super) fn read(
+        check: Checker<'a>,
+        base_dir: &Path,
+        file: &str,
+        what: &str,
+    ) -> Result<Self, ScenarioError> {
+        let path = base_dir.join(file);
+        let text = std::fs::read_to_string(&path).map_err(|e| ScenarioError::Waypoints {
+            file: check.file.to_owned(),
+            csv: path.display().to_string(),
+            message: format!("cannot read the {what} file: {e}"),
+        })?;
+        Ok(Self { path, text, check })
+    }
+
+    /// An error about this file's content.
+    pub(super) fn error(&self, message: String) -> ScenarioError {
+        ScenarioError::Waypoints {
+            file: self.check.file.to_owned(),
+            csv: self.path.display().to_string(),
+            message,
+        }
+    }
 }
 
 /// `heading`: "tangent" (the default) or a fixed angle in rad.

@@ -1,6 +1,7 @@
 //! `kind = "waypoints"`: a spline through the timed waypoints of a CSV file, with its end
 //! conditions (`ends`) and, when the file has a `theta` column, the headings it gives.
 
+use std::path::Path;
 use std::sync::Arc;
 
 use mecanum_trajectories::{Heading, Spline, SplineEnds};
@@ -8,11 +9,10 @@ use mecanum_trajectories::{Heading, Spline, SplineEnds};
 use super::super::ScenarioError;
 use super::super::check::Checker;
 use super::super::raw::RawTrajectory;
-use super::{TrajectorySpec, quoted_list};
-use std::path::Path;
+use super::{CsvFile, TrajectorySpec, quoted_list};
 
 /// The accepted values of `trajectory.ends`.
-pub(crate) const SPLINE_ENDS: [&str; 2] = ["natural", "rest"];
+const SPLINE_ENDS: [&str; 2] = ["natural", "rest"];
 
 /// Builds the spline of `raw.file` (resolved against `base_dir`) with the heading rule
 /// `heading`, unless the file has a `theta` column.
@@ -43,17 +43,8 @@ pub(super) fn build(
             ));
         }
     };
-    let path = base_dir.join(file);
-    let waypoint_error = |message: String| ScenarioError::Waypoints {
-        file: check.file.to_owned(),
-        csv: path.display().to_string(),
-        message,
-    };
-    // Read here rather than with `Spline::from_csv_path`, so that the CSV's path is named
-    // once (by this error) rather than twice.
-    let text = std::fs::read_to_string(&path)
-        .map_err(|e| waypoint_error(format!("cannot read the waypoint file: {e}")))?;
-    let rows = Spline::parse_csv(&text).map_err(|e| waypoint_error(e.to_string()))?;
+    let csv = CsvFile::read(check, base_dir, file, "waypoint")?;
+    let rows = Spline::parse_csv(&csv.text).map_err(|e| csv.error(e.to_string()))?;
     if rows.theta.is_some()
         && let Some(given) = &raw.heading
     {
@@ -62,14 +53,13 @@ pub(super) fn build(
             given.to_string(),
             format!(
                 "no heading: the waypoint file {} has a theta column, which the heading follows",
-                path.display()
+                csv.path.display()
             ),
         ));
     }
-    let spline =
-        Spline::from_rows(&rows, heading, ends).map_err(|e| waypoint_error(e.to_string()))?;
+    let spline = Spline::from_rows(&rows, heading, ends).map_err(|e| csv.error(e.to_string()))?;
     Ok(TrajectorySpec::Waypoints {
-        file: path,
+        file: csv.path,
         spline: Arc::new(spline),
     })
 }
