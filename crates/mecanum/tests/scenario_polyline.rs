@@ -229,3 +229,63 @@ fn polyline_and_waypoint_errors_name_the_key_and_what_was_expected() {
         );
     }
 }
+
+#[test]
+fn a_fixed_heading_polyline_reads_and_holds_its_heading() {
+    let dir = tempfile::tempdir().expect("temporary directory");
+    let text = "[trajectory]\nkind = \"polyline\"\nheading = 0.25\n\
+                points = [[0, 0], [0.5, 0], [0.5, 0.5]]\nmax_speed = 0.5\nmax_acceleration = 1\n\
+                [simulation]\nduration = 2.0\nsettling_time = 1.0\n";
+    let scenario = Scenario::from_toml_str(text, "x.toml", dir.path()).expect("valid");
+    let TrajectorySpec::Polyline(path) = &scenario.trajectory else {
+        panic!("expected a polyline");
+    };
+    // Two sides of 0.5 m at 0.5 m/s and 1 m/s²: 0.5 s up, 0.5 s cruising, 0.5 s down each.
+    assert!((path.duration() - 3.0).abs() < 1e-12);
+    for t in [0.0, 0.7, 1.5, 2.2, 10.0] {
+        assert_eq!(path.reference(t).pose.z, 0.25, "t = {t}");
+    }
+    assert_eq!(scenario.initial.q, nalgebra::Vector3::new(0.0, 0.0, 0.25));
+}
+
+#[test]
+fn hostile_values_of_the_platform_fixtures_trajectory_keys_never_panic() {
+    // Each `[trajectory]` value of both fixtures replaced by hostile ones: the result is a
+    // scenario or an error naming the file, never a panic.
+    let hostile = [
+        "nan",
+        "-inf",
+        "-1",
+        "0",
+        "1e308",
+        "1e-320",
+        "\"x\"",
+        "[]",
+        "[[1e308, 0]]",
+        "[[0, 0], [0, 0]]",
+        "[1, 2]",
+        "true",
+    ];
+    let mut mutations = 0;
+    for name in ["platform-square.toml", "platform-waypoints.toml"] {
+        let path = fixture(name);
+        let text = std::fs::read_to_string(&path).expect("fixture");
+        let start = text.find("[trajectory]").expect("a trajectory table");
+        let end = start + text[start..].find("\n[").expect("a table after it");
+        for line in text[start..end].lines() {
+            let Some((key, _)) = line.split_once(" = ").filter(|_| !line.starts_with('#')) else {
+                continue;
+            };
+            for value in hostile {
+                let mutated = text.replacen(line, &format!("{key} = {value}"), 1);
+                match Scenario::from_toml_str(&mutated, "x.toml", path.parent().expect("dir")) {
+                    Ok(_) => {}
+                    Err(error) => assert!(error.to_string().starts_with("x.toml: "), "{error}"),
+                }
+                mutations += 1;
+            }
+        }
+    }
+    // 7 keys in the square's table, 3 in the waypoints' (kind, file, ends), 12 values each.
+    assert_eq!(mutations, 10 * 12);
+}

@@ -119,6 +119,8 @@ impl Polyline {
         let mut phases = Vec::with_capacity(2 * points.len());
         let mut arrivals = Vec::with_capacity(points.len() - 1);
         let mut clock = 0.0;
+        // Time spent driving and turning, s, to name the limit that makes the motion endless.
+        let (mut driving, mut turning) = (0.0, 0.0);
         let mut previous_heading: Option<f64> = None;
         for pair in points.windows(2) {
             let (from, to) = (pair[0], pair[1]);
@@ -143,6 +145,7 @@ impl Polyline {
                         },
                     });
                     clock += profile.duration();
+                    turning += profile.duration();
                 }
             }
             let length = (to[0] - from[0]).hypot(to[1] - from[1]);
@@ -157,8 +160,21 @@ impl Polyline {
                 },
             });
             clock += profile.duration();
+            driving += profile.duration();
             arrivals.push(clock);
             previous_heading = Some(theta);
+        }
+        // Tiny limits (a subnormal speed, say) would make a phase last forever.
+        let endless = |name, value| TrajectoryError::InvalidParameter {
+            name,
+            value,
+            expected: "a limit under which the path takes a finite time",
+        };
+        if !f64::is_finite(driving) {
+            return Err(endless("max_speed", speed));
+        }
+        if let (false, PolylineHeading::Tangent { max_rate, .. }) = (turning.is_finite(), heading) {
+            return Err(endless("max_turn_rate", max_rate));
         }
         Ok(Self { phases, arrivals })
     }

@@ -229,6 +229,16 @@ fn bad_input_is_refused_with_the_point_or_limit_named() {
         message(Polyline::new(&SQUARE, slow, fixed)),
         "invalid parameter `max_speed` = 0: expected a finite number > 0"
     );
+    let crawl = PolylineLimits {
+        max_speed: 1e-320,
+        max_acceleration: 1.0,
+    };
+    let endless = message(Polyline::new(&SQUARE, crawl, fixed));
+    assert!(
+        endless.starts_with("invalid parameter `max_speed` = 0.0000")
+            && endless.ends_with("expected a limit under which the path takes a finite time"),
+        "{endless}"
+    );
     let no_turn = PolylineHeading::Tangent {
         max_rate: 1.0,
         max_acceleration: -1.0,
