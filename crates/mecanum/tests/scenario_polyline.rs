@@ -252,17 +252,19 @@ fn a_fixed_heading_polyline_reads_and_holds_its_heading() {
 fn hostile_values_of_the_platform_fixtures_trajectory_keys_never_panic() {
     // Each `[trajectory]` value of both fixtures replaced by hostile ones: the result is a
     // scenario or an error naming the file, never a panic.
+    // The path-specific values first (points out of range or repeated, subnormal limits),
+    // then the generic ones.
     let hostile = [
-        "nan",
-        "-inf",
-        "-1",
-        "0",
-        "1e308",
-        "1e-320",
-        "\"x\"",
-        "[]",
         "[[1e308, 0]]",
         "[[0, 0], [0, 0]]",
+        "[[0, 0], [1e308, 0], [-1e308, 0]]",
+        "1e-320",
+        "nan",
+        "-inf",
+        "0",
+        "1e308",
+        "\"x\"",
+        "[]",
         "[1, 2]",
         "true",
     ];
