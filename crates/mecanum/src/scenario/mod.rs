@@ -57,7 +57,7 @@ use nalgebra::{Vector3, Vector4};
 pub use controller::{CONTROLLER_KINDS, ControllerSpec, DESIGN_KINDS};
 pub use error::{ScenarioError, ScenarioRunError};
 pub use robot::MODEL_VARIANTS;
-pub use simulation::{DEFAULT_SETTLING_TIME, INTEGRATORS};
+pub use simulation::{DEFAULT_SETTLING_TIME, INTEGRATORS, default_settling_time};
 pub use trajectory::{TRAJECTORY_KINDS, TrajectorySpec};
 
 use check::{Checker, Range};

@@ -8,9 +8,18 @@ use super::check::{Checker, Range, toml_number};
 use super::raw::RawSimulation;
 use super::trajectory::quoted_list;
 
-/// Default `simulation.settling_time`, s: the paper quotes its errors "after two seconds"
-/// (circle) and "after three seconds" (figure-eight); the settled metrics start at 3 s.
+/// Default `simulation.settling_time`, s, for runs of at least twice its length: the paper
+/// quotes its errors "after two seconds" (circle) and "after three seconds" (figure-eight); the
+/// settled metrics start at 3 s. Shorter runs default to half their duration
+/// ([`default_settling_time`]).
 pub const DEFAULT_SETTLING_TIME: f64 = 3.0;
+
+/// The settling time of a run of `duration` s that does not set one: min(3 s, duration / 2).
+/// Every run of 6 s or more (the paper's two) keeps the paper's 3 s; a shorter run still has a
+/// settled window, its second half, instead of being refused for a default it never asked for.
+pub fn default_settling_time(duration: f64) -> f64 {
+    DEFAULT_SETTLING_TIME.min(0.5 * duration)
+}
 
 /// Relative tolerance of "a whole multiple of the step" (absorbs decimal round-off such as
 /// 0.003 / 0.001 = 2.9999999999999996); the same rule as the simulator's.
@@ -133,16 +142,17 @@ pub(crate) fn build(
     let settling_time = check.number_or(
         "simulation.settling_time",
         raw.settling_time,
-        DEFAULT_SETTLING_TIME,
+        default_settling_time(duration),
         Range::NonNegative,
     )?;
+    // Only a value the file gives can reach the duration (the default is half of it at most).
     if settling_time >= duration {
         return Err(check.invalid(
             "simulation.settling_time",
             toml_number(settling_time),
             format!(
-                "a time in [0, simulation.duration = {}) s (the default is {} s; set it \
-                 explicitly for shorter runs)",
+                "a time in [0, simulation.duration = {}) s (omitted, it defaults to min({} s, \
+                 duration / 2))",
                 toml_number(duration),
                 toml_number(DEFAULT_SETTLING_TIME)
             ),

@@ -267,14 +267,26 @@ fn robot_parameters_are_checked_by_the_model_and_named_as_keys() {
 }
 
 #[test]
+fn a_short_run_that_sets_no_settling_time_settles_over_its_second_half() {
+    // min(3 s, duration / 2): a 2 s run is valid and its settled window is [1, 2] s ...
+    let short = parse("[simulation]\nduration = 2.0\n").expect("a 2 s run is valid");
+    assert_eq!(short.simulation.settling_time, 1.0);
+    // ... and from 6 s on the paper's 3 s is kept (the golden runs are 15.7 s and longer).
+    let six = parse("[simulation]\nduration = 6.0\n").expect("valid");
+    assert_eq!(six.simulation.settling_time, DEFAULT_SETTLING_TIME);
+    assert_eq!(default_settling_time(20.0), DEFAULT_SETTLING_TIME);
+}
+
+#[test]
 fn step_longer_than_duration_and_settling_after_the_end_are_rejected() {
     assert_eq!(
         message("[simulation]\nduration = 0.5\nstep = 1.0\nsettling_time = 0.1\n"),
         "x.toml: key `simulation.step` = 1.0: expected a step no longer than simulation.duration = 0.5"
     );
-    let text = message("[simulation]\nduration = 2.0\n");
+    // An explicit settling time at or after the end is refused, naming the key.
+    let text = message("[simulation]\nduration = 2.0\nsettling_time = 2.0\n");
     assert!(
-        text.starts_with("x.toml: key `simulation.settling_time` = 3.0: expected a time in [0, simulation.duration = 2.0)"),
+        text.starts_with("x.toml: key `simulation.settling_time` = 2.0: expected a time in [0, simulation.duration = 2.0)"),
         "{text}"
     );
     let text = message("[simulation]\nstep = 0.001\ncontrol_period = 0.0025\n");
