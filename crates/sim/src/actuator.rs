@@ -1,33 +1,19 @@
 //! Actuator limits: a per-wheel torque bound (a constant one, optionally lowered by a DC motor's
-//! torque–speed line) and how a command that exceeds it is brought back within it.
+//! torque–speed line), how a command that exceeds it is brought back within it, and an
+//! optional largest wheel speed.
+//!
+//! The wheel-speed limit acts in two places, as on a robot whose motor drivers cap the speed
+//! setpoint: the kinematic loop's wheel-speed command is desaturated to it
+//! ([`WheelSpeedLimit`], which the simulator hands to the controller,
+//! [`crate::Controller::limit_wheel_speed_commands`]), and the motor gives no torque that would
+//! drive its wheel further past it (a speed wall, wheel by wheel: a motor's driver knows only
+//! its own wheel). The wall cannot hold a wheel exactly at the limit: torque is held over a
+//! sample period, and the other wheels' torques still accelerate it through the platform.
 
 use nalgebra::Vector4;
 
+use crate::desaturate::{Desaturate, WheelSpeedLimit};
 use crate::error::SimError;
-
-/// How commanded torques beyond their bounds are desaturated.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum Desaturate {
-    /// Each wheel is clipped to [−bound_i, bound_i] independently (the direction of the body
-    /// force may change). The default.
-    #[default]
-    Clamp,
-    /// All four commands are multiplied by one factor s = min(1, min_i bound_i / |τ_i|) (over
-    /// the wheels with τ_i ≠ 0), so that the ratio of the four torques, hence the direction of
-    /// the body force Jᵀτ, is kept (as WPILib's `MecanumDriveWheelSpeeds.desaturate` does for
-    /// speeds).
-    Scale,
-}
-
-impl Desaturate {
-    /// The scenario spelling: "clamp" or "scale".
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Desaturate::Clamp => "clamp",
-            Desaturate::Scale => "scale",
-        }
-    }
-}
 
 /// A DC motor's torque–speed line: τ_max(φ̇) = τ_stall (1 − |φ̇| / ω_free), clamped to
 /// [0, τ_stall].
@@ -46,10 +32,11 @@ impl TorqueSpeedLine {
     }
 }
 
-/// Per-wheel torque limits of the actuators.
+/// Per-wheel limits of the actuators.
 ///
 /// The bound of wheel i is `max_torque`, or min(`max_torque`, τ_max(φ̇_i)) with a
-/// [`TorqueSpeedLine`]; a command is *saturated* on wheel i when |τ_i| > bound_i.
+/// [`TorqueSpeedLine`]; a command is *saturated* on wheel i when |τ_i| > bound_i, or when
+/// the speed wall of `max_wheel_speed` removes its torque.
 ///
 /// ```
 /// use mecanum_sim::{ActuatorLimits, Desaturate};
@@ -66,8 +53,13 @@ pub struct ActuatorLimits {
     pub max_torque: f64,
     /// Optional DC-motor torque–speed line lowering the bound with the wheel's speed.
     pub torque_speed: Option<TorqueSpeedLine>,
-    /// What happens to a command beyond its bound.
+    /// What happens to a command beyond its bound (torques, and the wheel-speed command of
+    /// `max_wheel_speed`).
     pub desaturate: Desaturate,
+    /// Optional largest wheel speed, rad/s (finite, > 0): the kinematic loop's wheel-speed
+    /// command is desaturated to it, and at |φ̇_i| ≥ `max_wheel_speed` wheel i gets no torque
+    /// in the direction of its motion.
+    pub max_wheel_speed: Option<f64>,
 }
 
 impl ActuatorLimits {
@@ -77,7 +69,16 @@ impl ActuatorLimits {
             max_torque: limit,
             torque_speed: None,
             desaturate: Desaturate::Clamp,
+            max_wheel_speed: None,
         }
+    }
+
+    /// The limit of the kinematic loop's wheel-speed command, when `max_wheel_speed` is set.
+    pub fn wheel_speed_limit(&self) -> Option<WheelSpeedLimit> {
+        self.max_wheel_speed.map(|max_speed| WheelSpeedLimit {
+            max_speed,
+            desaturate: self.desaturate,
+        })
     }
 
     /// The bound of each wheel at `wheel_speeds` (rad/s), N m, each in [0, `max_torque`].
@@ -91,48 +92,45 @@ impl ActuatorLimits {
     /// The torques applied for the commanded `torques` (N m) at `wheel_speeds` (rad/s): with
     /// [`Desaturate::Clamp`] each wheel clipped to [−bound_i, bound_i]; with
     /// [`Desaturate::Scale`] all four multiplied by s = min(1, min_i bound_i / |τ_i|) (and then
-    /// clipped, which only absorbs the rounding of the product). |applied_i| ≤ bound_i always;
-    /// a command within every bound is returned unchanged.
+    /// clipped, which only absorbs the rounding of the product). Then, with `max_wheel_speed`,
+    /// a wheel at or beyond it whose torque would drive it further gets none. |applied_i| ≤
+    /// bound_i always; a command within every bound (and no wheel at the wall) is returned
+    /// unchanged.
     pub fn apply(&self, torques: &Vector4<f64>, wheel_speeds: &Vector4<f64>) -> Vector4<f64> {
         self.apply_with_saturation(torques, wheel_speeds).0
     }
 
     /// [`ActuatorLimits::apply`], and for each wheel whether its command was saturated
-    /// (|τ_i| > bound_i).
+    /// (|τ_i| > bound_i, or its torque removed by the speed wall).
     #[inline]
     pub fn apply_with_saturation(
         &self,
         torques: &Vector4<f64>,
         wheel_speeds: &Vector4<f64>,
     ) -> (Vector4<f64>, [bool; 4]) {
-        let saturated = |tau: &Vector4<f64>, bounds: &Vector4<f64>| {
-            core::array::from_fn(|i| tau[i].abs() > bounds[i])
-        };
-        if self.torque_speed.is_none() && self.desaturate == Desaturate::Clamp {
+        if self.torque_speed.is_none()
+            && self.desaturate == Desaturate::Clamp
+            && self.max_wheel_speed.is_none()
+        {
             // The plain clamp, exactly as before actuator limits had more than one field.
             let l = self.max_torque;
             let flags = core::array::from_fn(|i| torques[i].abs() > l);
             return (torques.map(|tau| tau.clamp(-l, l)), flags);
         }
         let bounds = self.bounds(wheel_speeds);
-        let flags: [bool; 4] = saturated(torques, &bounds);
-        let clip = |tau: Vector4<f64>| Vector4::from_fn(|i, _| tau[i].clamp(-bounds[i], bounds[i]));
-        match self.desaturate {
-            Desaturate::Clamp => (clip(*torques), flags),
-            Desaturate::Scale => {
-                if !flags.iter().any(|&f| f) {
-                    return (*torques, flags);
+        let mut flags: [bool; 4] = core::array::from_fn(|i| torques[i].abs() > bounds[i]);
+        let mut applied = self.desaturate.apply(torques, &bounds);
+        if let Some(max_speed) = self.max_wheel_speed {
+            for i in 0..4 {
+                let speed = wheel_speeds[i];
+                // Only torque along the motion is removed: braking is always allowed.
+                if speed.abs() >= max_speed && applied[i] * speed > 0.0 {
+                    applied[i] = 0.0;
+                    flags[i] = true;
                 }
-                let mut s = 1.0f64;
-                for i in 0..4 {
-                    let magnitude = torques[i].abs();
-                    if magnitude > 0.0 {
-                        s = s.min(bounds[i] / magnitude);
-                    }
-                }
-                (clip(*torques * s), flags)
             }
         }
+        (applied, flags)
     }
 
     /// Checks every field against its documented domain.
@@ -156,6 +154,13 @@ impl ActuatorLimits {
             self.max_torque,
             "a finite torque limit > 0 N m",
         )?;
+        if let Some(max_speed) = self.max_wheel_speed {
+            positive(
+                "max_wheel_speed",
+                max_speed,
+                "a finite wheel speed limit > 0 rad/s",
+            )?;
+        }
         if let Some(line) = self.torque_speed {
             positive(
                 "stall_torque",
@@ -194,6 +199,7 @@ mod tests {
                 free_speed: 40.0,
             }),
             desaturate: Desaturate::Clamp,
+            max_wheel_speed: None,
         };
         let speeds = Vector4::new(0.0, 10.0, -20.0, 40.0);
         assert_eq!(limits.bounds(&speeds), Vector4::new(2.0, 1.5, 1.0, 0.0));
@@ -214,6 +220,7 @@ mod tests {
             max_torque: 1.0,
             torque_speed: None,
             desaturate: Desaturate::Scale,
+            max_wheel_speed: None,
         };
         let tau = Vector4::new(3.0, -1.0, 0.5, -4.0);
         let applied = limits.apply(&tau, &Vector4::zeros());
@@ -242,5 +249,31 @@ mod tests {
         assert_eq!(name(line(-1.0, 1.0)), "stall_torque");
         assert_eq!(name(line(1.0, 0.0)), "free_speed");
         assert!(line(1.0, 1.0).validate().is_ok());
+        let speed = |max| ActuatorLimits {
+            max_wheel_speed: Some(max),
+            ..ActuatorLimits::clamp(1.0)
+        };
+        assert_eq!(name(speed(0.0)), "max_wheel_speed");
+        assert_eq!(name(speed(f64::NAN)), "max_wheel_speed");
+        assert!(speed(26.0).validate().is_ok());
+    }
+
+    #[test]
+    fn the_speed_wall_removes_only_torque_along_the_motion() {
+        let limits = ActuatorLimits {
+            max_wheel_speed: Some(26.0),
+            ..ActuatorLimits::clamp(2.0)
+        };
+        // Wheel 1 at the limit driven on, wheel 2 beyond it braking, wheel 3 below it, wheel 4
+        // beyond it backwards and driven on backwards.
+        let speeds = Vector4::new(26.0, 27.0, 25.9, -30.0);
+        let tau = Vector4::new(1.0, -1.0, 3.0, -0.5);
+        let (applied, flags) = limits.apply_with_saturation(&tau, &speeds);
+        assert_eq!(applied, Vector4::new(0.0, -1.0, 2.0, 0.0));
+        assert_eq!(flags, [true, false, true, true]);
+        // Its command limit desaturates as the torques do.
+        let command = limits.wheel_speed_limit().map(|l| l.desaturate);
+        assert_eq!(command, Some(Desaturate::Clamp));
+        assert_eq!(ActuatorLimits::clamp(2.0).wheel_speed_limit(), None);
     }
 }

@@ -8,6 +8,7 @@ use mecanum_model::Robot;
 use nalgebra::{Matrix4, Vector3, Vector4};
 
 use crate::angle::pose_error;
+use crate::desaturate::WheelSpeedLimit;
 
 /// The data of the hybrid control step (equation 28 inside the kinematic outer loop): the
 /// design model (its kinematics map pose-rate commands to wheel speeds, its inverse dynamics
@@ -32,6 +33,7 @@ pub struct ControlStep {
     k: Matrix4<f64>,
     v: Matrix4<f64>,
     feedforward: bool,
+    wheel_speed_limit: Option<WheelSpeedLimit>,
 }
 
 impl ControlStep {
@@ -50,7 +52,21 @@ impl ControlStep {
             k,
             v,
             feedforward,
+            wheel_speed_limit: None,
         }
+    }
+
+    /// Limits the kinematic loop's wheel-speed command φ̇_ref to the motors' largest speed
+    /// (`None`, the default, leaves it unlimited). The limit is the actuators', not a design
+    /// choice: it is not part of the stored gains. The feed-forward, when on, still follows
+    /// the unlimited reference; the actuators' speed wall keeps it from driving a wheel on.
+    pub fn set_wheel_speed_limit(&mut self, limit: Option<WheelSpeedLimit>) {
+        self.wheel_speed_limit = limit;
+    }
+
+    /// The limit of the wheel-speed command, if any.
+    pub fn wheel_speed_limit(&self) -> Option<WheelSpeedLimit> {
+        self.wheel_speed_limit
     }
 
     /// The design model.
@@ -81,8 +97,8 @@ impl ControlStep {
     /// Four wheel torques (N m, wheel order FL, FR, RL, RR) from the measured pose `q` and
     /// global velocity `q_dot`, (sin θ, cos θ) of the measured heading, the measured wheel
     /// speeds (rad/s) and the reference (pose, velocity, acceleration):
-    /// e = q_d − q (θ wrapped), q̇_cmd = q̇_d + K_p e, φ̇_ref = J R(θ) q̇_cmd,
-    /// τ = V φ̇_ref − K φ̇, plus, with the feed-forward, the design model's inverse dynamics
+    /// e = q_d − q (θ wrapped), q̇_cmd = q̇_d + K_p e, φ̇_ref = J R(θ) q̇_cmd (desaturated by
+    /// the wheel-speed limit, if one is set), τ = V φ̇_ref − K φ̇, plus, with the feed-forward, the design model's inverse dynamics
     /// for q̈_cmd = q̈_d + K_p (q̇_d − q̇). No allocation.
     #[inline]
     pub fn torques(
@@ -96,9 +112,13 @@ impl ControlStep {
         // Outer loop: e (equation 34, θ wrapped), q̇_cmd = q̇_d + K_p e, φ̇_ref = J R(θ) q̇_cmd (eq. 3).
         let e = pose_error(pose_d, q);
         let q_dot_cmd = velocity_d + self.kinematic_gain.component_mul(&e);
-        let wheel_speed_ref = self
+        let mut wheel_speed_ref = self
             .model
             .wheel_speeds_from_global_with_heading(heading, &q_dot_cmd);
+        if let Some(limit) = &self.wheel_speed_limit {
+            // The motors cannot follow a faster command: track the one they can.
+            wheel_speed_ref = limit.apply(&wheel_speed_ref);
+        }
         // Inner loop: U = −K X + V Y_d (equation 28).
         let mut tau = self.v * wheel_speed_ref - self.k * wheel_speeds;
         if self.feedforward {

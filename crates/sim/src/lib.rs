@@ -55,6 +55,7 @@ mod angle;
 mod control_step;
 #[cfg(feature = "std")]
 mod controller;
+mod desaturate;
 #[cfg(feature = "std")]
 pub mod divergence;
 #[cfg(feature = "std")]
@@ -75,7 +76,7 @@ mod state;
 mod time_grid;
 
 #[cfg(feature = "std")]
-pub use actuator::{ActuatorLimits, Desaturate, TorqueSpeedLine};
+pub use actuator::{ActuatorLimits, TorqueSpeedLine};
 pub use angle::{pose_error, wrap_angle};
 pub use control_step::ControlStep;
 #[cfg(feature = "std")]
@@ -83,6 +84,7 @@ pub use controller::{
     Controller, FixedGainLqr, Gains, HybridLqr, HybridLqrSettings, LqrDesign, OpenLoop,
     wheel_space_design_model,
 };
+pub use desaturate::{Desaturate, WheelSpeedLimit};
 #[cfg(feature = "std")]
 pub use dopri::{Dopri5Step, IntegrationStats, OdeVector, dopri5_integrate, dopri5_step};
 #[cfg(feature = "std")]

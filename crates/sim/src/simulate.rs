@@ -71,7 +71,9 @@ pub struct SimulationOutput {
 /// row 0) the controller is asked for torques, which are saturated and then held (zero-order
 /// hold); the row enters the metrics (and the log); one RK4 step with the held torques advances
 /// the plant to t_{k+1}. The controller is [`Controller::reset`] first, so repeated runs are
-/// identical.
+/// identical, and given the actuators' wheel-speed limit
+/// ([`Controller::limit_wheel_speed_commands`] with [`crate::ActuatorLimits::wheel_speed_limit`]:
+/// `None` without `max_wheel_speed`).
 ///
 /// With [`Integrator::DormandPrince`] the plant is integrated adaptively and the controller is
 /// continuous-time: at every stage (t, y) of every step the reference at t and the wheel speeds
@@ -116,6 +118,9 @@ pub fn simulate(
 ) -> Result<SimulationOutput, SimError> {
     settings.validate()?;
     validate_initial(&initial)?;
+    // The motors' largest speed bounds the outer loop's wheel-speed command (None clears a
+    // limit an earlier run set, so that runs do not depend on each other).
+    controller.limit_wheel_speed_commands(settings.actuator.and_then(|a| a.wheel_speed_limit()));
     match settings.integrator {
         Integrator::Rk4 => {
             simulate_rk4(plant, controller, trajectory, initial, settings, recording)

@@ -181,6 +181,7 @@ fn the_torque_speed_line_lowers_the_bound_with_speed() {
             free_speed: 20.0,
         }),
         desaturate: Desaturate::Clamp,
+        max_wheel_speed: None,
     };
     let out = circle_run(&mut recorded(None), &with(Some(limits)));
     let mut below_stall = false;

@@ -131,6 +131,10 @@ impl<C: Controller> Controller for PerturbedController<C> {
         applied
     }
 
+    fn limit_wheel_speed_commands(&mut self, limit: Option<mecanum_sim::WheelSpeedLimit>) {
+        self.inner.limit_wheel_speed_commands(limit);
+    }
+
     fn reset(&mut self) {
         self.inner.reset();
         self.noise = self.seed_state.clone();

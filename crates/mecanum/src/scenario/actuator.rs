@@ -1,4 +1,4 @@
-//! `[actuator]`: per-wheel torque limits of the motors.
+//! `[actuator]`: per-wheel torque limits of the motors and their largest wheel speed.
 
 use mecanum_sim::{ActuatorLimits, Desaturate, TorqueSpeedLine};
 
@@ -11,7 +11,8 @@ use super::trajectory::quoted_list;
 pub(crate) const DESATURATE_KINDS: [&str; 2] = ["clamp", "scale"];
 
 /// Validates `[actuator]`: `max_torque` (required, > 0), `stall_torque` and `free_speed` (both
-/// or neither, > 0), `desaturate` ("clamp", the default, or "scale"). No table: no limits.
+/// or neither, > 0), `max_wheel_speed` (optional, > 0), `desaturate` ("clamp", the default, or
+/// "scale"). No table: no limits.
 pub(crate) fn build(
     raw: Option<&RawActuator>,
     check: Checker<'_>,
@@ -56,9 +57,14 @@ pub(crate) fn build(
             ));
         }
     };
+    let max_wheel_speed = match raw.max_wheel_speed {
+        None => None,
+        Some(speed) => Some(check.number("actuator.max_wheel_speed", speed, Range::Positive)?),
+    };
     Ok(Some(ActuatorLimits {
         max_torque,
         torque_speed,
         desaturate,
+        max_wheel_speed,
     }))
 }

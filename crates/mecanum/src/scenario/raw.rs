@@ -44,6 +44,8 @@ pub(crate) struct RawActuator {
     pub(crate) free_speed: Option<f64>,
     /// "clamp" | "scale"; default "clamp".
     pub(crate) desaturate: Option<String>,
+    /// Largest wheel speed, rad/s (optional).
+    pub(crate) max_wheel_speed: Option<f64>,
 }
 
 /// `[robot]`; every omitted key takes `RobotParams::paper()`'s value.

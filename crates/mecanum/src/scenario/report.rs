@@ -124,6 +124,7 @@ struct ActuatorSummary {
     stall_torque: Option<f64>,
     free_speed: Option<f64>,
     desaturate: &'static str,
+    max_wheel_speed: Option<f64>,
 }
 
 /// Per wheel, how much of the run the command was saturated.
@@ -212,6 +213,7 @@ pub fn summary_json(scenario: &Scenario, metrics: &Metrics) -> Result<String, se
                 stall_torque: a.torque_speed.map(|l| l.stall_torque),
                 free_speed: a.torque_speed.map(|l| l.free_speed),
                 desaturate: a.desaturate.as_str(),
+                max_wheel_speed: a.max_wheel_speed,
             }),
             settling_time: sim.settling_time,
             model: scenario.robot.variant.as_str(),

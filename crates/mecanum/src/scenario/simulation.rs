@@ -183,7 +183,12 @@ pub(crate) fn sim_setting_error(check: Checker<'_>, error: SimError) -> Scenario
         } => {
             // Controller settings are named `q[2]`, `kinematic_gain[0]`, `design.period`, ...
             let controller_keys = ["q[", "r[", "kinematic_gain", "design"];
-            let actuator_keys = ["max_torque", "stall_torque", "free_speed"];
+            let actuator_keys = [
+                "max_torque",
+                "stall_torque",
+                "free_speed",
+                "max_wheel_speed",
+            ];
             let key = if actuator_keys.contains(&name) {
                 format!("actuator.{name}")
             } else if controller_keys.iter().any(|k| name.starts_with(k)) {

@@ -957,7 +957,15 @@ fn actuator_tables_are_read_and_checked() {
                 free_speed: 40.0
             }),
             desaturate: Desaturate::Scale,
+            max_wheel_speed: None,
         })
+    );
+    let speed = parse("[actuator]\nmax_torque = 2\nmax_wheel_speed = 26\n").expect("valid");
+    let limits = speed.simulation.actuator.expect("limits");
+    assert_eq!(limits.max_wheel_speed, Some(26.0));
+    assert_eq!(
+        message("[actuator]\nmax_torque = 2\nmax_wheel_speed = -1\n"),
+        "x.toml: key `actuator.max_wheel_speed` = -1.0: expected a finite number > 0"
     );
     assert_eq!(
         message("[actuator]\ndesaturate = \"scale\"\n"),

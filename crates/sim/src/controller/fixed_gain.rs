@@ -225,6 +225,11 @@ impl Controller for FixedGainLqr {
     fn design_sample_period(&self) -> Option<f64> {
         self.sample_period
     }
+
+    /// Sets the control step's wheel-speed limit ([`ControlStep::set_wheel_speed_limit`]).
+    fn limit_wheel_speed_commands(&mut self, limit: Option<crate::WheelSpeedLimit>) {
+        self.step.set_wheel_speed_limit(limit);
+    }
 }
 
 #[cfg(test)]

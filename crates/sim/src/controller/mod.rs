@@ -52,6 +52,15 @@ pub trait Controller: Send {
     /// state; delay lines or integrators would be cleared here.
     fn reset(&mut self) {}
 
+    /// The actuators' largest wheel speed, for a controller whose outer loop commands wheel
+    /// speeds: it should desaturate its command to it (`None`: unlimited). The simulator calls
+    /// it at the start of every run with its [`crate::ActuatorLimits::wheel_speed_limit`]; a
+    /// robot's loop calls it once with its motors' limit. The default ignores it (a controller
+    /// that commands torques only, such as [`OpenLoop`]); a wrapper must forward it.
+    fn limit_wheel_speed_commands(&mut self, limit: Option<crate::WheelSpeedLimit>) {
+        let _ = limit;
+    }
+
     /// The sample period (s) the controller was designed for, if it assumes a zero-order hold
     /// at that period (a discrete-time design); `None` (the default) for a continuous-time
     /// controller. The simulator refuses to run a controller that returns `Some` under the

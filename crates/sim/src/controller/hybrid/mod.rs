@@ -197,4 +197,8 @@ impl Controller for HybridLqr {
     fn design_sample_period(&self) -> Option<f64> {
         self.fixed.design_sample_period()
     }
+
+    fn limit_wheel_speed_commands(&mut self, limit: Option<crate::WheelSpeedLimit>) {
+        self.fixed.limit_wheel_speed_commands(limit);
+    }
 }
