@@ -204,7 +204,8 @@ mod tests {
     /// real closed-loop run (3.5 s of the paper's circle from rest).
     #[test]
     fn summary_agrees_with_the_simulator_metrics() {
-        let text = "[initial]\npose = [1.0, 0.0, 1.5707963267948966]\n\
+        let text = "[robot]\npreset = \"paper\"\n[trajectory]\n\
+                    [initial]\npose = [1.0, 0.0, 1.5707963267948966]\n\
                     [simulation]\nduration = 3.5\nsettling_time = 3.0\n";
         let scenario = mecanum::scenario::Scenario::from_toml_str(
             text,

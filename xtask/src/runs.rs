@@ -657,7 +657,8 @@ mod tests {
     use super::*;
 
     fn short_circle() -> Scenario {
-        let text = "[initial]\npose = [1.0, 0.0, 1.5707963267948966]\n\
+        let text = "[robot]\npreset = \"paper\"\n[trajectory]\n\
+                    [initial]\npose = [1.0, 0.0, 1.5707963267948966]\n\
                     [simulation]\nduration = 1.0\nsettling_time = 0.5\n";
         Scenario::from_toml_str(text, "short.toml", Path::new(".")).unwrap()
     }
@@ -779,7 +780,8 @@ mod tests {
     /// The figure-eight's open choices edit its trajectory and initial state.
     #[test]
     fn figure_eight_choices_edit_heading_and_start() {
-        let text = "[trajectory]\nkind = \"infinity\"\n[controller]\nfeedforward = false\n\
+        let text = "[robot]\npreset = \"paper\"\n\
+                    [trajectory]\nkind = \"infinity\"\n[controller]\nfeedforward = false\n\
                     [simulation]\nduration = 1.0\nsettling_time = 0.5\n";
         let base = Scenario::from_toml_str(text, "eight.toml", Path::new(".")).unwrap();
         let fixed = Ablation::HeadingFixed.apply(&base);

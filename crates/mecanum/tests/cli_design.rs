@@ -47,7 +47,8 @@ fn open_loop_scenario_is_bad_input() {
     let scenario = dir.path().join("open.toml");
     fs::write(
         &scenario,
-        "[controller]\nkind = \"open-loop\"\ntorque = [0.1, 0.1, 0.1, 0.1]\n",
+        "[robot]\npreset = \"paper\"\n[trajectory]\n\
+         [controller]\nkind = \"open-loop\"\ntorque = [0.1, 0.1, 0.1, 0.1]\n",
     )
     .expect("write");
     let out = dir.path().join("gains.json");

@@ -13,7 +13,8 @@ use mecanum::output::{LOCK_FILE, RESERVED_PREFIX};
 fn scenario(dir: &Path, name: &str, duration: f64) -> PathBuf {
     let path = dir.join(format!("{name}.toml"));
     let text = format!(
-        "name = \"{name}\"\n[simulation]\nduration = {duration}\nsettling_time = {}\n",
+        "name = \"{name}\"\n[robot]\npreset = \"paper\"\n[trajectory]\n\
+         [simulation]\nduration = {duration}\nsettling_time = {}\n",
         duration / 2.0
     );
     fs::write(&path, text).expect("write scenario");

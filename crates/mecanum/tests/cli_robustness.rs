@@ -8,6 +8,9 @@ use std::process::{Command, Output};
 
 const SHORT_CIRCLE: &str = "\
 name = \"short-circle\"
+[robot]
+preset = \"paper\"
+[trajectory]
 [simulation]
 duration = 0.6
 settling_time = 0.3
@@ -177,7 +180,8 @@ fn bad_input_exits_2_naming_the_key_and_writes_nothing() {
     let open_loop = write(
         dir.path(),
         "open.toml",
-        "[controller]\nkind = \"open-loop\"\ntorque = [0, 0, 0, 0]\n[simulation]\nduration = 0.6\nsettling_time = 0.3\n",
+        "[robot]\npreset = \"paper\"\n[trajectory]\n[controller]\nkind = \"open-loop\"\n\
+         torque = [0, 0, 0, 0]\n[simulation]\nduration = 0.6\nsettling_time = 0.3\n",
     );
     let cases: [(&Path, &str, &str); 4] = [
         (

@@ -250,35 +250,38 @@ fn assert_rejected(text: &str, needles: &[&str]) {
 #[test]
 fn malformed_scenarios_exit_2_naming_the_key() {
     assert_rejected(
-        "[simulation]\nstep = -0.001\n",
+        "[robot]\npreset = \"paper\"\n[trajectory]\n[simulation]\nstep = -0.001\n",
         &["key `simulation.step` = -0.001: expected a finite number > 0"],
     );
     assert_rejected(
         "[robot]\nmass = 8.0\n",
         &["key `robot.mass`", "unknown field"],
     );
-    assert_rejected("[controller]\nq = [1, 2, 3\n", &["invalid TOML", "line 2"]);
     assert_rejected(
-        "[controller]\nr = [1, 2, 3]\n",
+        "[robot]\npreset = \"paper\"\n[trajectory]\n[controller]\nq = [1, 2, 3\n",
+        &["invalid TOML", "line 5"],
+    );
+    assert_rejected(
+        "[robot]\npreset = \"paper\"\n[trajectory]\n[controller]\nr = [1, 2, 3]\n",
         &["key `controller.r` has 3 entries, expected 4"],
     );
     assert_rejected(
-        "[controller]\nq = [1, 2, \"3\", 4]\n",
+        "[robot]\npreset = \"paper\"\n[trajectory]\n[controller]\nq = [1, 2, \"3\", 4]\n",
         &["key `controller.q[2]`", "expected f64"],
     );
     assert_rejected(
-        "[simulation]\nduration = 0.5\nstep = 1.0\n",
+        "[robot]\npreset = \"paper\"\n[trajectory]\n[simulation]\nduration = 0.5\nstep = 1.0\n",
         &[
             "key `simulation.step` = 1.0",
             "no longer than simulation.duration",
         ],
     );
     assert_rejected(
-        "[trajectory]\nkind = \"waypoints\"\nfile = \"missing.csv\"\n",
+        "[robot]\npreset = \"paper\"\n[trajectory]\nkind = \"waypoints\"\nfile = \"missing.csv\"\n",
         &["key `trajectory.file`", "missing.csv", "cannot read"],
     );
     assert_rejected(
-        "[trajectory]\nkind = \"figure8\"\n",
+        "[robot]\npreset = \"paper\"\n[trajectory]\nkind = \"figure8\"\n",
         &["key `trajectory.kind` = \"figure8\"", "\"infinity\""],
     );
 }
@@ -290,7 +293,7 @@ fn a_malformed_waypoint_csv_is_named_with_its_line() {
     let scenario = write_scenario(
         dir.path(),
         "bad.toml",
-        "[trajectory]\nkind = \"waypoints\"\nfile = \"path.csv\"\nheading = 0.0\n",
+        "[robot]\npreset = \"paper\"\n[trajectory]\nkind = \"waypoints\"\nfile = \"path.csv\"\nheading = 0.0\n",
     );
     let output = simulate(&scenario, &dir.path().join("out"));
     let stderr = String::from_utf8_lossy(&output.stderr);
@@ -314,7 +317,7 @@ fn a_missing_scenario_file_exits_2() {
 #[test]
 fn a_diverging_simulation_exits_1_and_writes_nothing() {
     // Open-loop torques of 1e300 N m overflow the state to infinity within a few steps.
-    let text = "[controller]\nkind = \"open-loop\"\ntorque = [1e300, -1e300, 1e300, -1e300]\n\
+    let text = "[robot]\npreset = \"paper\"\n[trajectory]\n[controller]\nkind = \"open-loop\"\ntorque = [1e300, -1e300, 1e300, -1e300]\n\
                 [simulation]\nduration = 0.5\nsettling_time = 0.25\n";
     let dir = tempfile::tempdir().expect("temporary directory");
     let scenario = write_scenario(dir.path(), "diverge.toml", text);
@@ -331,7 +334,7 @@ fn a_diverging_simulation_exits_1_and_writes_nothing() {
 fn a_run_too_long_to_log_is_refused_before_it_starts() {
     // 1e4 s at 1 ms is 1e7 steps, twice the logging limit.
     assert_rejected(
-        "[simulation]\nduration = 10000.0\n",
+        "[robot]\npreset = \"paper\"\n[trajectory]\n[simulation]\nduration = 10000.0\n",
         &[
             "`simulation.duration` = 10000.0",
             "`simulation.step` = 0.001",
@@ -347,7 +350,7 @@ fn a_run_saturated_most_of_the_time_warns_on_standard_error() {
     let line = write_scenario(
         dir.path(),
         "line.toml",
-        "[trajectory]\nkind = \"line\"\nstart = [0.0, 0.0]\nvelocity = [3.0, 0.0]\n\
+        "[robot]\npreset = \"paper\"\n[trajectory]\nkind = \"line\"\nstart = [0.0, 0.0]\nvelocity = [3.0, 0.0]\n\
          [actuator]\nmax_torque = 0.5\n[simulation]\nduration = 1.0\nsettling_time = 0.5\n",
     );
     let out = dir.path().join("line");

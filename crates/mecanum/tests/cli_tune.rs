@@ -10,10 +10,12 @@ use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-const SHORT: &str = "name = \"rest\"\n[controller]\nfeedforward = false\n\
+const SHORT: &str = "name = \"rest\"\n[robot]\npreset = \"paper\"\n[trajectory]\n\
+[controller]\nfeedforward = false\n\
 [simulation]\nduration = 1.0\nstep = 0.002\nsettling_time = 0.5\n";
 
-const SHORT_INFINITY: &str = "name = \"rest-infinity\"\n[trajectory]\nkind = \"infinity\"\n\
+const SHORT_INFINITY: &str = "name = \"rest-infinity\"\n[robot]\npreset = \"paper\"\n\
+[trajectory]\nkind = \"infinity\"\n\
 [controller]\nfeedforward = false\n[simulation]\nduration = 1.0\nstep = 0.002\nsettling_time = 0.5\n";
 
 fn write_scenario(dir: &Path, name: &str, text: &str) -> PathBuf {
@@ -276,7 +278,11 @@ fn bad_scenarios_exit_2_naming_the_file() {
         2,
         &["missing.toml", "cannot read"],
     );
-    let malformed = write_scenario(dir.path(), "bad.toml", "[simulation]\nstep = -0.001\n");
+    let malformed = write_scenario(
+        dir.path(),
+        "bad.toml",
+        "[robot]\npreset = \"paper\"\n[trajectory]\n[simulation]\nstep = -0.001\n",
+    );
     assert_fails(
         &[path_str(&malformed), "--out", o],
         &out,
@@ -288,7 +294,8 @@ fn bad_scenarios_exit_2_naming_the_file() {
     let open = write_scenario(
         dir.path(),
         "open.toml",
-        "[controller]\nkind = \"open-loop\"\ntorque = [0.0, 0.0, 0.0, 0.0]\n\
+        "[robot]\npreset = \"paper\"\n[trajectory]\n\
+         [controller]\nkind = \"open-loop\"\ntorque = [0.0, 0.0, 0.0, 0.0]\n\
          [simulation]\nduration = 1.0\nsettling_time = 0.5\n",
     );
     assert_fails(
@@ -317,7 +324,7 @@ fn every_candidate_failing_exits_1_and_writes_nothing() {
     let far = write_scenario(
         dir.path(),
         "far.toml",
-        "[trajectory]\nkind = \"line\"\nvelocity = [1e5, 0.0]\n\
+        "[robot]\npreset = \"paper\"\n[trajectory]\nkind = \"line\"\nvelocity = [1e5, 0.0]\n\
          [simulation]\nduration = 1.0\nstep = 0.002\nsettling_time = 0.5\n",
     );
     let out = dir.path().join("out");

@@ -9,7 +9,10 @@ fn scenario_in(dir: &std::path::Path, trajectory: &str) -> Result<Scenario, Stri
     let path = dir.join("twist.toml");
     fs::write(
         &path,
-        format!("[trajectory]\n{trajectory}\n[simulation]\nduration = 2.0\nsettling_time = 1.0\n"),
+        format!(
+            "[robot]\npreset = \"paper\"\n[trajectory]\n{trajectory}\n\
+             [simulation]\nduration = 2.0\nsettling_time = 1.0\n"
+        ),
     )
     .expect("write scenario");
     Scenario::from_toml_path(&path).map_err(|e| e.to_string())

@@ -401,7 +401,8 @@ fn a_run_without_any_success_is_an_error_naming_it() {
 
 #[test]
 fn horizon_shortens_the_run_and_keeps_the_settling_time_inside() {
-    let text = "[simulation]\nduration = 2.0\nstep = 0.01\nsettling_time = 1.5\n";
+    let text = "[robot]\npreset = \"paper\"\n[trajectory]\n\
+                [simulation]\nduration = 2.0\nstep = 0.01\nsettling_time = 1.5\n";
     let scenario =
         crate::scenario::Scenario::from_toml_str(text, "short.toml", std::path::Path::new("."))
             .expect("scenario");

@@ -30,7 +30,8 @@
 //! use mecanum::scenario::Scenario;
 //!
 //! let scenario = Scenario::from_toml_str(
-//!     "[simulation]\nduration = 0.2\nsettling_time = 0.1\n", "short.toml", Path::new("."))?;
+//!     "[robot]\npreset = \"paper\"\n[trajectory]\n[simulation]\nduration = 0.2\n",
+//!     "short.toml", Path::new("."))?;
 //! let study = Study::from_toml_str(r#"
 //!     seed = 7
 //!     runs = 4

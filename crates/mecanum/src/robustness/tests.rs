@@ -11,7 +11,9 @@ use crate::scenario::Scenario;
 
 /// The paper's circle from rest, shortened to 1.5 s (errors settle within about a second).
 fn short_scenario(extra: &str) -> Scenario {
-    let text = format!("[simulation]\nduration = 1.5\nsettling_time = 1.0\n{extra}");
+    let text = crate::scenario::test_support::naming_the_paper_robot(&format!(
+        "[simulation]\nduration = 1.5\nsettling_time = 1.0\n{extra}"
+    ));
     Scenario::from_toml_str(&text, "short.toml", Path::new(".")).expect("valid scenario")
 }
 

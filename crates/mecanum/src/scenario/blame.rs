@@ -91,6 +91,11 @@ const FIELDS: [Field; 11] = [
     },
 ];
 
+/// The `[robot]` parameter keys (not `model`) that the file does not give, in field order.
+pub(crate) fn robot_keys_not_given(raw: &RawRobot) -> impl Iterator<Item = &'static str> + '_ {
+    FIELDS.iter().filter(|f| !(f.given)(raw)).map(|f| f.key)
+}
+
 /// The first given `[robot]` key (as `robot.<name>`, with its value) whose reset to the paper's
 /// value makes `fails` false, or `None` when no single key does (then the failure comes from a
 /// combination, or from outside `[robot]`).

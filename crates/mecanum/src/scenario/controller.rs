@@ -176,7 +176,7 @@ pub(crate) fn check_design(
             &key,
             value,
             format!(
-                "a value the controller design can work with (with {key} at its default the \
+                "a value the controller design can work with (with {key} at the paper's value the \
                  LQR design succeeds): {error}"
             ),
         )),

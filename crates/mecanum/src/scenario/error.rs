@@ -95,6 +95,17 @@ pub enum ScenarioError {
         /// How to write the replacement.
         hint: String,
     },
+    /// A table every scenario needs (`[robot]`, `[trajectory]`) is absent; an empty file lacks
+    /// both.
+    #[error("{file}: {missing} missing: {how}")]
+    MissingTable {
+        /// The scenario file.
+        file: String,
+        /// What is missing, e.g. "table `[robot]` is" or "tables `[robot]` and `[trajectory]` are".
+        missing: String,
+        /// How to write it.
+        how: String,
+    },
     /// A key that the chosen kind requires but the file omits.
     #[error("{file}: key `{key}` is missing: expected {expected}")]
     Missing {

@@ -13,11 +13,14 @@
 //!
 //! let text = r#"
 //!     name = "short-circle"
+//!     [robot]
+//!     preset = "paper"              # the paper's robot; other [robot] keys override it
+//!     [trajectory]
+//!     kind = "circle"               # the paper's circle
 //!     [initial]
 //!     pose = [1.0, 0.0, 1.5707963267948966]
 //!     [simulation]
-//!     duration = 0.5
-//!     settling_time = 0.25
+//!     duration = 0.5                # settled metrics over its second half (the default)
 //! "#;
 //! let scenario = Scenario::from_toml_str(text, "short.toml", Path::new("."))?;
 //! assert!(matches!(scenario.controller, ControllerSpec::HybridLqr(_)));
@@ -25,12 +28,15 @@
 //! assert_eq!(output.metrics.steps, 500);
 //! assert!(output.metrics.max_abs_error[0] < 0.01);
 //!
-//! let error = Scenario::from_toml_str("[simulation]\nstep = -0.001\n", "bad.toml", Path::new("."))
-//!     .unwrap_err();
+//! let bad = "[robot]\npreset = \"paper\"\n[trajectory]\n[simulation]\nstep = -0.001\n";
+//! let error = Scenario::from_toml_str(bad, "bad.toml", Path::new(".")).unwrap_err();
 //! assert_eq!(
 //!     error.to_string(),
 //!     "bad.toml: key `simulation.step` = -0.001: expected a finite number > 0"
 //! );
+//! // No robot is assumed.
+//! let error = Scenario::from_toml_str("", "empty.toml", Path::new(".")).unwrap_err();
+//! assert!(error.to_string().contains("tables `[robot]` and `[trajectory]` are missing"));
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
@@ -44,6 +50,8 @@ mod raw;
 pub mod report;
 mod robot;
 mod simulation;
+#[cfg(test)]
+pub(crate) mod test_support;
 mod trajectory;
 
 use std::path::Path;
@@ -56,7 +64,7 @@ use nalgebra::{Vector3, Vector4};
 
 pub use controller::{CONTROLLER_KINDS, ControllerSpec, DESIGN_KINDS};
 pub use error::{ScenarioError, ScenarioRunError};
-pub use robot::MODEL_VARIANTS;
+pub use robot::{MODEL_VARIANTS, ROBOT_PRESETS};
 pub use simulation::{DEFAULT_SETTLING_TIME, INTEGRATORS, default_settling_time};
 pub use trajectory::{TRAJECTORY_KINDS, TrajectorySpec};
 
@@ -117,15 +125,16 @@ impl Scenario {
         let check = Checker { file: source };
         let raw: RawScenario =
             toml::from_str(text).map_err(|e| locate::toml_error(source, text, &e))?;
-        let name = match raw.name {
+        let (raw_robot, raw_trajectory) = required_tables(&raw, check)?;
+        let name = match raw.name.clone() {
             Some(name) if name.trim().is_empty() => {
                 return Err(check.invalid("name", format!("{name:?}"), "a non-empty string"));
             }
             Some(name) => name,
             None => default_name(source),
         };
-        let robot = robot::build(&raw.robot, check)?;
-        let trajectory = trajectory::build(&raw.trajectory, check, base_dir)?;
+        let robot = robot::build(raw_robot, check)?;
+        let trajectory = trajectory::build(raw_trajectory, check, base_dir)?;
         let desired = trajectory.trajectory().reference(0.0);
         // Extreme but finite parameters (a rate of 1e300, say) can overflow the closed form:
         // that is bad input, to be refused here, not a run that "diverges" at step 0.
@@ -188,7 +197,7 @@ impl Scenario {
             .validate()
             .map_err(|e| simulation::sim_setting_error(check, e))?;
         if let ControllerSpec::HybridLqr(settings) = &controller {
-            controller::check_design(check, &raw.robot, &robot, settings)?;
+            controller::check_design(check, raw_robot, &robot, settings)?;
         }
         Ok(Scenario {
             name,
@@ -269,6 +278,41 @@ impl Scenario {
             }
         }
         .map_err(wrap)
+    }
+}
+
+/// `[robot]` and `[trajectory]`, which every scenario must have: a missing one is an error that
+/// says how to write it (an empty file gets one message naming both).
+fn required_tables<'a>(
+    raw: &'a RawScenario,
+    check: Checker<'_>,
+) -> Result<(&'a raw::RawRobot, &'a raw::RawTrajectory), ScenarioError> {
+    const ROBOT: &str = "add `[robot]` with `preset = \"paper\"` for the paper's robot";
+    const TRAJECTORY: &str =
+        "add `[trajectory]` with its `kind` (`kind = \"circle\"` is the paper's circle)";
+    let missing = |missing: &str, how: String| ScenarioError::MissingTable {
+        file: check.file.to_owned(),
+        missing: missing.to_owned(),
+        how,
+    };
+    match (&raw.robot, &raw.trajectory) {
+        (Some(robot), Some(trajectory)) => Ok((robot, trajectory)),
+        (None, Some(_)) => Err(missing(
+            "table `[robot]` is",
+            format!(
+                "a scenario names its robot: {ROBOT} (the other [robot] keys then override \
+                 it), or give its parameters ({})",
+                robot::HOW_TO_NAME_A_ROBOT
+            ),
+        )),
+        (Some(_), None) => Err(missing("table `[trajectory]` is", TRAJECTORY.to_owned())),
+        (None, None) => Err(missing(
+            "tables `[robot]` and `[trajectory]` are",
+            format!(
+                "a scenario names its robot and its path: {ROBOT} and {TRAJECTORY} (the other \
+                 keys have documented defaults; docs/interfaces.md)"
+            ),
+        )),
     }
 }
 

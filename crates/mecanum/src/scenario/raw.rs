@@ -13,12 +13,10 @@ use serde::Deserialize;
 pub(crate) struct RawScenario {
     /// Name used in outputs; default: the file name without extension.
     pub(crate) name: Option<String>,
-    /// `[robot]`: physical parameters.
-    #[serde(default)]
-    pub(crate) robot: RawRobot,
-    /// `[trajectory]`: the desired motion.
-    #[serde(default)]
-    pub(crate) trajectory: RawTrajectory,
+    /// `[robot]`: a preset or the physical parameters; required (no robot is assumed).
+    pub(crate) robot: Option<RawRobot>,
+    /// `[trajectory]`: the desired motion; required.
+    pub(crate) trajectory: Option<RawTrajectory>,
     /// `[initial]`: the plant's initial state; default: the desired pose at t = 0, at rest.
     #[serde(default)]
     pub(crate) initial: RawInitial,
@@ -48,10 +46,12 @@ pub(crate) struct RawActuator {
     pub(crate) max_wheel_speed: Option<f64>,
 }
 
-/// `[robot]`; every omitted key takes `RobotParams::paper()`'s value.
+/// `[robot]`: `preset` and overrides, or every parameter (see `robot::build`).
 #[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawRobot {
+    /// "paper": start from `RobotParams::paper()`; the other keys override it.
+    pub(crate) preset: Option<String>,
     /// "nonholonomic" | "paper-lagrangian" | "as-printed" (which dynamic model, see the model
     /// crate's `ModelVariant`).
     pub(crate) model: Option<String>,

@@ -1,5 +1,8 @@
-//! `[robot]`: the physical parameters, defaulting to `RobotParams::paper()`, checked by the
-//! model crate itself (so the scenario layer cannot drift from the model's own rules).
+//! `[robot]`: a named preset (`preset = "paper"`, whose values the other keys override) or the
+//! physical parameters themselves, checked by the model crate itself (so the scenario layer
+//! cannot drift from the model's own rules). No robot is assumed: a scenario that names none is
+//! refused, so that nobody simulates the paper's robot (mass centre outside the wheel rectangle,
+//! 0.1 kg m² wheels) without asking for it.
 
 use mecanum_model::{ModelError, ModelVariant, Robot, RobotParams};
 
@@ -16,9 +19,52 @@ pub const MODEL_VARIANTS: [&str; 3] = [
     ModelVariant::ALL[2].as_str(),
 ];
 
-/// Validates `[robot]`: applies the paper's defaults, then `Robot::new` (which calls
+/// The accepted values of `robot.preset`.
+pub const ROBOT_PRESETS: [&str; 1] = ["paper"];
+
+/// The `[robot]` keys that keep a default without a preset: the dynamic model (the physically
+/// correct one), g on Earth, and the numerical smoothing of the friction's sign.
+const DEFAULTED_WITHOUT_PRESET: [&str; 2] = ["gravity", "friction_smoothing"];
+
+/// What `[robot]` must hold, for messages about a robot that is not named.
+pub(crate) const HOW_TO_NAME_A_ROBOT: &str = "`preset = \"paper\"` (the paper's robot of section \
+     4; the other [robot] keys then override it) or the robot's parameters platform_mass, \
+     wheel_mass, platform_inertia, wheel_inertia, wheel_radius, half_length, half_width, \
+     mass_center_offset and friction_coefficient (model, gravity and friction_smoothing have \
+     defaults)";
+
+/// Validates `[robot]`: the preset's values (or, without one, checks that every parameter is
+/// given) with the given keys over them, then `Robot::new` (which calls
 /// `RobotParams::validate` and checks that M(θ) is positive definite).
 pub(crate) fn build(raw: &RawRobot, check: Checker<'_>) -> Result<RobotParams, ScenarioError> {
+    match raw.preset.as_deref() {
+        Some("paper") => {}
+        Some(other) => {
+            return Err(check.invalid(
+                "robot.preset",
+                format!("{other:?}"),
+                format!("one of {}", quoted_list(&ROBOT_PRESETS)),
+            ));
+        }
+        None => {
+            let missing: Vec<&str> = blame::robot_keys_not_given(raw)
+                .filter(|key| !DEFAULTED_WITHOUT_PRESET.contains(key))
+                .collect();
+            if let Some(first) = missing.first() {
+                return Err(check.missing(
+                    &format!("robot.{first}"),
+                    format!(
+                        "every parameter in a [robot] without a preset (missing: {}); or \
+                         `preset = \"paper\"` in [robot], to start from the paper's robot and \
+                         override only the keys given",
+                        missing.join(", ")
+                    ),
+                ));
+            }
+        }
+    }
+    // Without a preset every value the paper's set supplies below is given in the file, except
+    // the defaulted ones, which are the same for every robot.
     let paper = RobotParams::paper();
     let variant = match raw.model.as_deref() {
         None => paper.variant,
@@ -102,7 +148,7 @@ fn model_error(
                 value,
                 format!(
                     "a value for which the mass matrix is positive definite to working \
-                     precision (with {key} at its default it is): {other}"
+                     precision (with {key} at the paper's value it is): {other}"
                 ),
             ),
             None => check.invalid(

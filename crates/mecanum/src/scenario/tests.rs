@@ -9,7 +9,16 @@ use mecanum_sim::{HybridLqrSettings, LqrDesign, Recording};
 
 use super::*;
 
+/// `text` as a scenario, with the paper's robot and circle where it names none (see
+/// [`test_support`]); [`parse_exactly`] for the text as it is.
 fn parse(text: &str) -> Result<Scenario, ScenarioError> {
+    parse_exactly(&test_support::naming_the_paper_robot(text))
+}
+
+/// The smallest valid scenario: the paper's robot on the paper's circle.
+const PAPER_ROBOT_AND_CIRCLE: &str = "[robot]\npreset = \"paper\"\n[trajectory]\n";
+
+fn parse_exactly(text: &str) -> Result<Scenario, ScenarioError> {
     Scenario::from_toml_str(text, "x.toml", Path::new("."))
 }
 
@@ -20,7 +29,7 @@ fn message(text: &str) -> String {
 }
 
 #[test]
-fn empty_file_is_the_papers_circle() {
+fn the_paper_robot_on_an_empty_trajectory_table_is_the_papers_circle() {
     let scenario = parse("").expect("defaults are valid");
     assert_eq!(scenario.name, "x");
     assert_eq!(scenario.robot, RobotParams::paper());
@@ -113,22 +122,27 @@ fn explicit_keys_override_defaults_and_integers_are_numbers() {
 
 #[test]
 fn name_defaults_to_the_file_stem() {
-    let scenario =
-        Scenario::from_toml_str("", "dir/sub/paper-circle.toml", Path::new("dir")).expect("valid");
+    let scenario = Scenario::from_toml_str(
+        PAPER_ROBOT_AND_CIRCLE,
+        "dir/sub/paper-circle.toml",
+        Path::new("dir"),
+    )
+    .expect("valid");
     assert_eq!(scenario.name, "paper-circle");
     assert!(message("name = \" \"").contains("key `name`"));
 }
 
 #[test]
 fn toml_syntax_errors_carry_line_and_column() {
-    let error = parse("[controller]\nq = [1.0, 2.0\n").expect_err("unclosed array");
+    let text = format!("{PAPER_ROBOT_AND_CIRCLE}[controller]\nq = [1.0, 2.0\n");
+    let error = parse_exactly(&text).expect_err("unclosed array");
     let ScenarioError::Syntax { line, column, .. } = &error else {
         panic!("a syntax error, got {error:?}")
     };
-    assert_eq!((*line, *column), (2, 14));
+    assert_eq!((*line, *column), (5, 14));
     let text = error.to_string();
     assert!(
-        text.starts_with("x.toml: line 2, column 14: invalid TOML: "),
+        text.starts_with("x.toml: line 5, column 14: invalid TOML: "),
         "{text}"
     );
     assert!(text.contains("expected `]`"), "{text}");
@@ -136,10 +150,14 @@ fn toml_syntax_errors_carry_line_and_column() {
 
 #[test]
 fn unknown_keys_name_the_key_and_its_table() {
-    let text = message("[robot]\nplatform_mass = 8.0\nplatfrom_inertia = 0.2\n");
+    let text = parse_exactly(
+        "[robot]\npreset = \"paper\"\nplatform_mass = 8.0\nplatfrom_inertia = 0.2\n[trajectory]\n",
+    )
+    .expect_err("a typo")
+    .to_string();
     assert!(text.contains("key `robot.platfrom_inertia`"), "{text}");
     assert!(text.contains("unknown field `platfrom_inertia`"), "{text}");
-    assert!(text.contains("line 3, column 1"), "{text}");
+    assert!(text.contains("line 4, column 1"), "{text}");
     // The list of accepted keys comes with it.
     assert!(text.contains("platform_inertia"), "{text}");
 
@@ -164,7 +182,9 @@ fn wrong_types_name_the_key_path_down_to_the_array_entry() {
     assert!(text.contains("key `controller.feedforward`"), "{text}");
     assert!(text.contains("expected a boolean"), "{text}");
 
-    let text = message("robot = 3\n");
+    let text = parse_exactly("robot = 3\n[trajectory]\n")
+        .expect_err("not a table")
+        .to_string();
     assert!(text.contains("key `robot`"), "{text}");
     assert!(text.contains("expected a table"), "{text}");
 
@@ -486,7 +506,7 @@ fn the_other_fixtures_are_valid() {
 #[test]
 fn waypoint_file_errors_name_the_csv_and_its_line() {
     let dir = tempfile::tempdir().expect("temporary directory");
-    let scenario = "[trajectory]\nkind = \"waypoints\"\nfile = \"path.csv\"\nheading = 0.0\n";
+    let scenario = "[robot]\npreset = \"paper\"\n[trajectory]\nkind = \"waypoints\"\nfile = \"path.csv\"\nheading = 0.0\n";
 
     let missing = Scenario::from_toml_str(scenario, "w.toml", dir.path()).expect_err("no file");
     let text = missing.to_string();
@@ -696,7 +716,16 @@ fn docs_error_table_is_what_the_code_says() {
         let (Some(input), Some(expected)) = (code_span(input), code_span(expected)) else {
             continue; // the header, and rows that need a file
         };
-        let got = match Scenario::from_toml_str(input, "x.toml", Path::new("")) {
+        // Every scenario names its robot and path: the rows about other keys get the paper's
+        // robot and circle on lines after theirs.
+        let mut whole = input.to_owned();
+        if !input.contains("robot =") {
+            whole.push_str("\nrobot = { preset = \"paper\" }");
+        }
+        if !input.contains("trajectory =") {
+            whole.push_str("\ntrajectory = {}");
+        }
+        let got = match Scenario::from_toml_str(&whole, "x.toml", Path::new("")) {
             Err(error) => error.to_string(),
             Ok(scenario) => panic!("{fault}: `{input}` was accepted: {scenario:?}"),
         };
@@ -987,4 +1016,66 @@ fn actuator_tables_are_read_and_checked() {
         message("[actuator]\nmax_torque = 1\ndesaturate = \"cut\"\n"),
         "x.toml: key `actuator.desaturate` = \"cut\": expected one of \"clamp\", \"scale\""
     );
+}
+
+#[test]
+fn a_scenario_must_name_its_robot_and_its_path() {
+    let missing = |text: &str| parse_exactly(text).expect_err("refused").to_string();
+    // An empty file names neither: one message for both, saying how to write them.
+    let empty = missing("");
+    assert!(
+        empty.starts_with("x.toml: tables `[robot]` and `[trajectory]` are missing: "),
+        "{empty}"
+    );
+    assert!(empty.contains("preset = \"paper\""), "{empty}");
+    assert!(empty.contains("kind = \"circle\""), "{empty}");
+    let no_robot = missing("[trajectory]\nkind = \"circle\"\n");
+    assert!(
+        no_robot.starts_with("x.toml: table `[robot]` is missing: ")
+            && no_robot.contains("preset = \"paper\""),
+        "{no_robot}"
+    );
+    let no_path = missing("[robot]\npreset = \"paper\"\n");
+    assert!(
+        no_path.starts_with("x.toml: table `[trajectory]` is missing: "),
+        "{no_path}"
+    );
+    // Without a preset every parameter is required, and the message lists what is missing.
+    let partial = missing("[robot]\nplatform_mass = 10.0\n[trajectory]\n");
+    assert!(
+        partial.starts_with("x.toml: key `robot.wheel_mass` is missing: "),
+        "{partial}"
+    );
+    assert!(
+        partial.contains("missing: wheel_mass, platform_inertia, wheel_inertia")
+            && partial.contains("friction_coefficient)")
+            && !partial.contains("gravity,")
+            && partial.contains("preset = \"paper\""),
+        "{partial}"
+    );
+    assert_eq!(
+        missing("[robot]\npreset = \"mine\"\n[trajectory]\n"),
+        "x.toml: key `robot.preset` = \"mine\": expected one of \"paper\""
+    );
+}
+
+#[test]
+fn a_preset_is_overridden_key_by_key_and_a_full_robot_needs_none() {
+    let preset = parse_exactly("[robot]\npreset = \"paper\"\nplatform_mass = 10\n[trajectory]\n")
+        .expect("valid");
+    assert_eq!(
+        preset.robot,
+        RobotParams {
+            platform_mass: 10.0,
+            ..RobotParams::paper()
+        }
+    );
+    // Every parameter given: no preset needed; model, gravity and friction_smoothing default.
+    let full = "[robot]\nplatform_mass = 10.0\nwheel_mass = 0.3\nplatform_inertia = 0.15\n\
+                wheel_inertia = 2e-4\nwheel_radius = 0.05\nhalf_length = 0.15\nhalf_width = 0.12\n\
+                mass_center_offset = [0.0, 0.0]\nfriction_coefficient = 0.01\n[trajectory]\n";
+    let robot = parse_exactly(full).expect("valid").robot;
+    assert_eq!(robot.wheel_inertia, 2e-4);
+    assert_eq!(robot.gravity, RobotParams::paper().gravity);
+    assert_eq!(robot.variant, RobotParams::paper().variant);
 }

@@ -33,7 +33,7 @@ use crate::scenario::{ControllerSpec, Scenario};
 /// use mecanum_aco::CostFunction;
 /// use mecanum_sim::Recording;
 ///
-/// let text = "[simulation]\nduration = 0.2\nsettling_time = 0.1\n";
+/// let text = "[robot]\npreset = \"paper\"\n[trajectory]\n[simulation]\nduration = 0.2\n";
 /// let scenario = Scenario::from_toml_str(text, "short.toml", Path::new("."))?;
 /// let scenarios = [scenario];
 /// let cost = ControllerCost::new(&scenarios)?;

@@ -26,7 +26,7 @@
 //! use mecanum_aco::Method;
 //!
 //! // A 0.2 s circle starting at rest: the weights decide how fast the robot catches up.
-//! let text = "[simulation]\nduration = 0.2\nstep = 0.002\nsettling_time = 0.1\n";
+//! let text = "[robot]\npreset = \"paper\"\n[trajectory]\n[simulation]\nduration = 0.2\nstep = 0.002\n";
 //! let scenarios = [Scenario::from_toml_str(text, "short.toml", Path::new("."))?];
 //! let settings = TuningSettings {
 //!     method: Method::Graph,

@@ -17,7 +17,8 @@ const PAPER_Q: [f64; 4] = [12.59, 27.35, 18.22, 14.87];
 const PAPER_R: [f64; 4] = [4.36, 5.88, 7.21, 7.28];
 
 fn scenario(text: &str, source: &str) -> Scenario {
-    Scenario::from_toml_str(text, source, Path::new(".")).expect("valid scenario")
+    let text = crate::scenario::test_support::naming_the_paper_robot(text);
+    Scenario::from_toml_str(&text, source, Path::new(".")).expect("valid scenario")
 }
 
 /// The paper's circle for 0.2 s, starting on the reference at rest (the default initial
