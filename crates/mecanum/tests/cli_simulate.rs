@@ -403,3 +403,65 @@ fn an_old_torque_limit_is_refused_naming_the_new_key() {
         &["controller.torque_limit", "actuator.max_torque"],
     );
 }
+
+/// `mecanum simulate SCENARIO --out OUT` with extra arguments.
+fn simulate_with(scenario: &Path, out: &Path, extra: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_mecanum"))
+        .arg("simulate")
+        .arg(scenario)
+        .arg("--out")
+        .arg(out)
+        .args(extra)
+        .output()
+        .expect("the binary runs")
+}
+
+#[test]
+fn max_error_fails_a_saturated_line_and_passes_the_paper_circle() {
+    let dir = tempfile::tempdir().expect("temporary directory");
+    // The acceptance line of `max_wheel_speed`: (2, 1) m/s needs 60 rad/s on two wheels; at
+    // 26 rad/s the robot runs at 43 % of the line's speed and falls ever further behind.
+    let line = write_scenario(
+        dir.path(),
+        "line.toml",
+        "[robot]\npreset = \"paper\"\n[trajectory]\nkind = \"line\"\nvelocity = [2.0, 1.0]\n\
+         heading = 0.0\n[actuator]\nmax_torque = 1000.0\nmax_wheel_speed = 26.0\n\
+         desaturate = \"scale\"\n[simulation]\nduration = 2.0\n",
+    );
+    let out = dir.path().join("line");
+    let failed = simulate_with(&line, &out, &["--max-error", "0.01"]);
+    let stderr = String::from_utf8_lossy(&failed.stderr);
+    assert_eq!(failed.status.code(), Some(1), "{stderr}");
+    // Behind by 2.3 m at 2 s (measured) over [1 s, 2 s]: the message names the bound and the value.
+    assert!(
+        stderr.starts_with("error: ")
+            && stderr
+                .contains("line.toml: --max-error 0.01 m exceeded: the settled tracking error")
+            && stderr.contains("over [1 s, 2 s] is 2."),
+        "{stderr}"
+    );
+    // A gate, not a crash: the outputs are there to look at.
+    assert!(out.join("log.csv").is_file() && out.join("summary.json").is_file());
+
+    // The paper's circle, one whole lap: settled max |e_x|, |e_y| = 6.0e-5 m, so a 1 mm bound
+    // holds with a factor of 16 to spare; its peak torque, 23.2 N m, is within 30 N m.
+    let circle = fixture("paper-circle.toml");
+    let passed = simulate_with(
+        &circle,
+        &dir.path().join("circle"),
+        &["--max-error", "0.001", "--max-torque", "30"],
+    );
+    assert!(passed.status.success(), "{passed:?}");
+    // ... and beyond a 10 N m bound.
+    let torque = simulate_with(&circle, &dir.path().join("circle"), &["--max-torque", "10"]);
+    let stderr = String::from_utf8_lossy(&torque.stderr);
+    assert_eq!(torque.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("--max-torque 10 N m exceeded: the peak applied wheel torque is 23.2"),
+        "{stderr}"
+    );
+    // A bound that is not a number >= 0 is bad input, refused before the run.
+    let bad = simulate_with(&circle, &dir.path().join("bad"), &["--max-error", "-1"]);
+    assert_eq!(bad.status.code(), Some(2), "{bad:?}");
+    assert!(!dir.path().join("bad").exists());
+}

@@ -3,6 +3,7 @@
 
 pub mod compare_tuners;
 pub mod design;
+pub mod gates;
 pub mod kinematics;
 pub mod lqr;
 pub mod robustness;

@@ -2,13 +2,16 @@
 //! `DIR/summary.json` (see `docs/interfaces.md`), then prints a short table.
 //!
 //! A malformed scenario exits with status 2, a diverging simulation with status 1; in both
-//! cases nothing is written. `--out` is checked and locked before the run; both files are
+//! cases nothing is written. With `--max-error` / `--max-torque` a run beyond its bound exits
+//! with status 1 after its outputs are written ([`Gates`]). `--out` is checked and locked before the run; both files are
 //! written into a staging directory and put in place together ([`OutputSet`]).
 
 use std::path::PathBuf;
 
 use mecanum_sim::{Metrics, Recording};
 
+use super::gates::Gates;
+use super::tune::parse_non_negative;
 use crate::CliError;
 use crate::output::OutputSet;
 use crate::scenario::Scenario;
@@ -28,6 +31,14 @@ pub struct Args {
     /// Directory for log.csv and summary.json (created if missing; existing files replaced).
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
+    /// Fail (exit status 1, after writing the outputs) when the settled tracking error
+    /// max(|e_x|, |e_y|) over [settling_time, duration] exceeds X m.
+    #[arg(long, value_name = "X", value_parser = parse_non_negative)]
+    pub max_error: Option<f64>,
+    /// Fail (exit status 1, after writing the outputs) when the peak applied wheel torque
+    /// exceeds Y N m.
+    #[arg(long, value_name = "Y", value_parser = parse_non_negative)]
+    pub max_torque: Option<f64>,
 }
 
 /// Runs `mecanum simulate`.
@@ -35,7 +46,8 @@ pub struct Args {
 /// # Errors
 /// [`CliError::Input`] for a scenario that cannot be read or validated (or whose controller
 /// cannot be designed), [`CliError::Runtime`] for a diverging simulation or an unwritable
-/// output directory.
+/// output directory, or a run beyond `--max-error` / `--max-torque` (after the outputs are
+/// written and the table printed).
 pub fn run(args: &Args) -> Result<(), CliError> {
     let scenario = Scenario::from_toml_path(&args.scenario)?;
     check_log_size(&scenario)?;
@@ -60,7 +72,11 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         log_path.display(),
         summary_path.display()
     );
-    Ok(())
+    Gates {
+        max_error: args.max_error,
+        max_torque: args.max_torque,
+    }
+    .check(&scenario, &output.metrics)
 }
 
 /// Wheel names in the order of the torques (equation 1).

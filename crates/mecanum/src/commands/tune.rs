@@ -110,7 +110,7 @@ fn parse_positive(text: &str) -> Result<f64, String> {
 }
 
 /// A finite number >= 0.
-fn parse_non_negative(text: &str) -> Result<f64, String> {
+pub(crate) fn parse_non_negative(text: &str) -> Result<f64, String> {
     match text.parse::<f64>() {
         Ok(value) if value.is_finite() && value >= 0.0 => Ok(value),
         _ => Err("expected a finite number >= 0".to_owned()),
