@@ -41,13 +41,7 @@ fn short_circle() -> String {
 }
 
 fn simulate(scenario: &Path, out: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_mecanum"))
-        .arg("simulate")
-        .arg(scenario)
-        .arg("--out")
-        .arg(out)
-        .output()
-        .expect("the binary runs")
+    simulate_with(scenario, out, &[])
 }
 
 fn write_scenario(dir: &Path, name: &str, text: &str) -> PathBuf {

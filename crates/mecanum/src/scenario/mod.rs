@@ -1,10 +1,12 @@
 //! Scenario files: a TOML description of a robot, a desired trajectory, an initial state, a
 //! controller, optional actuator limits and simulation settings, validated once into a [`Scenario`] that can be run.
 //!
-//! Every key, kind and default is listed in `docs/interfaces.md`; omitted keys take the paper's
-//! values where the paper gives one (robot of section 4, circle of equations 37–38, figure-eight
-//! of equations 39–40, Q and R of equations 35–36) and documented defaults otherwise. Every
-//! malformed file gives a [`ScenarioError`] naming the file, the key path and what was expected.
+//! Every key, kind and default is listed in `docs/interfaces.md`. A scenario must name its robot
+//! (`[robot] preset = "paper"`, or every parameter) and have a `[trajectory]`: no robot is
+//! assumed. Other omitted keys take the paper's values where the paper gives one (circle of
+//! equations 37–38, figure-eight of equations 39–40, Q and R of equations 35–36) and documented
+//! defaults otherwise. Every malformed file gives a [`ScenarioError`] naming the file, the key
+//! path and what was expected.
 //!
 //! ```
 //! use std::path::Path;
