@@ -41,13 +41,7 @@ fn short_circle() -> String {
 }
 
 fn simulate(scenario: &Path, out: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_mecanum"))
-        .arg("simulate")
-        .arg(scenario)
-        .arg("--out")
-        .arg(out)
-        .output()
-        .expect("the binary runs")
+    simulate_with(scenario, out, &[])
 }
 
 fn write_scenario(dir: &Path, name: &str, text: &str) -> PathBuf {
@@ -250,35 +244,38 @@ fn assert_rejected(text: &str, needles: &[&str]) {
 #[test]
 fn malformed_scenarios_exit_2_naming_the_key() {
     assert_rejected(
-        "[simulation]\nstep = -0.001\n",
+        "[robot]\npreset = \"paper\"\n[trajectory]\n[simulation]\nstep = -0.001\n",
         &["key `simulation.step` = -0.001: expected a finite number > 0"],
     );
     assert_rejected(
         "[robot]\nmass = 8.0\n",
         &["key `robot.mass`", "unknown field"],
     );
-    assert_rejected("[controller]\nq = [1, 2, 3\n", &["invalid TOML", "line 2"]);
     assert_rejected(
-        "[controller]\nr = [1, 2, 3]\n",
+        "[robot]\npreset = \"paper\"\n[trajectory]\n[controller]\nq = [1, 2, 3\n",
+        &["invalid TOML", "line 5"],
+    );
+    assert_rejected(
+        "[robot]\npreset = \"paper\"\n[trajectory]\n[controller]\nr = [1, 2, 3]\n",
         &["key `controller.r` has 3 entries, expected 4"],
     );
     assert_rejected(
-        "[controller]\nq = [1, 2, \"3\", 4]\n",
+        "[robot]\npreset = \"paper\"\n[trajectory]\n[controller]\nq = [1, 2, \"3\", 4]\n",
         &["key `controller.q[2]`", "expected f64"],
     );
     assert_rejected(
-        "[simulation]\nduration = 0.5\nstep = 1.0\n",
+        "[robot]\npreset = \"paper\"\n[trajectory]\n[simulation]\nduration = 0.5\nstep = 1.0\n",
         &[
             "key `simulation.step` = 1.0",
             "no longer than simulation.duration",
         ],
     );
     assert_rejected(
-        "[trajectory]\nkind = \"waypoints\"\nfile = \"missing.csv\"\n",
+        "[robot]\npreset = \"paper\"\n[trajectory]\nkind = \"waypoints\"\nfile = \"missing.csv\"\n",
         &["key `trajectory.file`", "missing.csv", "cannot read"],
     );
     assert_rejected(
-        "[trajectory]\nkind = \"figure8\"\n",
+        "[robot]\npreset = \"paper\"\n[trajectory]\nkind = \"figure8\"\n",
         &["key `trajectory.kind` = \"figure8\"", "\"infinity\""],
     );
 }
@@ -290,7 +287,7 @@ fn a_malformed_waypoint_csv_is_named_with_its_line() {
     let scenario = write_scenario(
         dir.path(),
         "bad.toml",
-        "[trajectory]\nkind = \"waypoints\"\nfile = \"path.csv\"\nheading = 0.0\n",
+        "[robot]\npreset = \"paper\"\n[trajectory]\nkind = \"waypoints\"\nfile = \"path.csv\"\nheading = 0.0\n",
     );
     let output = simulate(&scenario, &dir.path().join("out"));
     let stderr = String::from_utf8_lossy(&output.stderr);
@@ -314,7 +311,7 @@ fn a_missing_scenario_file_exits_2() {
 #[test]
 fn a_diverging_simulation_exits_1_and_writes_nothing() {
     // Open-loop torques of 1e300 N m overflow the state to infinity within a few steps.
-    let text = "[controller]\nkind = \"open-loop\"\ntorque = [1e300, -1e300, 1e300, -1e300]\n\
+    let text = "[robot]\npreset = \"paper\"\n[trajectory]\n[controller]\nkind = \"open-loop\"\ntorque = [1e300, -1e300, 1e300, -1e300]\n\
                 [simulation]\nduration = 0.5\nsettling_time = 0.25\n";
     let dir = tempfile::tempdir().expect("temporary directory");
     let scenario = write_scenario(dir.path(), "diverge.toml", text);
@@ -331,7 +328,7 @@ fn a_diverging_simulation_exits_1_and_writes_nothing() {
 fn a_run_too_long_to_log_is_refused_before_it_starts() {
     // 1e4 s at 1 ms is 1e7 steps, twice the logging limit.
     assert_rejected(
-        "[simulation]\nduration = 10000.0\n",
+        "[robot]\npreset = \"paper\"\n[trajectory]\n[simulation]\nduration = 10000.0\n",
         &[
             "`simulation.duration` = 10000.0",
             "`simulation.step` = 0.001",
@@ -347,7 +344,7 @@ fn a_run_saturated_most_of_the_time_warns_on_standard_error() {
     let line = write_scenario(
         dir.path(),
         "line.toml",
-        "[trajectory]\nkind = \"line\"\nstart = [0.0, 0.0]\nvelocity = [3.0, 0.0]\n\
+        "[robot]\npreset = \"paper\"\n[trajectory]\nkind = \"line\"\nstart = [0.0, 0.0]\nvelocity = [3.0, 0.0]\n\
          [actuator]\nmax_torque = 0.5\n[simulation]\nduration = 1.0\nsettling_time = 0.5\n",
     );
     let out = dir.path().join("line");
@@ -399,4 +396,66 @@ fn an_old_torque_limit_is_refused_naming_the_new_key() {
         &short_circle().replacen("[controller]\n", "[controller]\ntorque_limit = 1.5\n", 1),
         &["controller.torque_limit", "actuator.max_torque"],
     );
+}
+
+/// `mecanum simulate SCENARIO --out OUT` with extra arguments.
+fn simulate_with(scenario: &Path, out: &Path, extra: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_mecanum"))
+        .arg("simulate")
+        .arg(scenario)
+        .arg("--out")
+        .arg(out)
+        .args(extra)
+        .output()
+        .expect("the binary runs")
+}
+
+#[test]
+fn max_error_fails_a_saturated_line_and_passes_the_paper_circle() {
+    let dir = tempfile::tempdir().expect("temporary directory");
+    // The acceptance line of `max_wheel_speed`: (2, 1) m/s needs 60 rad/s on two wheels; at
+    // 26 rad/s the robot runs at 43 % of the line's speed and falls ever further behind.
+    let line = write_scenario(
+        dir.path(),
+        "line.toml",
+        "[robot]\npreset = \"paper\"\n[trajectory]\nkind = \"line\"\nvelocity = [2.0, 1.0]\n\
+         heading = 0.0\n[actuator]\nmax_torque = 1000.0\nmax_wheel_speed = 26.0\n\
+         desaturate = \"scale\"\n[simulation]\nduration = 2.0\n",
+    );
+    let out = dir.path().join("line");
+    let failed = simulate_with(&line, &out, &["--max-error", "0.01"]);
+    let stderr = String::from_utf8_lossy(&failed.stderr);
+    assert_eq!(failed.status.code(), Some(1), "{stderr}");
+    // Behind by 2.3 m at 2 s (measured) over [1 s, 2 s]: the message names the bound and the value.
+    assert!(
+        stderr.starts_with("error: ")
+            && stderr
+                .contains("line.toml: --max-error 0.01 m exceeded: the settled tracking error")
+            && stderr.contains("over [1 s, 2 s] is 2."),
+        "{stderr}"
+    );
+    // A gate, not a crash: the outputs are there to look at.
+    assert!(out.join("log.csv").is_file() && out.join("summary.json").is_file());
+
+    // The paper's circle, one whole lap: settled max |e_x|, |e_y| = 6.0e-5 m, so a 1 mm bound
+    // holds with a factor of 16 to spare; its peak torque, 23.2 N m, is within 30 N m.
+    let circle = fixture("paper-circle.toml");
+    let passed = simulate_with(
+        &circle,
+        &dir.path().join("circle"),
+        &["--max-error", "0.001", "--max-torque", "30"],
+    );
+    assert!(passed.status.success(), "{passed:?}");
+    // ... and beyond a 10 N m bound.
+    let torque = simulate_with(&circle, &dir.path().join("circle"), &["--max-torque", "10"]);
+    let stderr = String::from_utf8_lossy(&torque.stderr);
+    assert_eq!(torque.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("--max-torque 10 N m exceeded: the peak applied wheel torque is 23.2"),
+        "{stderr}"
+    );
+    // A bound that is not a number >= 0 is bad input, refused before the run.
+    let bad = simulate_with(&circle, &dir.path().join("bad"), &["--max-error", "-1"]);
+    assert_eq!(bad.status.code(), Some(2), "{bad:?}");
+    assert!(!dir.path().join("bad").exists());
 }
