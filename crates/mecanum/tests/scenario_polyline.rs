@@ -127,8 +127,9 @@ fn error_for(table: &str, files: Files<'_>) -> String {
     for (name, text) in files {
         std::fs::write(dir.path().join(name), text).expect("write csv");
     }
-    let text =
-        format!("[trajectory]\n{table}\n[simulation]\nduration = 1.0\nsettling_time = 0.5\n");
+    let text = format!(
+        "[robot]\npreset = \"paper\"\n[trajectory]\n{table}\n[simulation]\nduration = 1.0\nsettling_time = 0.5\n"
+    );
     Scenario::from_toml_str(&text, "x.toml", dir.path())
         .expect_err(table)
         .to_string()
@@ -233,7 +234,7 @@ fn polyline_and_waypoint_errors_name_the_key_and_what_was_expected() {
 #[test]
 fn a_fixed_heading_polyline_reads_and_holds_its_heading() {
     let dir = tempfile::tempdir().expect("temporary directory");
-    let text = "[trajectory]\nkind = \"polyline\"\nheading = 0.25\n\
+    let text = "[robot]\npreset = \"paper\"\n[trajectory]\nkind = \"polyline\"\nheading = 0.25\n\
                 points = [[0, 0], [0.5, 0], [0.5, 0.5]]\nmax_speed = 0.5\nmax_acceleration = 1\n\
                 [simulation]\nduration = 2.0\nsettling_time = 1.0\n";
     let scenario = Scenario::from_toml_str(text, "x.toml", dir.path()).expect("valid");

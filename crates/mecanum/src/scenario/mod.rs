@@ -303,8 +303,8 @@ fn required_tables<'a>(
             "table `[robot]` is",
             format!(
                 "a scenario names its robot: {ROBOT} (the other [robot] keys then override \
-                 it), or give its parameters ({})",
-                robot::HOW_TO_NAME_A_ROBOT
+                 it), or give its parameters {}",
+                robot::ROBOT_PARAMETERS
             ),
         )),
         (Some(_), None) => Err(missing("table `[trajectory]` is", TRAJECTORY.to_owned())),

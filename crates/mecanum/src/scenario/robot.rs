@@ -26,12 +26,24 @@ pub const ROBOT_PRESETS: [&str; 1] = ["paper"];
 /// correct one), g on Earth, and the numerical smoothing of the friction's sign.
 const DEFAULTED_WITHOUT_PRESET: [&str; 2] = ["gravity", "friction_smoothing"];
 
+/// The parameter list of [`HOW_TO_NAME_A_ROBOT`] and [`ROBOT_PARAMETERS`], written once.
+macro_rules! robot_parameters {
+    () => {
+        "platform_mass, wheel_mass, platform_inertia, wheel_inertia, wheel_radius, half_length, \
+         half_width, mass_center_offset and friction_coefficient (model, gravity and \
+         friction_smoothing have defaults)"
+    };
+}
+
 /// What `[robot]` must hold, for messages about a robot that is not named.
-pub(crate) const HOW_TO_NAME_A_ROBOT: &str = "`preset = \"paper\"` (the paper's robot of section \
-     4; the other [robot] keys then override it) or the robot's parameters platform_mass, \
-     wheel_mass, platform_inertia, wheel_inertia, wheel_radius, half_length, half_width, \
-     mass_center_offset and friction_coefficient (model, gravity and friction_smoothing have \
-     defaults)";
+pub(crate) const HOW_TO_NAME_A_ROBOT: &str = concat!(
+    "`preset = \"paper\"` (the paper's robot of section 4; the other [robot] keys then override \
+     it) or the robot's parameters ",
+    robot_parameters!()
+);
+
+/// The parameters a `[robot]` without a preset must give, for the message of a missing table.
+pub(crate) const ROBOT_PARAMETERS: &str = robot_parameters!();
 
 /// Validates `[robot]`: the preset's values (or, without one, checks that every parameter is
 /// given) with the given keys over them, then `Robot::new` (which calls
