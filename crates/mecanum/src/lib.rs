@@ -14,6 +14,7 @@ pub mod design;
 pub mod output;
 pub mod robustness;
 pub mod scenario;
+pub mod source_text;
 pub mod tuning;
 
 pub use cli_error::CliError;

@@ -4,7 +4,8 @@
 //!
 //! Input: `{"a": [[..]], "b": [[..]], "q": [[..]], "r": [[..]]}` (lists of rows), optional
 //! `"c"` (output matrix: the steady-state gain V of equation 28 is added as `"v"`) and
-//! `"discrete": true`. Unknown keys, ragged rows, wrong types, empty matrices and every refusal
+//! `"discrete": true`. `-` reads the file from standard input (refused when it is empty).
+//! Unknown keys, ragged rows, wrong types, empty matrices and every refusal
 //! of the solver are bad input (exit status 2), reported with the file and the key at fault.
 
 use std::io::Write;
@@ -17,7 +18,7 @@ use mecanum_lqr::{
 use serde::Serialize;
 use serde_json::Value;
 
-use crate::CliError;
+use crate::{CliError, source_text};
 
 /// The keys `mecanum lqr` accepts, in the order they are documented.
 const KEYS: [&str; 6] = ["a", "b", "q", "r", "c", "discrete"];
@@ -87,7 +88,8 @@ impl<'de> serde::Deserialize<'de> for UniqueKeys {
 /// Arguments of `mecanum lqr`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// The JSON file of matrices: keys a, b, q, r (lists of rows), optional c and discrete.
+    /// The JSON file of matrices: keys a, b, q, r (lists of rows), optional c and discrete;
+    /// `-` reads it from standard input.
     #[arg(value_name = "INPUT.json")]
     pub input: PathBuf,
 }
@@ -124,9 +126,9 @@ struct Output {
 /// output cannot be written.
 pub fn run(args: &Args) -> Result<(), CliError> {
     let path = args.input.as_path();
-    let input = read_input(path)?;
-    let solver_error =
-        |e: mecanum_lqr::LqrError| CliError::input(format!("{}: {e}", path.display()));
+    let name = source_text::source_name(path);
+    let input = read_input(path, &name)?;
+    let solver_error = |e: mecanum_lqr::LqrError| CliError::input(format!("{name}: {e}"));
     let solution = if input.discrete {
         solve_dare(
             input.a.as_ref(),
@@ -164,7 +166,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
                     }
                     _ => e.to_string(),
                 };
-                CliError::input(format!("{}: key `c`: {why}", path.display()))
+                CliError::input(format!("{name}: key `c`: {why}"))
             })?;
             Some(rows_of(&v))
         }
@@ -207,10 +209,10 @@ fn rows_of(m: &Mat<f64>) -> Vec<Vec<f64>> {
         .collect()
 }
 
-/// Reads and validates the structure of the input file (the solver validates the values).
-fn read_input(path: &Path) -> Result<Input, CliError> {
-    let name = path.display();
-    let text = std::fs::read_to_string(path)
+/// Reads and validates the structure of the input file, `name` in messages (the solver
+/// validates the values).
+fn read_input(path: &Path, name: &str) -> Result<Input, CliError> {
+    let text = source_text::read(path, "a JSON object with keys a, b, q, r")
         .map_err(|e| CliError::input(format!("{name}: cannot read the file: {e}")))?;
     let value: Value = serde_json::from_str::<UniqueKeys>(&text)
         .map_err(|e| CliError::input(format!("{name}: not valid JSON: {e}")))?

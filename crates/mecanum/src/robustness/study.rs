@@ -177,16 +177,19 @@ pub const DEFAULT_SAMPLED_DATA_PERIODS: [f64; 8] =
     [0.001, 0.002, 0.005, 0.01, 0.02, 0.03, 0.04, 0.05];
 
 impl Study {
-    /// Reads and validates a study file.
+    /// Reads and validates a study file; `-` reads it from standard input (`<stdin>` in
+    /// messages).
     ///
     /// # Errors
-    /// [`StudyError::Read`] when the file cannot be read, otherwise as [`Study::from_toml_str`].
+    /// [`StudyError::Read`] when the file cannot be read (or standard input is empty or a
+    /// terminal), otherwise as [`Study::from_toml_str`].
     pub fn from_toml_path(path: &Path) -> Result<Study, StudyError> {
-        let source = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| StudyError::Read {
-            file: source.clone(),
-            message: e.to_string(),
-        })?;
+        let source = crate::source_text::source_name(path);
+        let text =
+            crate::source_text::read(path, "a TOML study").map_err(|message| StudyError::Read {
+                file: source.clone(),
+                message,
+            })?;
         Study::from_toml_str(&text, &source)
     }
 

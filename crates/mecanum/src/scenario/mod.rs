@@ -60,6 +60,7 @@ pub use robot::MODEL_VARIANTS;
 pub use simulation::{DEFAULT_SETTLING_TIME, INTEGRATORS};
 pub use trajectory::{TRAJECTORY_KINDS, TrajectorySpec};
 
+use crate::source_text;
 use check::{Checker, Range};
 use raw::RawScenario;
 
@@ -85,20 +86,27 @@ pub struct Scenario {
 
 impl Scenario {
     /// Reads and validates a scenario file; a waypoint file is resolved relative to its
-    /// directory.
+    /// directory. `-` reads the scenario from standard input (named `<stdin>` in messages and,
+    /// without a `name` key, named `stdin`); its waypoint file is then resolved relative to the
+    /// current directory.
     ///
     /// # Errors
-    /// [`ScenarioError::Read`] when the file cannot be read, otherwise as
-    /// [`Scenario::from_toml_str`].
+    /// [`ScenarioError::Read`] when the file cannot be read (or standard input is empty or a
+    /// terminal), otherwise as [`Scenario::from_toml_str`].
     pub fn from_toml_path(path: &Path) -> Result<Scenario, ScenarioError> {
-        let source = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| ScenarioError::Read {
-            file: source.clone(),
-            message: e.to_string(),
-        })?;
-        // `x.toml` has the empty parent: relative waypoint files then stay relative to the
-        // working directory, and messages show them as written.
-        let base_dir = path.parent().unwrap_or(Path::new(""));
+        let source = source_text::source_name(path);
+        let text =
+            source_text::read(path, "a TOML scenario").map_err(|message| ScenarioError::Read {
+                file: source.clone(),
+                message,
+            })?;
+        // `x.toml` (and `-`) have the empty parent: relative waypoint files then stay relative
+        // to the working directory, and messages show them as written.
+        let base_dir = if source_text::is_stdin(path) {
+            Path::new("")
+        } else {
+            path.parent().unwrap_or(Path::new(""))
+        };
         Scenario::from_toml_str(&text, &source, base_dir)
     }
 
@@ -273,8 +281,11 @@ impl Scenario {
 }
 
 /// The file name without directories and extension (`fixtures/x/paper-circle.toml` →
-/// `paper-circle`), or the whole source when it has no file name.
+/// `paper-circle`), `stdin` for standard input, or the whole source when it has no file name.
 fn default_name(source: &str) -> String {
+    if source == source_text::STDIN_NAME {
+        return "stdin".to_owned();
+    }
     Path::new(source)
         .file_stem()
         .map(|stem| stem.to_string_lossy().into_owned())
