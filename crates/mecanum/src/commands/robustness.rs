@@ -5,9 +5,19 @@
 //!
 //! Writes `DIR/robustness.json`, `DIR/robustness.md`, `DIR/envelope.csv`,
 //! `DIR/envelope-<configuration>.svg` and `DIR/boxplot-<metric>.svg` (with `--sampled-data`
-//! also `DIR/sampled_data.json` and `DIR/sampled_data.md`); prints the table on stdout and the
-//! run count and elapsed time on stderr, with a progress bar when stderr is a terminal. The
-//! files depend only on the inputs and the seed, never on the thread count or the timing.
+//! also `DIR/sampled_data.json` and `DIR/sampled_data.md`); prints a summary line and the
+//! table on stdout and the run count and elapsed time on stderr, with a progress bar when
+//! stderr is a terminal. The files depend only on the inputs and the seed, never on the thread
+//! count or the timing.
+//!
+//! What the study changes relative to the scenario: its `[simulation]` overrides (`duration`,
+//! `settling_time`, `control_period`; the built-in study sets `control_period = 0.01`, a 10 ms
+//! loop, where the paper's scenarios sample every 1 ms step), and per configuration the
+//! plant, noise, delay and torque limit. Every run, the `nominal` configuration included, uses
+//! the overridden settings, so its objective differs from `mecanum simulate`'s on the same file
+//! whenever the study overrides something; the summary line names each overridden setting with
+//! the scenario's value and the study's (`simulation.control_period every step (0.001 s) →
+//! 0.01 s`), or says that none changed.
 //!
 //! A malformed scenario or study exits with status 2; nothing is written before every run has
 //! finished, and then the files replace the previous run's set together ([`OutputSet`]).
@@ -125,6 +135,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         out.write(&file.name, file.contents.as_bytes())?;
     }
     out.commit()?;
+    println!("{}", summary_line(&scenario, &study, args.study.is_none()));
     for name in ["robustness.md", "sampled_data.md"] {
         if let Some(file) = files.iter().find(|f| f.name == name) {
             println!("{}", file.contents);
@@ -132,6 +143,55 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     }
     println!("wrote {} files to {}", files.len(), args.out.display());
     Ok(())
+}
+
+/// The first line on standard output: which study ran on which scenario, and every
+/// `[simulation]` setting the study changed relative to the scenario. A study's runs (its
+/// nominal configuration included) then differ from `mecanum simulate` on the same file, and the
+/// line says why before the table shows it.
+fn summary_line(scenario: &Scenario, study: &Study, builtin: bool) -> String {
+    let sim = &scenario.simulation;
+    let overrides = &study.simulation;
+    let period = |p: Option<f64>| match p {
+        Some(p) => format!("{p} s"),
+        None => format!("every step ({} s)", sim.step),
+    };
+    let mut changes = Vec::new();
+    if let Some(duration) = overrides.duration.filter(|&d| d != sim.duration) {
+        changes.push(format!(
+            "simulation.duration {} s → {duration} s",
+            sim.duration
+        ));
+    }
+    if let Some(settling) = overrides.settling_time.filter(|&t| t != sim.settling_time) {
+        changes.push(format!(
+            "simulation.settling_time {} s → {settling} s",
+            sim.settling_time
+        ));
+    }
+    if let Some(control) = overrides
+        .control_period
+        .filter(|&p| Some(p) != sim.control_period)
+    {
+        changes.push(format!(
+            "simulation.control_period {} → {control} s",
+            period(sim.control_period)
+        ));
+    }
+    let changed = if changes.is_empty() {
+        "the scenario's simulation settings unchanged".to_owned()
+    } else {
+        format!("changed from the scenario: {}", changes.join(", "))
+    };
+    let built_in = if builtin { " (built in)" } else { "" };
+    format!(
+        "robustness: study {}{built_in}: {} configurations × {} runs, seed {}, on {}; {changed}",
+        study.source,
+        study.configurations.len(),
+        study.runs,
+        study.seed,
+        scenario.source
+    )
 }
 
 /// The longest file name most file systems accept, in bytes.
