@@ -1,0 +1,135 @@
+//! The keys `docs/interfaces.md` documents for an output are exactly the keys the command
+//! writes: a key added to the code without its documentation, or documented but gone, fails.
+//!
+//! Each checked output has a table under a heading of `docs/interfaces.md` ("### `lqr` output
+//! keys", "### `summary.json` keys") whose first column lists key paths in backticks, several
+//! per cell allowed (`max_abs_error.x`, `max_abs_error.y`: key `x` of the object
+//! `max_abs_error`). The written JSON is flattened to the same depth: an object is descended
+//! into exactly when the documentation lists a key below it, so the table chooses how deep it
+//! goes, and every key at that depth must be listed.
+
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use serde_json::Value;
+
+const MECANUM: &str = env!("CARGO_BIN_EXE_mecanum");
+
+fn repository_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .ancestors()
+        .find(|dir| dir.join("fixtures").is_dir() && dir.join("docs").is_dir())
+        .expect("a repository root above the crate")
+        .to_path_buf()
+}
+
+/// The key paths of the first table after `heading` in docs/interfaces.md.
+fn documented_keys(heading: &str) -> BTreeSet<String> {
+    let text = std::fs::read_to_string(repository_root().join("docs/interfaces.md"))
+        .expect("docs/interfaces.md");
+    let mut lines = text.lines().skip_while(|l| l.trim() != heading);
+    assert!(
+        lines.next().is_some(),
+        "docs/interfaces.md has no heading `{heading}`"
+    );
+    let keys: BTreeSet<String> = lines
+        .skip_while(|l| !l.starts_with('|'))
+        .take_while(|l| l.starts_with('|'))
+        .skip(2) // the header and the |---| rule
+        .flat_map(|row| {
+            let cell = row.split('|').nth(1).unwrap_or("").to_owned();
+            cell.split(',')
+                .map(|k| k.trim().trim_matches('`').to_owned())
+                .collect::<Vec<_>>()
+        })
+        .collect();
+    assert!(!keys.is_empty(), "no key table under `{heading}`");
+    keys
+}
+
+/// The key paths of `value`, descending into an object only where `documented` lists a key
+/// below it.
+fn written_keys(value: &Value, documented: &BTreeSet<String>) -> BTreeSet<String> {
+    fn walk(
+        value: &Value,
+        prefix: &str,
+        documented: &BTreeSet<String>,
+        out: &mut BTreeSet<String>,
+    ) {
+        let Value::Object(object) = value else { return };
+        for (key, child) in object {
+            let path = format!("{prefix}{key}");
+            let below = format!("{path}.");
+            if child.is_object() && documented.iter().any(|d| d.starts_with(&below)) {
+                walk(child, &below, documented, out);
+            } else {
+                out.insert(path);
+            }
+        }
+    }
+    let mut out = BTreeSet::new();
+    walk(value, "", documented, &mut out);
+    out
+}
+
+fn assert_same_keys(what: &str, heading: &str, value: &Value) {
+    let documented = documented_keys(heading);
+    let written = written_keys(value, &documented);
+    let undocumented: Vec<_> = written.difference(&documented).collect();
+    let missing: Vec<_> = documented.difference(&written).collect();
+    assert!(
+        undocumented.is_empty() && missing.is_empty(),
+        "{what}: written but not documented under `{heading}`: {undocumented:?}; documented but \
+         not written: {missing:?}"
+    );
+}
+
+fn run(args: &[&str]) -> std::process::Output {
+    let output = Command::new(MECANUM)
+        .args(args)
+        .current_dir(repository_root())
+        .output()
+        .expect("run mecanum");
+    assert!(
+        output.status.success(),
+        "mecanum {args:?} failed: {}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    output
+}
+
+#[test]
+fn lqr_output_keys_are_the_documented_ones() {
+    // With "c", so that the optional "v" is written too.
+    let output = run(&["lqr", "fixtures/lqr/continuous.json"]);
+    let value: Value = serde_json::from_slice(&output.stdout).expect("one JSON object");
+    assert_same_keys("mecanum lqr", "### `lqr` output keys", &value);
+}
+
+#[test]
+fn summary_json_keys_are_the_documented_ones() {
+    let out = tempfile::tempdir().expect("temporary directory");
+    let dir = out.path().join("run");
+    // The waypoint scenario: 10 s, with an [actuator] table and a control period, so that no
+    // documented object is null.
+    run(&[
+        "simulate",
+        "fixtures/scenarios/waypoints.toml",
+        "--out",
+        dir.to_str().expect("a UTF-8 path"),
+    ]);
+    let text = std::fs::read_to_string(dir.join("summary.json")).expect("summary.json");
+    let value: Value = serde_json::from_str(&text).expect("summary.json is JSON");
+    assert_same_keys("summary.json", "### `summary.json` keys", &value);
+}
+
+#[test]
+fn a_key_missing_from_the_documentation_is_found() {
+    // The check itself: an extra written key and a documented key not written both show.
+    let documented: BTreeSet<String> = ["a", "b.x"].map(String::from).into();
+    let value: Value = serde_json::json!({"a": 1, "b": {"x": 1, "y": 2}, "c": {"z": 3}});
+    let written = written_keys(&value, &documented);
+    assert_eq!(written, ["a", "b.x", "b.y", "c"].map(String::from).into());
+    assert!(written.difference(&documented).count() == 2);
+}
