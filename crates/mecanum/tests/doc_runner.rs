@@ -208,7 +208,7 @@ fn parse_blocks(text: &str) -> Result<Vec<Block>, String> {
 }
 
 /// Joins `\`-continued lines; returns (first line number, joined text) per logical line.
-fn logical_lines<'a>(body: &[(usize, &'a str)]) -> Vec<(usize, String)> {
+fn logical_lines(body: &[(usize, &str)]) -> Vec<(usize, String)> {
     let mut out: Vec<(usize, String)> = Vec::new();
     let mut continuing = false;
     for &(number, line) in body {
