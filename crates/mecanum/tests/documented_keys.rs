@@ -2,9 +2,11 @@
 //! writes: a key added to the code without its documentation, or documented but gone, fails.
 //!
 //! Each checked output has a table under a heading of `docs/interfaces.md` ("### `lqr` output
-//! keys", "### `summary.json` keys") whose first column lists key paths in backticks, several
+//! keys", "### `summary.json` keys", "### `robustness.json` keys", and the table of the
+//! `mecanum design` section for the gains file) whose first column lists key paths in backticks, several
 //! per cell allowed (`max_abs_error.x`, `max_abs_error.y`: key `x` of the object
-//! `max_abs_error`). The written JSON is flattened to the same depth: an object is descended
+//! `max_abs_error`; `configurations[].name`: key `name` of each element of the list
+//! `configurations`). The written JSON is flattened to the same depth: an object is descended
 //! into exactly when the documentation lists a key below it, so the table chooses how deep it
 //! goes, and every key at that depth must be listed.
 
@@ -61,8 +63,16 @@ fn written_keys(value: &Value, documented: &BTreeSet<String>) -> BTreeSet<String
         for (key, child) in object {
             let path = format!("{prefix}{key}");
             let below = format!("{path}.");
+            let items = format!("{path}[].");
             if child.is_object() && documented.iter().any(|d| d.starts_with(&below)) {
                 walk(child, &below, documented, out);
+            } else if let (Value::Array(list), true) =
+                (child, documented.iter().any(|d| d.starts_with(&items)))
+            {
+                // Every element's keys: an element with a key of its own shows too.
+                for item in list {
+                    walk(item, &items, documented, out);
+                }
             } else {
                 out.insert(path);
             }
@@ -125,11 +135,56 @@ fn summary_json_keys_are_the_documented_ones() {
 }
 
 #[test]
+fn robustness_json_keys_are_the_documented_ones() {
+    let out = tempfile::tempdir().expect("temporary directory");
+    let dir = out.path().join("run");
+    // Two runs per configuration of the built-in study: the keys do not depend on the count.
+    run(&[
+        "robustness",
+        "fixtures/scenarios/paper-circle.toml",
+        "--runs",
+        "2",
+        "--out",
+        dir.to_str().expect("a UTF-8 path"),
+    ]);
+    let text = std::fs::read_to_string(dir.join("robustness.json")).expect("robustness.json");
+    let value: Value = serde_json::from_str(&text).expect("robustness.json is JSON");
+    assert_same_keys("robustness.json", "### `robustness.json` keys", &value);
+}
+
+#[test]
+fn gains_file_keys_are_the_documented_ones() {
+    let out = tempfile::tempdir().expect("temporary directory");
+    let gains = out.path().join("gains.json");
+    run(&[
+        "design",
+        "fixtures/scenarios/paper-circle.toml",
+        "--out",
+        gains.to_str().expect("a UTF-8 path"),
+    ]);
+    let text = std::fs::read_to_string(&gains).expect("gains.json");
+    let value: Value = serde_json::from_str(&text).expect("gains.json is JSON");
+    // The design section's table lists the file's keys (its first table).
+    assert_same_keys(
+        "gains.json",
+        "## `mecanum design SCENARIO.toml --out GAINS.json`",
+        &value,
+    );
+}
+
+#[test]
 fn a_key_missing_from_the_documentation_is_found() {
     // The check itself: an extra written key and a documented key not written both show.
-    let documented: BTreeSet<String> = ["a", "b.x"].map(String::from).into();
-    let value: Value = serde_json::json!({"a": 1, "b": {"x": 1, "y": 2}, "c": {"z": 3}});
+    let documented: BTreeSet<String> = ["a", "b.x", "l[].n"].map(String::from).into();
+    let value: Value = serde_json::json!({
+        "a": 1, "b": {"x": 1, "y": 2}, "c": {"z": 3}, "l": [{"n": 1}, {"n": 2, "m": 3}]
+    });
     let written = written_keys(&value, &documented);
-    assert_eq!(written, ["a", "b.x", "b.y", "c"].map(String::from).into());
-    assert!(written.difference(&documented).count() == 2);
+    assert_eq!(
+        written,
+        ["a", "b.x", "b.y", "c", "l[].m", "l[].n"]
+            .map(String::from)
+            .into()
+    );
+    assert_eq!(written.difference(&documented).count(), 3);
 }
