@@ -38,11 +38,12 @@ use crate::scenario::Scenario;
 /// Arguments of `mecanum robustness`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// The scenario file whose controller is studied (TOML; its controller must be hybrid-lqr).
+    /// The scenario file whose controller is studied (TOML; its controller must be hybrid-lqr);
+    /// `-` reads it from standard input.
     #[arg(value_name = "SCENARIO.toml")]
     pub scenario: PathBuf,
     /// The study file (TOML, see docs/robustness.md); default: the built-in study,
-    /// fixtures/robustness/default.toml.
+    /// fixtures/robustness/default.toml; `-` reads it from standard input.
     #[arg(long, value_name = "STUDY.toml")]
     pub study: Option<PathBuf>,
     /// Runs per configuration, replacing the study's `runs`.
