@@ -2,12 +2,13 @@
 //! writes: a key added to the code without its documentation, or documented but gone, fails.
 //!
 //! Each checked output has a table under a heading of `docs/interfaces.md` ("### `lqr` output
-//! keys", "### `summary.json` keys", "### `robustness.json` keys", and the table of the
-//! `mecanum design` section for the gains file) whose first column lists key paths in backticks, several
-//! per cell allowed (`max_abs_error.x`, `max_abs_error.y`: key `x` of the object
-//! `max_abs_error`; `configurations[].name`: key `name` of each element of the list
-//! `configurations`). The written JSON is flattened to the same depth: an object is descended
-//! into exactly when the documentation lists a key below it, so the table chooses how deep it
+//! keys", "### `summary.json` keys", "### `best.json` keys", "### `robustness.json` keys", and
+//! the first table of the `mecanum design` section for the gains file) whose first column lists
+//! key paths in backticks, several per cell allowed (`max_abs_error.x`, `max_abs_error.y`: key
+//! `x` of the object `max_abs_error`; `configurations[].name`: key `name` of each element of
+//! the list `configurations`). The written JSON is flattened to the same depth: an object is
+//! descended into exactly when the documentation lists a key below it, so the table chooses how
+//! deep it
 //! goes, and every key at that depth must be listed.
 
 use std::collections::BTreeSet;
@@ -150,6 +151,28 @@ fn robustness_json_keys_are_the_documented_ones() {
     let text = std::fs::read_to_string(dir.join("robustness.json")).expect("robustness.json");
     let value: Value = serde_json::from_str(&text).expect("robustness.json is JSON");
     assert_same_keys("robustness.json", "### `robustness.json` keys", &value);
+}
+
+#[test]
+fn best_json_keys_are_the_documented_ones() {
+    let out = tempfile::tempdir().expect("temporary directory");
+    let dir = out.path().join("run");
+    // A tiny budget over 2 s: the keys do not depend on it.
+    run(&[
+        "tune",
+        "fixtures/scenarios/paper-circle.toml",
+        "--ants",
+        "2",
+        "--iterations",
+        "1",
+        "--horizon",
+        "2",
+        "--out",
+        dir.to_str().expect("a UTF-8 path"),
+    ]);
+    let text = std::fs::read_to_string(dir.join("best.json")).expect("best.json");
+    let value: Value = serde_json::from_str(&text).expect("best.json is JSON");
+    assert_same_keys("best.json", "### `best.json` keys", &value);
 }
 
 #[test]
