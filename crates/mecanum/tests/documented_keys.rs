@@ -8,8 +8,7 @@
 //! `x` of the object `max_abs_error`; `configurations[].name`: key `name` of each element of
 //! the list `configurations`). The written JSON is flattened to the same depth: an object is
 //! descended into exactly when the documentation lists a key below it, so the table chooses how
-//! deep it
-//! goes, and every key at that depth must be listed.
+//! deep it goes, and every key at that depth must be listed.
 
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
