@@ -1,0 +1,144 @@
+//! `mecanum simulate SCENARIO.toml --out DIR`: runs a scenario and writes `DIR/log.csv` and
+//! `DIR/summary.json` (see `docs/interfaces.md`), then prints a short table.
+//!
+//! A malformed scenario exits with status 2, a diverging simulation with status 1; in both
+//! cases nothing is written. `--out` is checked and locked before the run; both files are
+//! written into a staging directory and put in place together ([`OutputSet`]).
+
+use std::path::PathBuf;
+
+use mecanum_sim::{Metrics, Recording};
+
+use crate::CliError;
+use mecanum::output::OutputSet;
+use mecanum::scenario::Scenario;
+use mecanum::scenario::report::{summary_json, write_log_csv};
+
+/// Most integration steps `mecanum simulate` logs: 5·10⁶ rows (5000 s at 1 ms) hold about
+/// 1 GB in memory and write a 2 GB CSV (streamed from the log, not built as text). Longer runs are refused before they start, as bad input,
+/// instead of running out of memory.
+pub const MAX_LOGGED_STEPS: f64 = 5e6;
+
+/// Arguments of `mecanum simulate`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// The scenario file (TOML; keys and defaults in docs/interfaces.md).
+    #[arg(value_name = "SCENARIO.toml")]
+    pub scenario: PathBuf,
+    /// Directory for log.csv and summary.json (created if missing; existing files replaced).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+}
+
+/// Runs `mecanum simulate`.
+///
+/// # Errors
+/// [`CliError::Input`] for a scenario that cannot be read or validated (or whose controller
+/// cannot be designed), [`CliError::Runtime`] for a diverging simulation or an unwritable
+/// output directory.
+pub fn run(args: &Args) -> Result<(), CliError> {
+    let scenario = Scenario::from_toml_path(&args.scenario)?;
+    check_log_size(&scenario)?;
+    // Refuse an unusable or busy output directory before the run, not after.
+    let mut files = OutputSet::begin(&args.out, "simulate")?;
+    let output = scenario.run(Recording::FullLog)?;
+    let summary = summary_json(&scenario, &output.metrics)
+        .map_err(|e| CliError::runtime(format!("cannot encode summary.json: {e}")))?;
+    let log_path = files.path("log.csv");
+    let summary_path = files.path("summary.json");
+    // Streamed row by row from the in-memory log: no second, text copy of it.
+    files.write_with("log.csv", |file| write_log_csv(&output.log, file))?;
+    drop(output.log);
+    files.write("summary.json", summary.as_bytes())?;
+    files.commit()?;
+    for warning in saturation_warnings(&scenario, &output.metrics) {
+        eprintln!("{warning}");
+    }
+    crate::out!("{}", table(&scenario, &output.metrics))?;
+    crate::outln!(
+        "wrote {} and {}",
+        log_path.display(),
+        summary_path.display()
+    )?;
+    Ok(())
+}
+
+/// Wheel names in the order of the torques (equation 1).
+const WHEELS: [&str; 4] = ["front-left", "front-right", "rear-left", "rear-right"];
+
+/// One warning per wheel whose command was saturated for more than half of the run's time.
+fn saturation_warnings(scenario: &Scenario, metrics: &Metrics) -> Vec<String> {
+    let duration = scenario.simulation.duration;
+    (0..4)
+        .filter(|&i| metrics.saturated_time[i] > 0.5 * duration)
+        .map(|i| {
+            format!(
+                "warning: {}: wheel {} ({}) is saturated for {:.1} % of the run ({:.3} s of \
+                 {:.3} s): the actuator limits, not the controller, decide the motion; see \
+                 `saturation` in summary.json",
+                scenario.source,
+                i + 1,
+                WHEELS[i],
+                100.0 * metrics.saturated_time[i] / duration,
+                metrics.saturated_time[i],
+                duration
+            )
+        })
+        .collect()
+}
+
+/// Refuses runs whose log would exceed [`MAX_LOGGED_STEPS`] rows.
+fn check_log_size(scenario: &Scenario) -> Result<(), CliError> {
+    let sim = &scenario.simulation;
+    // The simulator shortens the last step to end exactly at the duration.
+    let steps = (sim.duration / sim.step).ceil();
+    if steps > MAX_LOGGED_STEPS {
+        return Err(CliError::input(format!(
+            "{}: keys `simulation.duration` = {:?}, `simulation.step` = {:?}: expected at most \
+             {MAX_LOGGED_STEPS:e} logged steps (duration / step), found {steps:e}; use a \
+             longer step or a shorter duration",
+            scenario.source, sim.duration, sim.step
+        )));
+    }
+    Ok(())
+}
+
+/// The human-readable summary printed after a run.
+fn table(scenario: &Scenario, metrics: &Metrics) -> String {
+    let sim = &scenario.simulation;
+    let row = |label: &str, [x, y, theta]: [f64; 3]| {
+        format!("{label:<24}{x:>12.4e}{y:>12.4e}{theta:>12.4e}\n")
+    };
+    let mut text = format!(
+        "scenario {} ({}): {} steps of {} s, {} trajectory, {} controller\n",
+        scenario.name,
+        scenario.source,
+        metrics.steps,
+        sim.step,
+        scenario.trajectory.kind(),
+        scenario.controller.kind()
+    );
+    text.push_str(&format!(
+        "{:<24}{:>12}{:>12}{:>12}\n",
+        "|error|", "x (m)", "y (m)", "theta (rad)"
+    ));
+    text.push_str(&row("max", metrics.max_abs_error));
+    text.push_str(&row(
+        &format!("max after {} s", sim.settling_time),
+        metrics.settled_max_abs_error,
+    ));
+    text.push_str(&row("final", metrics.final_abs_error));
+    text.push_str(&format!(
+        "{:<24}{:>12.4e}\n",
+        "objective (RMS)", metrics.objective
+    ));
+    text.push_str(&format!(
+        "{:<24}{:>12.4}{:>12.4}\n",
+        "torque (N m)", metrics.torque_min, metrics.torque_max
+    ));
+    text.push_str(&format!(
+        "{:<24}{:>12.4}{:>12.4}\n",
+        "wheel speed (rad/s)", metrics.wheel_speed_min, metrics.wheel_speed_max
+    ));
+    text
+}
