@@ -32,19 +32,21 @@ impl Sandbox {
         // A valid scenario, short so that every command is quick on it.
         sandbox.file(
             "short.toml",
-            "[simulation]\nduration = 0.05\nsettling_time = 0.0\n",
+            "[robot]\npreset = \"paper\"\n[trajectory]\n\
+             [simulation]\nduration = 0.05\nsettling_time = 0.0\n",
         );
         // A reference that runs away at 1e5 m/s: every run diverges at t ≈ 0.1 s whatever the
         // weights (the simulator's 1e4 m position-error bound), so a search has no candidate.
         sandbox.file(
             "runaway.toml",
-            "[trajectory]\nkind = \"line\"\nvelocity = [1e5, 0.0]\n\
+            "[robot]\npreset = \"paper\"\n[trajectory]\nkind = \"line\"\nvelocity = [1e5, 0.0]\n\
              [simulation]\nduration = 0.2\nstep = 0.002\nsettling_time = 0.1\n",
         );
         // Torques so large that the state overflows in the first step.
         sandbox.file(
             "overflow.toml",
-            "[controller]\nkind = \"open-loop\"\ntorque = [1e300, 1e300, 1e300, 1e300]\n\
+            "[robot]\npreset = \"paper\"\n[trajectory]\n\
+             [controller]\nkind = \"open-loop\"\ntorque = [1e300, 1e300, 1e300, 1e300]\n\
              [simulation]\nduration = 0.01\nsettling_time = 0\n",
         );
         sandbox.file(

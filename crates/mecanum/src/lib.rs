@@ -20,6 +20,7 @@ pub mod design;
 pub mod output;
 pub mod robustness;
 pub mod scenario;
+pub mod source_text;
 pub mod tuning;
 
 /// The README's Rust examples, compiled and run as doc tests so that they stay true.

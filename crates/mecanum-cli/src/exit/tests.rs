@@ -10,8 +10,10 @@ use mecanum_sim::Recording;
 
 use super::*;
 
+/// A scenario of the paper's robot on the paper's circle, with `text`'s tables after them.
 fn scenario(text: &str) -> Scenario {
-    Scenario::from_toml_str(text, "x.toml", Path::new(".")).expect("a valid scenario")
+    let text = format!("[robot]\npreset = \"paper\"\n[trajectory]\n{text}");
+    Scenario::from_toml_str(&text, "x.toml", Path::new(".")).expect("a valid scenario")
 }
 
 #[test]
