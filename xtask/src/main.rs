@@ -9,6 +9,8 @@
 //! - `cargo xtask reproduce --check`: run everything, compare with `fixtures/golden/` (and the
 //!   README block and committed figure) and fail with a readable difference.
 //! - `cargo xtask reproduce --bless`: run everything and rewrite the golden file.
+//! - `cargo xtask render [DIR]...`: the SVG figures of `docs/figures/` (and of each `DIR`) as
+//!   PNG under `target/render/`, for a quick look.
 //!
 //! See `docs/reproduction.md` for what runs and every choice the paper leaves open.
 
@@ -17,6 +19,7 @@ mod figures;
 mod golden;
 mod paper;
 mod readme;
+mod render;
 mod report;
 mod results;
 mod robustness;
@@ -44,6 +47,9 @@ enum Command {
     /// Reproduce the paper's results: report.md, results.json and figures under target/reproduce/.
     #[command(name = "reproduce")]
     Reproduce(ReproduceArgs),
+    /// Render the SVG figures (docs/figures and the given directories) to PNG under target/render.
+    #[command(name = "render")]
+    Render(render::RenderArgs),
 }
 
 #[derive(Debug, clap::Args)]
@@ -110,6 +116,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let outcome = match cli.command {
         Command::Reproduce(args) => reproduce(&args),
+        Command::Render(args) => render::render(&args, &workspace_root()).map(|()| true),
     };
     match outcome {
         Ok(true) => ExitCode::SUCCESS,

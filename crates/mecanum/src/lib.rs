@@ -11,8 +11,10 @@ pub mod cli_error;
 pub mod commands;
 pub mod comparison;
 pub mod design;
+pub mod figure;
 pub mod output;
 pub mod robustness;
+pub mod run_plots;
 pub mod scenario;
 pub mod tuning;
 

@@ -1,8 +1,9 @@
-//! `mecanum simulate SCENARIO.toml --out DIR`: runs a scenario and writes `DIR/log.csv` and
-//! `DIR/summary.json` (see `docs/interfaces.md`), then prints a short table.
+//! `mecanum simulate SCENARIO.toml --out DIR [--plot] [--log-every N]`: runs a scenario and
+//! writes `DIR/log.csv` and `DIR/summary.json` (with `--plot` also `path.svg`, `errors.svg`
+//! and `wheels.svg`; see `docs/interfaces.md`), then prints a short table.
 //!
 //! A malformed scenario exits with status 2, a diverging simulation with status 1; in both
-//! cases nothing is written. `--out` is checked and locked before the run; both files are
+//! cases nothing is written. `--out` is checked and locked before the run; all files are
 //! written into a staging directory and put in place together ([`OutputSet`]).
 
 use std::path::PathBuf;
@@ -11,8 +12,9 @@ use mecanum_sim::{Metrics, Recording};
 
 use crate::CliError;
 use crate::output::OutputSet;
+use crate::run_plots::run_figures;
 use crate::scenario::Scenario;
-use crate::scenario::report::{summary_json, write_log_csv};
+use crate::scenario::report::{summary_json, write_thinned_log_csv};
 
 /// Most integration steps `mecanum simulate` logs: 5·10⁶ rows (5000 s at 1 ms) hold about
 /// 1 GB in memory and write a 2 GB CSV (streamed from the log, not built as text). Longer runs are refused before they start, as bad input,
@@ -28,6 +30,14 @@ pub struct Args {
     /// Directory for log.csv and summary.json (created if missing; existing files replaced).
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
+    /// Also write path.svg, errors.svg and wheels.svg (drawn from the full run).
+    #[arg(long)]
+    pub plot: bool,
+    /// Write every N-th integration step to log.csv (and always the first and the last); the
+    /// summary's metrics are computed on every step all the same.
+    #[arg(long, value_name = "N", default_value_t = 1,
+          value_parser = clap::value_parser!(u64).range(1..))]
+    pub log_every: u64,
 }
 
 /// Runs `mecanum simulate`.
@@ -44,10 +54,19 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let output = scenario.run(Recording::FullLog)?;
     let summary = summary_json(&scenario, &output.metrics)
         .map_err(|e| CliError::runtime(format!("cannot encode summary.json: {e}")))?;
-    let log_path = files.path("log.csv");
-    let summary_path = files.path("summary.json");
+    let mut written = vec![files.path("log.csv"), files.path("summary.json")];
     // Streamed row by row from the in-memory log: no second, text copy of it.
-    files.write_with("log.csv", |file| write_log_csv(&output.log, file))?;
+    let every = usize::try_from(args.log_every).unwrap_or(usize::MAX);
+    files.write_with("log.csv", |file| {
+        write_thinned_log_csv(&output.log, every, file)
+    })?;
+    if args.plot {
+        let figures = run_figures(&scenario, &output.log).map_err(CliError::runtime)?;
+        for (name, svg) in figures {
+            files.write(name, svg.as_bytes())?;
+            written.push(files.path(name));
+        }
+    }
     drop(output.log);
     files.write("summary.json", summary.as_bytes())?;
     files.commit()?;
@@ -55,12 +74,18 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         eprintln!("{warning}");
     }
     print!("{}", table(&scenario, &output.metrics));
-    println!(
-        "wrote {} and {}",
-        log_path.display(),
-        summary_path.display()
-    );
+    println!("wrote {}", enumerate(&written));
     Ok(())
+}
+
+/// "a and b", "a, b and c": the written files as the summary line names them.
+fn enumerate(paths: &[PathBuf]) -> String {
+    let names: Vec<String> = paths.iter().map(|p| p.display().to_string()).collect();
+    match names.split_last() {
+        Some((last, [])) => last.clone(),
+        Some((last, rest)) => format!("{} and {last}", rest.join(", ")),
+        None => String::new(),
+    }
 }
 
 /// Wheel names in the order of the torques (equation 1).

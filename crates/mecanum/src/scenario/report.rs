@@ -34,10 +34,35 @@ pub fn log_csv(log: &[LogRow]) -> String {
 /// # Errors
 /// Whatever writing to `out` returns.
 pub fn write_log_csv(log: &[LogRow], out: &mut impl std::io::Write) -> std::io::Result<()> {
+    write_thinned_log_csv(log, 1, out)
+}
+
+/// The rows of `log` kept when logging every `every`-th integration step
+/// (`mecanum simulate --log-every`): rows 0, `every`, 2·`every`, … and always the last row,
+/// so that the thinned log still spans the whole run. `every` = 0 is taken as 1.
+pub fn thinned_log(log: &[LogRow], every: usize) -> impl Iterator<Item = &LogRow> {
+    let every = every.max(1);
+    let last = log.len().saturating_sub(1);
+    log.iter()
+        .enumerate()
+        .filter(move |(i, _)| i % every == 0 || *i == last)
+        .map(|(_, row)| row)
+}
+
+/// [`write_log_csv`] of the rows [`thinned_log`] keeps: the header, then every `every`-th row
+/// and the last (`every` = 1: the whole log, the same bytes as [`log_csv`]).
+///
+/// # Errors
+/// Whatever writing to `out` returns.
+pub fn write_thinned_log_csv(
+    log: &[LogRow],
+    every: usize,
+    out: &mut impl std::io::Write,
+) -> std::io::Result<()> {
     out.write_all(LOG_HEADER.as_bytes())?;
     out.write_all(b"\n")?;
     let mut line = String::with_capacity(ROW_CAPACITY);
-    for row in log {
+    for row in thinned_log(log, every) {
         line.clear();
         push_row(&mut line, row);
         out.write_all(line.as_bytes())?;

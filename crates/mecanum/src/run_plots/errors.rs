@@ -1,0 +1,69 @@
+//! `errors.svg`: the position errors e_x, e_y and the heading error e_θ against time, and
+//! their magnitudes on a logarithmic axis (the settled errors are orders of magnitude below
+//! the start-up transient).
+
+use mecanum_sim::LogRow;
+
+use crate::figure::{Limit, TimePanel, log_label, log_time_panel, render_svg, thinned, time_panel};
+use crate::scenario::Scenario;
+
+/// Size of the figure, nominal pixels.
+const SIZE: (u32, u32) = (800, 780);
+
+/// Smallest |e| drawn on the logarithmic panel: round-off of a double-precision pose.
+const LOG_FLOOR: f64 = 1e-12;
+
+/// The settling threshold drawn on the logarithmic panel (the project's settling time is the
+/// last time an error exceeds it).
+const SETTLING_THRESHOLD: f64 = 1e-3;
+
+/// The SVG text of `errors.svg`. `log` is not empty.
+pub(super) fn errors_svg(scenario: &Scenario, log: &[LogRow]) -> Result<String, String> {
+    let rows = thinned(log);
+    let name = &scenario.name;
+    let threshold = Limit {
+        label: format!("settling threshold {}", log_label(&SETTLING_THRESHOLD)),
+        level: SETTLING_THRESHOLD,
+    };
+    render_svg(SIZE, |root| {
+        let panels = root.split_evenly((3, 1));
+        time_panel(
+            &panels[0],
+            &rows,
+            TimePanel {
+                title: &format!("{name}: position errors e = q_d − q"),
+                y_desc: "e (m)",
+                series: &[
+                    ("e_x (m)", &|r: &LogRow| r.error[0]),
+                    ("e_y (m)", &|r: &LogRow| r.error[1]),
+                ],
+                y_range: None,
+                limit: None,
+            },
+        )?;
+        time_panel(
+            &panels[1],
+            &rows,
+            TimePanel {
+                title: &format!("{name}: heading error"),
+                y_desc: "e_θ (rad)",
+                series: &[("e_θ (rad)", &|r: &LogRow| r.error[2])],
+                y_range: None,
+                limit: None,
+            },
+        )?;
+        log_time_panel(
+            &panels[2],
+            &rows,
+            "the same, |e| on a logarithmic axis",
+            "|e| (m, rad)",
+            &[
+                ("|e_x| (m)", &|r: &LogRow| r.error[0]),
+                ("|e_y| (m)", &|r: &LogRow| r.error[1]),
+                ("|e_θ| (rad)", &|r: &LogRow| r.error[2]),
+            ],
+            LOG_FLOOR,
+            Some(&threshold),
+        )
+    })
+}
