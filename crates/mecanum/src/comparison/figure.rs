@@ -1,19 +1,20 @@
 //! `convergence.svg`: the best objective so far against evaluations, per method the mean over
 //! the seeds as a line and the min–max range as a shaded band, on a logarithmic objective
-//! axis (the methods differ by factors, and a linear axis hides the late progress).
+//! axis labelled at decades or round values (the methods differ by factors, and a linear axis
+//! hides the late progress). Drawn on the shared [`crate::figure`] pieces.
 
 use plotters::prelude::*;
 
+use crate::figure::{
+    ChartLayout, LegendEntry, font, log_axis, log_label, render_svg, stroke, with_legend,
+};
+
 use super::{Comparison, TunerMethod};
 
-/// Size of the figure, pixels.
-const SIZE: (u32, u32) = (1040, 600);
+/// Nominal size of the figure, pixels.
+const SIZE: (u32, u32) = (900, 560);
 
-/// Width of the legend strip on the right, pixels.
-const LEGEND_WIDTH: u32 = 170;
-
-/// The objective axis, in log10 units (drawn on a linear axis and labelled with the values):
-/// `(bottom, top, number of labels)`. A range spanning a decade or more is widened to whole
+/// The objective axis, in log10 units: `(bottom, top, most labels)`. A range spanning a decade or more is widened to whole
 /// decades, two labels per decade (10^k and 10^(k+½) ≈ 3.2 · 10^k); a narrower one (methods
 /// that all end within a factor of a few) gets a margin of 5 % of its span and 8 labels, so
 /// that the curves are not squeezed into a sliver of an empty decade.
@@ -63,43 +64,46 @@ pub fn convergence_svg(comparison: &Comparison) -> Result<String, String> {
         ));
     }
     let (y_min, y_max, labels) = objective_axis(lowest, highest);
-    let mut svg = String::new();
-    let failure = |e: &dyn std::fmt::Display| format!("cannot draw the convergence figure: {e}");
-    {
-        let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| failure(&e))?;
-        // The legend gets its own strip on the right, so it never hides a curve.
-        let (plot, legend) = root.split_horizontally(SIZE.0 - LEGEND_WIDTH);
-        let title = format!(
-            "Best objective so far: mean (line) and min–max (band) over {} seeds",
-            comparison.seeds.len()
-        );
-        let mut chart = ChartBuilder::on(&plot)
-            .caption(title, ("sans-serif", 20))
-            .margin(16)
-            .x_label_area_size(48)
-            .y_label_area_size(84)
-            .build_cartesian_2d(0f64..comparison.budget as f64, y_min..y_max)
-            .map_err(|e| failure(&e))?;
+    let title = format!(
+        "Best objective so far: mean (line) and min–max (band) over {} seeds",
+        comparison.seeds.len()
+    );
+    let entries: Vec<LegendEntry> = comparison
+        .methods
+        .iter()
+        .map(|m| LegendEntry::line(m.label, colour(m.method), 2.5))
+        .collect();
+    render_svg(SIZE, |root| {
+        // The legend gets its own row above the chart, so it never hides a curve.
+        let body = with_legend(root, &title, &entries)?;
+        let mut chart = ChartLayout::STANDARD
+            .builder(&body)
+            .build_cartesian_2d(
+                0f64..comparison.budget as f64,
+                log_axis(10f64.powf(y_min), 10f64.powf(y_max), labels),
+            )
+            .map_err(|e| e.to_string())?;
         chart
             .configure_mesh()
             .x_desc("cost evaluations")
             .y_desc("best objective so far (log scale)")
-            .y_labels(labels)
-            .y_label_formatter(&|v| format!("{:.2e}", 10f64.powf(*v)))
+            .label_style(font(12.0))
+            .axis_desc_style(font(13.0))
+            .y_label_formatter(&log_label)
             .x_label_formatter(&|v| format!("{v:.0}"))
+            .light_line_style(stroke(RGBColor(235, 235, 235), 0.5))
+            .bold_line_style(stroke(RGBColor(205, 205, 205), 0.6))
             .draw()
-            .map_err(|e| failure(&e))?;
+            .map_err(|e| e.to_string())?;
         for method in &comparison.methods {
             let c = colour(method.method);
-            // (evaluations, log10 mean, log10 min, log10 max).
+            // (evaluations, mean, min, max).
             let curve: Vec<(f64, f64, f64, f64)> = method
                 .curve
                 .iter()
                 .filter_map(|p| {
                     let e = p.evaluations as f64;
-                    p.summary
-                        .map(|s| (e, s.mean.log10(), s.min.log10(), s.max.log10()))
+                    p.summary.map(|s| (e, s.mean, s.min, s.max))
                 })
                 .collect();
             let band: Vec<(f64, f64)> = curve
@@ -109,25 +113,15 @@ pub fn convergence_svg(comparison: &Comparison) -> Result<String, String> {
                 .collect();
             chart
                 .draw_series(std::iter::once(Polygon::new(band, c.mix(0.15).filled())))
-                .map_err(|e| failure(&e))?;
+                .map_err(|e| e.to_string())?;
             chart
                 .draw_series(LineSeries::new(
                     curve.iter().map(|&(e, mean, _, _)| (e, mean)),
-                    c.stroke_width(2),
+                    stroke(c, 2.0),
                 ))
-                .map_err(|e| failure(&e))?;
+                .map_err(|e| e.to_string())?;
         }
-        for (row, method) in comparison.methods.iter().enumerate() {
-            let c = colour(method.method);
-            let y = 80 + 24 * row as i32;
-            legend
-                .draw(&PathElement::new(vec![(8, y), (36, y)], c.stroke_width(3)))
-                .map_err(|e| failure(&e))?;
-            legend
-                .draw(&Text::new(method.label, (44, y - 7), ("sans-serif", 14)))
-                .map_err(|e| failure(&e))?;
-        }
-        root.present().map_err(|e| failure(&e))?;
-    }
-    Ok(svg)
+        Ok(())
+    })
+    .map_err(|e| format!("cannot draw the convergence figure: {e}"))
 }

@@ -19,6 +19,8 @@ pub enum LegendMark {
     Dot,
     /// An outline (a rectangle's frame).
     Outline,
+    /// A cross (a marker).
+    Cross,
 }
 
 /// One entry of a legend.
@@ -146,6 +148,7 @@ fn draw_mark(header: &Area<'_>, entry: &LegendEntry, x0: i32, y: i32) -> Result<
             c.mix(0.25).filled(),
         )),
         LegendMark::Dot => header.draw(&Circle::new(((x0 + x1) / 2, y), half, c.filled())),
+        LegendMark::Cross => header.draw(&Cross::new(((x0 + x1) / 2, y), half, stroke(c, 2.0))),
         LegendMark::Outline => header.draw(&Rectangle::new(
             [(x0 + half, y - half), (x1 - half, y + half)],
             stroke(c, 1.0),

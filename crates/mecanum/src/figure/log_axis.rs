@@ -43,7 +43,7 @@ fn same(a: f64, b: f64) -> bool {
 
 /// The labelled values: the sparsest of the candidate sets that puts at least two labels in
 /// the range without exceeding `max_labels`.
-fn label_values(lo: f64, hi: f64, max_labels: usize) -> Vec<f64> {
+pub(crate) fn label_values(lo: f64, hi: f64, max_labels: usize) -> Vec<f64> {
     let inside = |v: &f64| *v >= lo * (1.0 - 1e-9) && *v <= hi * (1.0 + 1e-9);
     let decades: Vec<i32> = decade_range(lo, hi).collect();
     let powers: Vec<f64> = decades

@@ -31,7 +31,5 @@ pub use log_axis::{LogAxis, log_axis, log_label};
 pub use plane::{PathPanel, PlanePath, path_panel};
 pub use time_series::{Limit, Series, TimePanel, log_time_panel, thinned, time_panel};
 
-/// A plotters error as the message of a figure that could not be drawn.
-pub fn drawing_error(e: impl std::fmt::Display) -> String {
-    e.to_string()
-}
+#[cfg(test)]
+mod tests;

@@ -1,10 +1,15 @@
-//! SVG figures of a study (plotters, SVG backend): the error envelope of each configuration
-//! over time, and box plots of a figure of merit across configurations. Both use a logarithmic
-//! error axis, because the errors span from round-off (nominal plant) to centimetres.
+//! SVG figures of a study (plotters, SVG backend, on the shared [`crate::figure`] pieces):
+//! the error envelope of each configuration over time, and box plots of a figure of merit
+//! across configurations. Both use a logarithmic error axis labelled at decades, because the
+//! errors span from round-off (nominal plant) to centimetres.
 
-use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+use crate::figure::{
+    Area, ChartLayout, LegendEntry, LegendMark, PALETTE, font, log_axis, log_label, px, render_svg,
+    stroke, with_legend,
+};
 
 use super::monte_carlo::StudyResult;
 use super::quantile::Summary;
@@ -65,8 +70,8 @@ impl BoxPlotMetric {
     }
 }
 
-const WIDTH: u32 = 900;
-const HEIGHT: u32 = 500;
+/// Nominal size of both figures, pixels.
+const SIZE: (u32, u32) = (900, 520);
 
 /// Decade bounds [10^⌊log₁₀ lo⌋, 10^⌈log₁₀ hi⌉] of the positive finite values, with a floor of
 /// 1e-12 (errors below it are round-off) and at least one decade.
@@ -82,6 +87,12 @@ fn decades(values: impl Iterator<Item = f64>) -> (f64, f64) {
     let lo = 10f64.powf(lo.max(1e-12).log10().floor());
     let hi = 10f64.powf(hi.log10().ceil()).max(lo * 10.0);
     (lo, hi)
+}
+
+/// Labels on a logarithmic axis of a chart of `height` drawing units: one per 22 nominal
+/// pixels at most, so that 12-pixel labels never touch.
+fn max_log_labels(height: f64) -> usize {
+    (height / f64::from(px(22))).max(2.0) as usize
 }
 
 fn draw_error(figure: &str) -> impl Fn(String) -> FigureError + '_ {
@@ -105,13 +116,11 @@ pub fn envelope_svg(result: &StudyResult, index: usize) -> Result<String, Figure
         });
     };
     let name = format!("envelope-{}.svg", r.configuration.name);
-    let mut svg = String::new();
-    draw_envelope(&mut svg, result, r).map_err(draw_error(&name))?;
-    Ok(svg)
+    render_svg(SIZE, |root| draw_envelope(root, result, r)).map_err(draw_error(&name))
 }
 
 fn draw_envelope(
-    svg: &mut String,
+    root: &Area<'_>,
     result: &StudyResult,
     r: &ConfigurationResult,
 ) -> Result<(), String> {
@@ -120,41 +129,44 @@ fn draw_envelope(
     let (lo, hi) = decades(e.p5.iter().chain(&e.median).chain(&e.p95).copied());
     let clip = |v: f64| if v.is_nan() { hi } else { v.clamp(lo, hi) };
     let t_end = times.last().copied().unwrap_or(1.0).max(1e-9);
-    let root = SVGBackend::with_string(svg, (WIDTH, HEIGHT)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| e.to_string())?;
-    // Title and the (possibly long) perturbation description on two lines above the chart.
-    let (header, body) = root.split_vertically(44);
-    let centred =
-        |size| TextStyle::from(("sans-serif", size)).pos(Pos::new(HPos::Center, VPos::Top));
-    let middle = i32::try_from(WIDTH / 2).unwrap_or(0);
-    header
-        .draw(&Text::new(
-            format!(
-                "{}: position error over {} runs (median, 5–95 % band)",
-                r.configuration.name, r.runs
-            ),
-            (middle, 6),
-            centred(16),
-        ))
-        .map_err(|e| e.to_string())?;
-    header
+    let blue = PALETTE[1];
+    let title = format!(
+        "{}: position error over {} runs (median, 5–95 % band)",
+        r.configuration.name, r.runs
+    );
+    let body = with_legend(
+        root,
+        &title,
+        &[
+            LegendEntry::line("median", blue, 2.0),
+            LegendEntry::new("5–95 % band", blue, LegendMark::Band),
+        ],
+    )?;
+    // The (possibly long) perturbation description on its own line below the legend.
+    let (description, body) = body.split_vertically(px(20));
+    let middle = i32::try_from(description.dim_in_pixel().0 / 2).map_err(|e| e.to_string())?;
+    description
         .draw(&Text::new(
             super::report::describe(&r.configuration),
-            (middle, 27),
-            centred(11),
+            (middle, px(2) as i32),
+            font(11.0).pos(Pos::new(HPos::Center, VPos::Top)),
         ))
         .map_err(|e| e.to_string())?;
-    let mut chart = ChartBuilder::on(&body)
-        .margin(12)
-        .x_label_area_size(40)
-        .y_label_area_size(70)
-        .build_cartesian_2d(0.0..t_end, (lo..hi).log_scale())
+    let layout = ChartLayout::STANDARD;
+    let labels = max_log_labels(layout.plot_size(&body).1);
+    let mut chart = layout
+        .builder(&body)
+        .build_cartesian_2d(0.0..t_end, log_axis(lo, hi, labels))
         .map_err(|e| e.to_string())?;
     chart
         .configure_mesh()
         .x_desc("t (s)")
         .y_desc("|(e_x, e_y)| (m)")
-        .y_label_formatter(&|v| format!("{v:.0e}"))
+        .label_style(font(12.0))
+        .axis_desc_style(font(13.0))
+        .y_label_formatter(&log_label)
+        .light_line_style(stroke(RGBColor(235, 235, 235), 0.5))
+        .bold_line_style(stroke(RGBColor(205, 205, 205), 0.6))
         .draw()
         .map_err(|e| e.to_string())?;
     let band: Vec<(f64, f64)> = times
@@ -163,30 +175,15 @@ fn draw_envelope(
         .map(|(t, v)| (*t, clip(*v)))
         .chain(times.iter().zip(&e.p95).rev().map(|(t, v)| (*t, clip(*v))))
         .collect();
-    let blue = RGBColor(31, 119, 180);
     chart
         .draw_series(std::iter::once(Polygon::new(band, blue.mix(0.25).filled())))
-        .map_err(|e| e.to_string())?
-        .label("5–95 % band")
-        .legend(move |(x, y)| {
-            Rectangle::new([(x, y - 5), (x + 18, y + 5)], blue.mix(0.25).filled())
-        });
+        .map_err(|e| e.to_string())?;
     chart
         .draw_series(LineSeries::new(
             times.iter().zip(&e.median).map(|(t, v)| (*t, clip(*v))),
-            blue.stroke_width(2),
+            stroke(blue, 2.0),
         ))
-        .map_err(|e| e.to_string())?
-        .label("median")
-        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], blue.stroke_width(2)));
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .position(SeriesLabelPosition::UpperRight)
-        .draw()
         .map_err(|e| e.to_string())?;
-    root.present().map_err(|e| e.to_string())?;
     Ok(())
 }
 
@@ -197,50 +194,48 @@ fn draw_envelope(
 /// [`FigureError`] if plotters fails (it does not for finite axes).
 pub fn box_plot_svg(result: &StudyResult, metric: BoxPlotMetric) -> Result<String, FigureError> {
     let name = format!("boxplot-{}.svg", metric.slug());
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (WIDTH, HEIGHT)).into_drawing_area();
-        draw_boxes(&root, result, metric).map_err(draw_error(&name))?;
-        root.present()
-            .map_err(|e| draw_error(&name)(e.to_string()))?;
-    }
-    Ok(svg)
+    render_svg(SIZE, |root| draw_boxes(root, result, metric)).map_err(draw_error(&name))
 }
 
-fn draw_boxes(
-    root: &DrawingArea<SVGBackend<'_>, Shift>,
-    result: &StudyResult,
-    metric: BoxPlotMetric,
-) -> Result<(), String> {
+fn draw_boxes(root: &Area<'_>, result: &StudyResult, metric: BoxPlotMetric) -> Result<(), String> {
     let summaries: Vec<Option<Summary>> =
         result.configurations.iter().map(|r| metric.of(r)).collect();
     let (lo, hi) = decades(summaries.iter().flatten().flat_map(|s| [s.p5, s.worst]));
     let clip = |v: f64| v.clamp(lo, hi);
     let n = summaries.len().max(1) as f64;
-    root.fill(&WHITE).map_err(|e| e.to_string())?;
-    let mut chart = ChartBuilder::on(root)
-        .caption(
-            format!(
-                "{} per configuration ({} runs each)",
-                metric.label(),
-                result.study.runs
-            ),
-            ("sans-serif", 16),
-        )
-        .margin(12)
-        .x_label_area_size(40)
-        .y_label_area_size(70)
-        .build_cartesian_2d(-0.5..n - 0.5, (lo..hi).log_scale())
+    let blue = PALETTE[1];
+    let title = format!(
+        "{} per configuration ({} runs each)",
+        metric.label(),
+        result.study.runs
+    );
+    let body = with_legend(
+        root,
+        &title,
+        &[
+            LegendEntry::new("quartiles", blue, LegendMark::Band),
+            LegendEntry::line("median; whiskers 5th–95th percentile", BLACK, 1.0),
+            LegendEntry::new("worst run", RED, LegendMark::Cross),
+        ],
+    )?;
+    let layout = ChartLayout::STANDARD;
+    let labels = max_log_labels(layout.plot_size(&body).1);
+    let mut chart = layout
+        .builder(&body)
+        .build_cartesian_2d(-0.5..n - 0.5, log_axis(lo, hi, labels))
         .map_err(|e| e.to_string())?;
     chart
         .configure_mesh()
         .disable_x_mesh()
         .x_labels(0)
         .y_desc(metric.label())
-        .y_label_formatter(&|v| format!("{v:.0e}"))
+        .label_style(font(12.0))
+        .axis_desc_style(font(13.0))
+        .y_label_formatter(&log_label)
+        .light_line_style(stroke(RGBColor(235, 235, 235), 0.5))
+        .bold_line_style(stroke(RGBColor(205, 205, 205), 0.6))
         .draw()
         .map_err(|e| e.to_string())?;
-    let blue = RGBColor(31, 119, 180);
     for (i, summary) in summaries.iter().enumerate() {
         let x = i as f64;
         let Some(s) = summary else { continue };
@@ -253,7 +248,7 @@ fn draw_boxes(
                 ),
                 Rectangle::new(
                     [(x - w, clip(s.p25)), (x + w, clip(s.p75))],
-                    blue.stroke_width(1),
+                    stroke(blue, 1.0),
                 ),
             ])
             .map_err(|e| e.to_string())?;
@@ -268,27 +263,27 @@ fn draw_boxes(
             .draw_series(
                 lines
                     .into_iter()
-                    .map(|points| PathElement::new(points, BLACK.stroke_width(1))),
+                    .map(|points| PathElement::new(points, stroke(BLACK, 1.0))),
             )
             .map_err(|e| e.to_string())?;
         chart
             .draw_series(std::iter::once(Cross::new(
                 (x, clip(s.worst)),
-                5,
-                RED.stroke_width(2),
+                px(5),
+                stroke(RED, 2.0),
             )))
             .map_err(|e| e.to_string())?;
     }
-    // Configuration names under the axis, at the boxes' pixel positions.
-    let style = TextStyle::from(("sans-serif", 12)).pos(Pos::new(HPos::Center, VPos::Top));
+    // Configuration names under the axis, at the boxes' positions.
+    let style = font(12.0).pos(Pos::new(HPos::Center, VPos::Top));
     for (i, r) in result.configurations.iter().enumerate() {
-        let (px, py) = chart.backend_coord(&(i as f64, lo));
+        let (x, y) = chart.backend_coord(&(i as f64, lo));
         let label = if summaries[i].is_none() {
             format!("{} (all diverged)", r.configuration.name)
         } else {
             r.configuration.name.clone()
         };
-        root.draw(&Text::new(label, (px, py + 8), style.clone()))
+        root.draw(&Text::new(label, (x, y + px(8) as i32), style.clone()))
             .map_err(|e| e.to_string())?;
     }
     Ok(())
