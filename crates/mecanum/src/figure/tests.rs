@@ -1,7 +1,5 @@
 //! The shared figure pieces: log-axis labels, equal scales, the SVG header.
 
-use plotters::prelude::*;
-
 use super::axes::{ChartLayout, equal_scale, padded_range};
 use super::canvas::{SCALE, px, render_svg};
 use super::log_axis::{label_values, log_label};
