@@ -45,14 +45,18 @@ pub struct ChartLayout {
     pub x_label_area: u32,
     /// Width of the y labels and description left of the plot.
     pub y_label_area: u32,
+    /// Margin on the right instead of `margin`: room for half of the last x label, which is
+    /// centred on the plot's right edge.
+    pub right_margin: u32,
 }
 
 impl ChartLayout {
     /// The layout of most charts: room for a y label such as `−1.5·10⁻³` and an axis title.
     pub const STANDARD: ChartLayout = ChartLayout {
         margin: 10,
-        x_label_area: 40,
+        x_label_area: 36,
         y_label_area: 76,
+        right_margin: 24,
     };
 
     /// A chart builder on `area` with this layout (no caption: titles and legends are drawn
@@ -64,6 +68,7 @@ impl ChartLayout {
         let mut builder = ChartBuilder::on(area);
         builder
             .margin(px(self.margin))
+            .margin_right(px(self.right_margin))
             .x_label_area_size(px(self.x_label_area))
             .y_label_area_size(px(self.y_label_area));
         builder
@@ -72,8 +77,31 @@ impl ChartLayout {
     /// The plotting area (width, height) a chart of this layout gets on `area`, drawing units.
     pub fn plot_size<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> (f64, f64) {
         let (w, h) = area.dim_in_pixel();
-        let width = f64::from(w) - f64::from(px(2 * self.margin + self.y_label_area));
+        let width =
+            f64::from(w) - f64::from(px(self.margin + self.right_margin + self.y_label_area));
         let height = f64::from(h) - f64::from(px(2 * self.margin + self.x_label_area));
         (width, height)
+    }
+}
+
+/// A formatter for the labels of a linear axis over `lo..hi`: as many decimals as plotters'
+/// label step needs (it puts about ten labels on an axis, at a 1-2-5 step of at least a tenth
+/// of the span), the same for every label (0.010 beside 0.016, not 0.01), and no `-0.0`.
+pub fn linear_labels(lo: f64, hi: f64) -> impl Fn(&f64) -> String {
+    let step = ((hi - lo).abs() / 10.0).max(f64::MIN_POSITIVE);
+    // Decimals of a step between 1e-300 and 1e300: a small non-negative integer.
+    let decimals = (-step.log10()).ceil().clamp(0.0, 12.0) as usize;
+    move |v: &f64| {
+        let text = format!("{v:.decimals$}");
+        // A value that rounds to zero prints without its sign.
+        if text
+            .trim_start_matches('-')
+            .chars()
+            .all(|c| c == '0' || c == '.')
+        {
+            text.trim_start_matches('-').to_owned()
+        } else {
+            text
+        }
     }
 }

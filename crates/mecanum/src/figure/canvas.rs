@@ -11,13 +11,18 @@ pub const SCALE: u32 = 4;
 /// The drawing area a figure is drawn on (its coordinates are in drawing units).
 pub type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
 
-/// The colours of data series, in order (the first four of the common "tab10" palette, which
-/// stay distinct in greyscale print by lightness).
-pub const PALETTE: [RGBColor; 4] = [
+/// The colours of data series, in order: the "tab10" palette's red, blue, green, purple,
+/// orange, brown, pink and grey (the first four stay distinct in greyscale print by
+/// lightness); a figure with more series than this reuses them.
+pub const PALETTE: [RGBColor; 8] = [
     RGBColor(214, 39, 40),
     RGBColor(31, 119, 180),
     RGBColor(44, 160, 44),
     RGBColor(148, 103, 189),
+    RGBColor(255, 127, 14),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
 ];
 
 /// `nominal` pixels in drawing units.

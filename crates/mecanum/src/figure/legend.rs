@@ -97,7 +97,8 @@ pub fn with_legend<'a>(
         x += w + GAP;
     }
     let rows = if entries.is_empty() { 0 } else { row + 1 };
-    let header_height = px(TITLE_HEIGHT + rows * ROW_HEIGHT + 4);
+    // 10 pixels below the legend: room for the top y label, centred on the frame.
+    let header_height = px(TITLE_HEIGHT + rows * ROW_HEIGHT + 10);
     let (header, body) = area.split_vertically(header_height);
     let middle = i32::try_from(width / 2).map_err(|e| e.to_string())?;
     header

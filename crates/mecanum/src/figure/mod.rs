@@ -24,7 +24,7 @@ pub mod log_axis;
 pub mod plane;
 pub mod time_series;
 
-pub use axes::{ChartLayout, equal_scale, padded_range};
+pub use axes::{ChartLayout, equal_scale, linear_labels, padded_range};
 pub use canvas::{Area, PALETTE, SCALE, font, px, render_svg, stroke};
 pub use legend::{LegendEntry, LegendMark, with_legend};
 pub use log_axis::{LogAxis, log_axis, log_label};

@@ -3,7 +3,7 @@
 
 use plotters::prelude::*;
 
-use super::axes::{ChartLayout, equal_scale, padded_range};
+use super::axes::{ChartLayout, equal_scale, linear_labels, padded_range};
 use super::canvas::{Area, font, px, stroke};
 use super::legend::{LegendEntry, LegendMark, with_legend};
 
@@ -80,6 +80,7 @@ pub fn path_panel(area: &Area<'_>, panel: &PathPanel) -> Result<(), String> {
         padded_range(points().map(|p| p.1)),
         layout.plot_size(&body),
     );
+    let (x_labels, y_labels) = (linear_labels(x.start, x.end), linear_labels(y.start, y.end));
     let mut chart = layout
         .builder(&body)
         .build_cartesian_2d(x, y)
@@ -88,6 +89,8 @@ pub fn path_panel(area: &Area<'_>, panel: &PathPanel) -> Result<(), String> {
         .configure_mesh()
         .x_desc("x (m)")
         .y_desc("y (m)")
+        .x_label_formatter(&x_labels)
+        .y_label_formatter(&y_labels)
         .label_style(font(12.0))
         .axis_desc_style(font(13.0))
         .max_light_lines(4)

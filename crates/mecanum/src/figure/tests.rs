@@ -1,6 +1,6 @@
 //! The shared figure pieces: log-axis labels, equal scales, the SVG header.
 
-use super::axes::{ChartLayout, equal_scale, padded_range};
+use super::axes::{ChartLayout, equal_scale, linear_labels, padded_range};
 use super::canvas::{SCALE, px, render_svg};
 use super::log_axis::{label_values, log_label};
 
@@ -90,4 +90,16 @@ fn plot_size_is_the_plotting_area_plotters_builds() {
         px(500)
     )));
     assert_eq!(SCALE, 4);
+}
+
+#[test]
+fn linear_labels_share_their_decimals_and_drop_the_sign_of_zero() {
+    let label = linear_labels(-0.001, 0.018);
+    assert_eq!(label(&0.01), "0.010");
+    assert_eq!(label(&0.016), "0.016");
+    assert_eq!(label(&-0.0), "0.000");
+    let label = linear_labels(-1.1, 1.1);
+    assert_eq!(label(&-0.0), "0.0");
+    assert_eq!(label(&-1.0), "-1.0");
+    assert_eq!(linear_labels(0.0, 15.7)(&2.0), "2");
 }

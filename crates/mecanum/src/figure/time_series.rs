@@ -5,7 +5,7 @@
 use mecanum_sim::LogRow;
 use plotters::prelude::*;
 
-use super::axes::{ChartLayout, padded_range};
+use super::axes::{ChartLayout, linear_labels, padded_range};
 use super::canvas::{Area, PALETTE, font, px, stroke};
 use super::legend::{LegendEntry, LegendMark, with_legend};
 use super::log_axis::{log_axis, log_label};
@@ -115,6 +115,8 @@ pub fn time_panel(area: &Area<'_>, rows: &[&LogRow], panel: TimePanel<'_>) -> Re
         .configure_mesh()
         .x_desc("t (s)")
         .y_desc(panel.y_desc)
+        .x_label_formatter(&linear_labels(0.0, t_end))
+        .y_label_formatter(&linear_labels(lo, hi))
         .label_style(font(12.0))
         .axis_desc_style(font(13.0))
         .max_light_lines(2)
@@ -166,6 +168,7 @@ pub fn log_time_panel(
         .configure_mesh()
         .x_desc("t (s)")
         .y_desc(y_desc)
+        .x_label_formatter(&linear_labels(0.0, t_end))
         .label_style(font(12.0))
         .axis_desc_style(font(13.0))
         .y_label_formatter(&log_label)

@@ -7,8 +7,8 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::figure::{
-    Area, ChartLayout, LegendEntry, LegendMark, PALETTE, font, log_axis, log_label, px, render_svg,
-    stroke, with_legend,
+    Area, ChartLayout, LegendEntry, LegendMark, PALETTE, font, linear_labels, log_axis, log_label,
+    px, render_svg, stroke, with_legend,
 };
 
 use super::monte_carlo::StudyResult;
@@ -162,6 +162,7 @@ fn draw_envelope(
         .configure_mesh()
         .x_desc("t (s)")
         .y_desc("|(e_x, e_y)| (m)")
+        .x_label_formatter(&linear_labels(0.0, t_end))
         .label_style(font(12.0))
         .axis_desc_style(font(13.0))
         .y_label_formatter(&log_label)
