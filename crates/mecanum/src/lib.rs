@@ -5,6 +5,9 @@
 //! a trajectory, a controller and a simulation. The numerical work lives in the crates below:
 //! `mecanum-model`, `mecanum-lqr`, `mecanum-trajectories`, `mecanum-sim` and `mecanum-aco`.
 //!
+//! Every SVG figure (a run's with `simulate --plot`: [`run_plots`]; the studies'; the
+//! reproduction's) is drawn with the shared pieces of [`figure`].
+//!
 //! The command-line and file contract is documented in `docs/interfaces.md`.
 
 pub mod cli_error;

@@ -166,16 +166,30 @@ fn simulate_plot_writes_three_valid_svgs_identical_across_runs() {
         "errors.svg",
         &fs::read(runs[0].join("errors.svg")).expect("errors"),
     );
-    assert!(
-        errors.texts.iter().any(|t| t == "10⁻²"),
-        "{:?}",
-        errors.texts
-    );
+    let decades = errors
+        .texts
+        .iter()
+        .filter(|t| {
+            t.strip_prefix("10").is_some_and(|exponent| {
+                !exponent.is_empty() && exponent.chars().all(|c| "⁻⁰¹²³⁴⁵⁶⁷⁸⁹".contains(c))
+            })
+        })
+        .count();
+    assert!(decades >= 3, "{:?}", errors.texts);
     assert!(
         !errors.texts.iter().any(|t| t.contains("·10")),
         "{:?}",
         errors.texts
     );
+    // The figures belong to the output set: a run without --plot into the same directory
+    // removes them with the rest of the previous set.
+    simulate(&circle, &runs[0], &[]);
+    for file in FIGURE_FILES {
+        assert!(
+            !runs[0].join(file).exists(),
+            "{file} left from the previous run"
+        );
+    }
 }
 
 #[test]

@@ -41,8 +41,9 @@ fn same(a: f64, b: f64) -> bool {
     (a - b).abs() <= 1e-9 * a.abs().max(b.abs())
 }
 
-/// The labelled values: the sparsest of the candidate sets that puts at least two labels in
-/// the range without exceeding `max_labels`.
+/// The labelled values: decades when three or more are in range (every k-th to stay within
+/// `max_labels`), else the sparsest set of round mantissas that gives at least two labels
+/// within `max_labels`.
 pub(crate) fn label_values(lo: f64, hi: f64, max_labels: usize) -> Vec<f64> {
     let inside = |v: &f64| *v >= lo * (1.0 - 1e-9) && *v <= hi * (1.0 + 1e-9);
     let decades: Vec<i32> = decade_range(lo, hi).collect();
@@ -51,7 +52,9 @@ pub(crate) fn label_values(lo: f64, hi: f64, max_labels: usize) -> Vec<f64> {
         .map(|k| 10f64.powi(*k))
         .filter(inside)
         .collect();
-    if powers.len() >= 2 {
+    // Three or more decades: label decades. Fewer: round mantissas when they fit (two labels
+    // alone leave most of the axis unlabelled), else the powers, else linear steps.
+    if powers.len() >= 3 {
         // Every `step`-th decade, from a multiple of `step`, so that the labels are evenly
         // spaced and 10⁰ is among them when it is in range.
         let step = powers.len().div_ceil(max_labels).max(1) as i32;
@@ -74,6 +77,9 @@ pub(crate) fn label_values(lo: f64, hi: f64, max_labels: usize) -> Vec<f64> {
         if values.len() >= 2 && values.len() <= max_labels {
             return values;
         }
+    }
+    if powers.len() == 2 {
+        return powers;
     }
     linear_labels(lo, hi, max_labels)
 }

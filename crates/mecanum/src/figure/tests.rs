@@ -19,6 +19,9 @@ fn log_labels_are_decades_spaced_to_fit() {
 
 #[test]
 fn log_labels_within_a_decade_are_round_mantissas_or_linear_steps() {
+    // 1.3e-4 .. 1.3e-2: two powers of ten only; 1-2-5 labels the axis more evenly.
+    let labels = label_values(1.3e-4, 1.3e-2, 8);
+    assert_eq!(labels.len(), 6, "{labels:?}");
     // 2e-3 .. 9e-3: no power of ten inside; 1-2-5 gives 2e-3, 5e-3.
     let labels = label_values(2e-3, 9e-3, 8);
     assert_eq!(labels.len(), 2, "{labels:?}");
