@@ -9,12 +9,16 @@
 //! - `cargo xtask reproduce --check`: run everything, compare with `fixtures/golden/` (and the
 //!   README block and committed figure) and fail with a readable difference.
 //! - `cargo xtask reproduce --bless`: run everything and rewrite the golden file.
+//! - `cargo xtask render [DIR]...`: the SVG figures of `docs/figures/` (and of each `DIR`) as
+//!   PNG under `target/render/`, for a quick look.
 //!
 //! Exit status: 0 on success, 1 when the run fails or `--check` finds a difference, 2 on bad
 //! arguments or an output directory that cannot be used.
 //!
 //! Everything it runs is the library `mecanum-reproduction`; this binary only parses the
 //! arguments. See `docs/reproduction.md` for what runs and every choice the paper leaves open.
+
+mod render;
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -34,6 +38,9 @@ enum Command {
     /// Reproduce the paper's results: report.md, results.json and figures under target/reproduce/.
     #[command(name = "reproduce")]
     Reproduce(ReproduceArgs),
+    /// Render the SVG figures (docs/figures and the given directories) to PNG under target/render.
+    #[command(name = "render")]
+    Render(render::RenderArgs),
 }
 
 #[derive(Debug, clap::Args)]
@@ -60,6 +67,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let outcome = match cli.command {
         Command::Reproduce(args) => reproduce(&args),
+        Command::Render(args) => render::render(&args, &workspace_root()).map(|()| true),
     };
     match outcome {
         Ok(true) => ExitCode::SUCCESS,

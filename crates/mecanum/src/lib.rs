@@ -13,12 +13,17 @@
 //! failure at run time. (The one exit in here is `output`'s signal handler, which removes an
 //! interrupted set and ends the process with 128 + the signal number.)
 //!
+//! Every SVG figure (a run's with `simulate --plot`: [`run_plots`]; the studies'; the
+//! reproduction's) is drawn with the shared pieces of [`figure`].
+//!
 //! The file contract is documented in `docs/interfaces.md`.
 
 pub mod comparison;
 pub mod design;
+pub mod figure;
 pub mod output;
 pub mod robustness;
+pub mod run_plots;
 pub mod scenario;
 pub mod source_text;
 pub mod tuning;
