@@ -274,6 +274,46 @@ fn wheels_figure_draws_the_actuator_limit_when_the_scenario_has_one() {
         "{:?}",
         wheels.texts
     );
+    assert!(
+        !wheels.texts.iter().any(|t| t.contains("rad/s")),
+        "no speed bound in the fixture, none drawn: {:?}",
+        wheels.texts
+    );
+
+    // With a wheel-speed cap tighter than the motor's free speed, the cap is the bound drawn.
+    let capped = short.replace(
+        "max_torque = 1.5 ",
+        "max_torque = 1.5\nmax_wheel_speed = 20.0\nstall_torque = 2.0\nfree_speed = 30.0\n",
+    );
+    assert_ne!(capped, short, "the fixture's max_torque line moved");
+    fs::write(&scenario, capped).expect("write scenario");
+    simulate(&scenario, &out, &["--plot"]);
+    let wheels = check_svg(
+        "wheels.svg",
+        &fs::read(out.join("wheels.svg")).expect("wheels"),
+    );
+    assert!(
+        wheels.texts.iter().any(|t| t == "±max_wheel_speed = 20 rad/s"),
+        "{:?}",
+        wheels.texts
+    );
+}
+
+/// The reproduction's committed figures (docs/figures, written by `cargo xtask reproduce`)
+/// pass the same checks as the command line's.
+#[test]
+fn committed_figures_are_valid_svgs() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/figures");
+    let mut count = 0;
+    for entry in fs::read_dir(&dir).expect("docs/figures") {
+        let path = entry.expect("entry").path();
+        if path.extension().is_some_and(|e| e == "svg") {
+            let name = path.display().to_string();
+            check_svg(&name, &fs::read(&path).expect("figure"));
+            count += 1;
+        }
+    }
+    assert!(count > 0, "no SVG under {}", dir.display());
 }
 
 #[test]

@@ -28,6 +28,7 @@ use mecanum::scenario::Scenario;
 #[derive(Debug, clap::Args)]
 pub struct Args {
     /// Scenario files (TOML, hybrid-lqr controller); the cost is the mean of their objectives.
+    /// `-` reads one from standard input.
     #[arg(value_name = "SCENARIO.toml", required = true)]
     pub scenarios: Vec<PathBuf>,
     /// Directory for comparison.json, comparison.md, convergence.csv and convergence.svg.

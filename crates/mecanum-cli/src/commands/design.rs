@@ -22,7 +22,8 @@ use mecanum::scenario::{ControllerSpec, Scenario, ScenarioRunError};
 /// Arguments of `mecanum design`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// The scenario file (TOML; its controller must be `hybrid-lqr`).
+    /// The scenario file (TOML; its controller must be `hybrid-lqr`); `-` reads it from
+    /// standard input.
     #[arg(value_name = "SCENARIO.toml")]
     pub scenario: PathBuf,
     /// The gains file to write (JSON; replaced if it exists).

@@ -24,7 +24,8 @@ pub struct Args {
     /// Wheel speeds in the paper's order FL,FR,RL,RR (rad/s) → the body twist.
     #[arg(long, value_name = "W1,W2,W3,W4", allow_hyphen_values = true)]
     pub wheels: Option<String>,
-    /// A scenario file whose `[robot]` to use (default: the paper's robot).
+    /// A scenario file whose `[robot]` to use (default: the paper's robot); `-` reads it from
+    /// standard input.
     #[arg(value_name = "SCENARIO.toml")]
     pub scenario: Option<PathBuf>,
 }

@@ -28,7 +28,8 @@ pub const MAX_LOGGED_STEPS: f64 = 5e6;
 /// Arguments of `mecanum simulate`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// The scenario file (TOML; keys and defaults in docs/interfaces.md).
+    /// The scenario file (TOML; keys and defaults in docs/interfaces.md); `-` reads it from
+    /// standard input.
     #[arg(value_name = "SCENARIO.toml")]
     pub scenario: PathBuf,
     /// Directory for log.csv and summary.json (created if missing; existing files replaced).

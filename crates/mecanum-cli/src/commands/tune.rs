@@ -33,6 +33,7 @@ use mecanum::tuning::{
 #[derive(Debug, clap::Args)]
 pub struct Args {
     /// Scenario files (TOML, hybrid-lqr controller); the cost is the mean of their objectives.
+    /// `-` reads one from standard input.
     #[arg(value_name = "SCENARIO.toml", required = true, num_args = 1..)]
     pub scenarios: Vec<PathBuf>,
     /// Directory for best.json and history.csv (created if missing; existing files replaced).

@@ -1,6 +1,6 @@
 //! `wheels.svg`: the four wheel speeds and torques against time, with the actuator's limits
-//! dashed when the scenario has an `[actuator]` table (the torque limit, and the free speed of
-//! a DC-motor torque–speed line).
+//! dashed when the scenario has an `[actuator]` table (the torque limit, and the tighter of
+//! `max_wheel_speed` and the free speed of a DC-motor torque–speed line).
 
 use mecanum_sim::LogRow;
 
@@ -19,10 +19,23 @@ pub(super) fn wheels_svg(scenario: &Scenario, log: &[LogRow]) -> Result<String, 
         label: format!("±max_torque = {} N m", a.max_torque),
         level: a.max_torque,
     });
-    let speed_limit = actuator.and_then(|a| a.torque_speed).map(|line| Limit {
-        label: format!("±free_speed = {} rad/s", line.free_speed),
-        level: line.free_speed,
-    });
+    // One dashed bound per panel: the tighter of the speed cap and the motor's free speed
+    // (the wheel cannot pass either), named by its key.
+    let speed_limit = actuator
+        .map(|a| {
+            [
+                a.max_wheel_speed.map(|level| ("max_wheel_speed", level)),
+                a.torque_speed.map(|line| ("free_speed", line.free_speed)),
+            ]
+        })
+        .into_iter()
+        .flatten()
+        .flatten()
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .map(|(key, level)| Limit {
+            label: format!("±{key} = {level} rad/s"),
+            level,
+        });
     render_svg(SIZE, |root| {
         let (upper, lower) = root.split_vertically(root.dim_in_pixel().1 / 2);
         time_panel(
