@@ -3,8 +3,8 @@
 //! residual within its bound. Nothing leaves the solver unchecked.
 
 use crate::LqrError;
-use crate::care::{EigenScratch, eigenvalues_into};
 use crate::dense::Dense;
+use crate::eigenvalues::{EigenScratch, eigenvalues_into};
 use crate::solution::{RiccatiSolution, copy_to_faer};
 use crate::stabilizable::explain;
 use crate::subspace::{Stability, Subspace};

@@ -2,36 +2,19 @@
 //! by the Schur method of Laub (1979) on the Hamiltonian H = `[[A, −G], [−Q, −Aᵀ]]`.
 
 use faer::MatRef;
-use num_complex::Complex64;
 
 use crate::LqrError;
 use crate::accept::{AcceptScratch, Diagnostics, accept_into};
 use crate::balance::{BalanceScratch, Scaled};
+use crate::control_weight::gain_matrix_into;
 use crate::dense::Dense;
 use crate::refine::{refine_care, refine_target};
-use crate::schur::{real_schur, schur_eigenvalues};
 use crate::solution::{
     CareResidualScratch, RiccatiSolution, care_residual_with, care_rounding_amplification,
-    sort_eigenvalues,
 };
 use crate::stabilizable::explain;
 use crate::subspace::{Stability, SubspaceScratch, off_diagonal_balance, stable_subspace_with};
 use crate::validate::{ValidateScratch, Validated, validate_into};
-
-/// G = BR⁻¹Bᵀ = WᵀW with W = L⁻¹Bᵀ, R = LLᵀ: symmetric positive semidefinite by construction.
-pub(crate) fn gain_matrix(v: &Validated) -> Dense {
-    let (mut w, mut g) = (Dense::zeros(0, 0), Dense::zeros(0, 0));
-    gain_matrix_into(v, &mut w, &mut g);
-    g
-}
-
-/// [`gain_matrix`] into `g`, with `w` as storage for W.
-pub(crate) fn gain_matrix_into(v: &Validated, w: &mut Dense, g: &mut Dense) {
-    v.b.transpose_into(w);
-    v.r_chol.solve_lower_in_place(w);
-    w.tr_mul_into(w, g);
-    g.symmetrize();
-}
 
 /// Reusable storage for [`solve_care_in`]: every matrix and vector the continuous-time solve
 /// works with, and the answer itself.
@@ -278,43 +261,6 @@ pub fn solve_care_in<'w>(
     accepted?;
     *solved = true;
     Ok(solution)
-}
-
-/// Storage for [`eigenvalues_into`]: the Schur form, its scratch and the (re, im) pairs.
-#[derive(Debug)]
-pub(crate) struct EigenScratch {
-    t: Dense,
-    schur: Vec<f64>,
-    pairs: Vec<(f64, f64)>,
-}
-
-impl EigenScratch {
-    pub(crate) fn new() -> Self {
-        Self {
-            t: Dense::zeros(0, 0),
-            schur: Vec::new(),
-            pairs: Vec::new(),
-        }
-    }
-}
-
-/// The eigenvalues of a small matrix through the real Schur form, sorted by (re, im), into
-/// `values` (cleared first), with the caller's scratch.
-pub(crate) fn eigenvalues_into(
-    m: &Dense,
-    scratch: &mut EigenScratch,
-    values: &mut Vec<Complex64>,
-) -> Result<(), LqrError> {
-    let t = &mut scratch.t;
-    t.copy_from(m);
-    real_schur(t, None, &mut scratch.schur).map_err(|e| LqrError::SchurDidNotConverge {
-        iterations: e.iterations,
-    })?;
-    schur_eigenvalues(t, &mut scratch.pairs);
-    values.clear();
-    values.extend(scratch.pairs.iter().map(|&(re, im)| Complex64::new(re, im)));
-    sort_eigenvalues(values);
-    Ok(())
 }
 
 #[cfg(test)]

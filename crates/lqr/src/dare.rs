@@ -6,7 +6,7 @@ use faer::MatRef;
 use crate::LqrError;
 use crate::accept::{Diagnostics, accept};
 use crate::balance::Scaled;
-use crate::care::gain_matrix;
+use crate::control_weight::gain_matrix;
 use crate::dense::{Cholesky, Dense, Lu};
 use crate::refine::{refine_dare, refine_target};
 use crate::solution::{RiccatiSolution, dare_residual_dense, dare_rounding_amplification};

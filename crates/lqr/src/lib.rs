@@ -45,8 +45,10 @@
 mod accept;
 mod balance;
 mod care;
+mod control_weight;
 mod dare;
 mod dense;
+mod eigenvalues;
 mod error;
 mod gain;
 mod refine;

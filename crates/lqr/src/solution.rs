@@ -77,11 +77,6 @@ pub(crate) fn copy_to_faer(d: &Dense, out: &mut Mat<f64>) {
     }
 }
 
-/// Sorts eigenvalues by (re, im), the order documented on [`RiccatiSolution`].
-pub(crate) fn sort_eigenvalues(values: &mut [Complex64]) {
-    values.sort_by(|x, y| x.re.total_cmp(&y.re).then(x.im.total_cmp(&y.im)));
-}
-
 /// `numerator / denominator`, with 0/0 = 0: a residual that is exactly zero because every term
 /// of the equation is zero (P = 0 for Q = 0 and a stable A) is a perfect answer, not a NaN.
 fn scale_free(numerator: f64, denominator: f64) -> f64 {
@@ -262,7 +257,7 @@ pub fn care_residual(
     let n = v.a.rows();
     crate::validate::check_shape(p, "p", n, n)?;
     crate::validate::check_finite(p, "p")?;
-    let g = crate::care::gain_matrix(&v);
+    let g = crate::control_weight::gain_matrix(&v);
     Ok(care_residual_dense(&v.a, &g, &v.q, &Dense::from_faer(p)))
 }
 
