@@ -1,10 +1,9 @@
 //! Wrapping of heading errors, and the pose error of equation 34 (`no_std`).
 
-use core::f64::consts::{PI, TAU};
+use nalgebra::{RealField, Vector3};
 
-use nalgebra::{ComplexField, Vector3};
-
-/// Wraps an angle (rad) to the half-open interval (−π, π].
+/// Wraps an angle (rad) to the half-open interval (−π, π], in `f64` or `f32` (π and 2π are
+/// the float type's own constants).
 ///
 /// Headings are kept unwrapped everywhere (plant state, references); only the heading *error*
 /// θ_d − θ of equation 34 is wrapped, so that a robot that has turned one full lap more than the
@@ -18,17 +17,18 @@ use nalgebra::{ComplexField, Vector3};
 /// assert!((wrap_angle(3.0 * PI / 2.0) + PI / 2.0).abs() < 1e-15);
 /// ```
 #[inline]
-pub fn wrap_angle(angle: f64) -> f64 {
-    if angle > -PI && angle <= PI {
+pub fn wrap_angle<T: RealField + Copy>(angle: T) -> T {
+    let (pi, tau) = (T::pi(), T::two_pi());
+    if angle > -pi && angle <= pi {
         return angle;
     }
-    // `ComplexField::floor` is f64's floor (libm's under `no_std`); floor is exact either way.
-    let wrapped = angle - TAU * ComplexField::floor((angle + PI) / TAU);
+    // `floor` is the float's own (libm's under `no_std`); floor is exact either way.
+    let wrapped = angle - tau * ((angle + pi) / tau).floor();
     // `floor` of a rounded quotient can land one period off at the interval ends.
-    if wrapped <= -PI {
-        wrapped + TAU
-    } else if wrapped > PI {
-        wrapped - TAU
+    if wrapped <= -pi {
+        wrapped + tau
+    } else if wrapped > pi {
+        wrapped - tau
     } else {
         wrapped
     }
@@ -36,7 +36,7 @@ pub fn wrap_angle(angle: f64) -> f64 {
 
 /// The pose error e = q_d − q of equation 34, heading error wrapped to (−π, π].
 #[inline]
-pub fn pose_error(desired: &Vector3<f64>, actual: &Vector3<f64>) -> Vector3<f64> {
+pub fn pose_error<T: RealField + Copy>(desired: &Vector3<T>, actual: &Vector3<T>) -> Vector3<T> {
     let mut e = desired - actual;
     e.z = wrap_angle(e.z);
     e
@@ -45,6 +45,7 @@ pub fn pose_error(desired: &Vector3<f64>, actual: &Vector3<f64>) -> Vector3<f64>
 #[cfg(test)]
 mod tests {
     use super::*;
+    use core::f64::consts::{PI, TAU};
 
     #[test]
     fn interval_ends() {

@@ -3,11 +3,79 @@
 //! nor a Riccati solver, nor a trajectory type, so it builds `no_std` (`cargo build -p
 //! mecanum-sim --no-default-features`); [`HybridLqr`](crate::HybridLqr) and
 //! [`FixedGainLqr`](crate::FixedGainLqr) both call it, so their torques are the same bits.
+//!
+//! Its feedback part, [`FeedbackStep`], is generic over the float type: `f64` (what the
+//! simulator and the design use) or `f32`, for a microcontroller whose FPU has single
+//! precision only ([`FeedbackStep::to_f32`] converts the gains once). The feed-forward needs the
+//! design model's inverse dynamics, which are `f64`, so it stays in [`ControlStep`].
 
 use mecanum_model::Robot;
-use nalgebra::{Matrix4, Vector3, Vector4};
+use nalgebra::{Matrix3, Matrix4, Matrix4x3, RealField, Vector3, Vector4};
 
 use crate::angle::pose_error;
+
+/// The feedback part of the hybrid control step (equation 28 inside the kinematic outer loop)
+/// in the float type `T` (`f64` by default, or `f32`): J (wheel speeds from body velocity), K,
+/// V and K_p. In `f64` it is the feedback of [`ControlStep`] bit for bit (which calls it).
+///
+/// ```
+/// use mecanum_model::Robot;
+/// use mecanum_sim::ControlStep;
+/// use nalgebra::{Matrix4, Vector3, Vector4};
+///
+/// let step = ControlStep::new(Robot::paper(), Matrix4::identity(), Matrix4::identity(), Vector3::repeat(5.0), false);
+/// let single = step.feedback().to_f32();
+/// let q = Vector3::new(1.0_f32, 0.0, 1.0);
+/// let (pose_d, velocity_d) = (Vector3::new(1.01_f32, 0.0, 1.0), Vector3::zeros());
+/// let tau = single.torques(&q, q.z.sin_cos(), &Vector4::zeros(), (&pose_d, &velocity_d));
+/// assert!(tau.norm() > 0.0);
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct FeedbackStep<T: RealField + Copy = f64> {
+    jacobian: Matrix4x3<T>,
+    kinematic_gain: Vector3<T>,
+    k: Matrix4<T>,
+    v: Matrix4<T>,
+}
+
+impl FeedbackStep {
+    /// The same step in `f32`, each gain rounded once to the nearest `f32`.
+    pub fn to_f32(&self) -> FeedbackStep<f32> {
+        let single = |x: f64| x as f32;
+        FeedbackStep {
+            jacobian: self.jacobian.map(single),
+            kinematic_gain: self.kinematic_gain.map(single),
+            k: self.k.map(single),
+            v: self.v.map(single),
+        }
+    }
+}
+
+impl<T: RealField + Copy> FeedbackStep<T> {
+    /// Four wheel torques (N m, wheel order FL, FR, RL, RR) from the measured pose `q`,
+    /// (sin θ, cos θ) of the measured heading, the measured wheel speeds (rad/s) and the
+    /// reference pose and velocity: e = q_d − q (θ wrapped), q̇_cmd = q̇_d + K_p e,
+    /// φ̇_ref = J R(θ) q̇_cmd, τ = V φ̇_ref − K φ̇. No allocation.
+    #[inline]
+    pub fn torques(
+        &self,
+        q: &Vector3<T>,
+        (s, c): (T, T),
+        wheel_speeds: &Vector4<T>,
+        (pose_d, velocity_d): (&Vector3<T>, &Vector3<T>),
+    ) -> Vector4<T> {
+        // Outer loop: e (equation 34, θ wrapped), q̇_cmd = q̇_d + K_p e, φ̇_ref = J R(θ) q̇_cmd (eq. 3).
+        let e = pose_error(pose_d, q);
+        let q_dot_cmd = velocity_d + self.kinematic_gain.component_mul(&e);
+        let (zero, one) = (T::zero(), T::one());
+        // R(θ) from (sin θ, cos θ) as `mecanum_model::rotation` builds it; J R(θ) q̇ in this
+        // order is what `Robot::wheel_speeds_from_global_with_heading` computes, bit for bit.
+        let rotation = Matrix3::new(c, s, zero, -s, c, zero, zero, zero, one);
+        let wheel_speed_ref = self.jacobian * (rotation * q_dot_cmd);
+        // Inner loop: U = −K X + V Y_d (equation 28).
+        self.v * wheel_speed_ref - self.k * wheel_speeds
+    }
+}
 
 /// The data of the hybrid control step (equation 28 inside the kinematic outer loop): the
 /// design model (its kinematics map pose-rate commands to wheel speeds, its inverse dynamics
@@ -28,9 +96,7 @@ use crate::angle::pose_error;
 #[derive(Debug, Clone)]
 pub struct ControlStep {
     model: Robot,
-    kinematic_gain: Vector3<f64>,
-    k: Matrix4<f64>,
-    v: Matrix4<f64>,
+    feedback: FeedbackStep,
     feedforward: bool,
 }
 
@@ -44,13 +110,23 @@ impl ControlStep {
         kinematic_gain: Vector3<f64>,
         feedforward: bool,
     ) -> Self {
-        Self {
-            model,
+        let feedback = FeedbackStep {
+            jacobian: model.jacobian(),
             kinematic_gain,
             k,
             v,
+        };
+        Self {
+            model,
+            feedback,
             feedforward,
         }
+    }
+
+    /// The feedback part (everything but the feed-forward), to run it in `f32` with
+    /// [`FeedbackStep::to_f32`].
+    pub fn feedback(&self) -> &FeedbackStep {
+        &self.feedback
     }
 
     /// The design model.
@@ -60,17 +136,17 @@ impl ControlStep {
 
     /// K, N m s/rad.
     pub fn gain(&self) -> &Matrix4<f64> {
-        &self.k
+        &self.feedback.k
     }
 
     /// V, N m s/rad.
     pub fn steady_state_gain(&self) -> &Matrix4<f64> {
-        &self.v
+        &self.feedback.v
     }
 
     /// K_p, 1/s.
     pub fn kinematic_gain(&self) -> &Vector3<f64> {
-        &self.kinematic_gain
+        &self.feedback.kinematic_gain
     }
 
     /// Whether the dynamic-model feed-forward is added.
@@ -93,21 +169,146 @@ impl ControlStep {
         wheel_speeds: &Vector4<f64>,
         (pose_d, velocity_d, acceleration_d): (&Vector3<f64>, &Vector3<f64>, &Vector3<f64>),
     ) -> Vector4<f64> {
-        // Outer loop: e (equation 34, θ wrapped), q̇_cmd = q̇_d + K_p e, φ̇_ref = J R(θ) q̇_cmd (eq. 3).
-        let e = pose_error(pose_d, q);
-        let q_dot_cmd = velocity_d + self.kinematic_gain.component_mul(&e);
-        let wheel_speed_ref = self
-            .model
-            .wheel_speeds_from_global_with_heading(heading, &q_dot_cmd);
-        // Inner loop: U = −K X + V Y_d (equation 28).
-        let mut tau = self.v * wheel_speed_ref - self.k * wheel_speeds;
+        let mut tau = self
+            .feedback
+            .torques(q, heading, wheel_speeds, (pose_d, velocity_d));
         if self.feedforward {
-            let q_ddot_cmd =
-                acceleration_d + self.kinematic_gain.component_mul(&(velocity_d - q_dot));
+            let q_ddot_cmd = acceleration_d
+                + self
+                    .feedback
+                    .kinematic_gain
+                    .component_mul(&(velocity_d - q_dot));
             tau += self
                 .model
                 .inverse_dynamics_with_heading(heading, q_dot, &q_ddot_cmd);
         }
         tau
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A deterministic sequence in [−1, 1) (a 64-bit LCG): the test needs no random crate, and
+    /// builds `no_std`.
+    struct Draw(u64);
+
+    impl Draw {
+        fn next(&mut self) -> f64 {
+            self.0 = self
+                .0
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (self.0 >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+        }
+        fn vector3(&mut self, scale: f64) -> Vector3<f64> {
+            Vector3::from_fn(|_, _| scale * self.next())
+        }
+        fn vector4(&mut self, scale: f64) -> Vector4<f64> {
+            Vector4::from_fn(|_, _| scale * self.next())
+        }
+        fn matrix4(&mut self, scale: f64) -> Matrix4<f64> {
+            Matrix4::from_fn(|_, _| scale * self.next())
+        }
+    }
+
+    /// Random states near a reference: poses within 10 m (heading within ±10 rad), errors
+    /// small enough that the wrapped heading error stays away from ±π (where f32 and f64 may
+    /// wrap to different sides, both correctly), gains of the paper's size.
+    fn cases() -> impl Iterator<Item = (ControlStep, [Vector3<f64>; 4], Vector4<f64>)> {
+        let mut draw = Draw(16);
+        (0..2000).map(move |_| {
+            let gains = (draw.matrix4(20.0), draw.matrix4(20.0));
+            let kp = draw.vector3(5.0).abs();
+            let step = ControlStep::new(Robot::paper(), gains.0, gains.1, kp, false);
+            let q = Vector3::new(10.0 * draw.next(), 10.0 * draw.next(), 10.0 * draw.next());
+            let pose_d = q + draw.vector3(0.5);
+            let velocity_d = draw.vector3(1.0);
+            let q_dot = draw.vector3(1.0);
+            (step, [q, q_dot, pose_d, velocity_d], draw.vector4(30.0))
+        })
+    }
+
+    /// In f64 the generic feedback is the former expression of the control step bit for bit:
+    /// V·(`Robot::wheel_speeds_from_global_with_heading` of q̇_d + K_p e) − K·φ̇.
+    #[test]
+    fn f64_feedback_is_the_former_expression_bit_for_bit() {
+        for (step, [q, _, pose_d, velocity_d], phi_dot) in cases() {
+            let heading = q.z.sin_cos();
+            let q_dot_cmd = velocity_d
+                + step
+                    .kinematic_gain()
+                    .component_mul(&pose_error(&pose_d, &q));
+            let former = step.steady_state_gain()
+                * step
+                    .model()
+                    .wheel_speeds_from_global_with_heading(heading, &q_dot_cmd)
+                - step.gain() * phi_dot;
+            let now = step
+                .feedback()
+                .torques(&q, heading, &phi_dot, (&pose_d, &velocity_d));
+            assert_eq!(now.map(f64::to_bits), former.map(f64::to_bits));
+        }
+    }
+
+    /// The f32 step agrees with the f64 step entrywise within 32·ε_f32 of the sizes the
+    /// entries are made of: τ_abs = |V||J||R|(|q̇_d| + |K_p|(|q_d| + |q|)) + |K||φ̇| (the same
+    /// expression on absolute values). Rounding the inputs and gains to f32 and each of the
+    /// ≤ 12 products and sums on the longest path (e, q̇_cmd, R q̇, J·, V·, − K φ̇) errs by at
+    /// most ε_f32 relative to the terms involved, so the forward error is below about
+    /// 16·ε_f32·τ_abs (the usual γ_k bound of a dot-product chain); 32 leaves a factor two.
+    /// The pose error e = q_d − q cancels (q up to 10 m, e up to 0.5 m), which is why |q_d| + |q|
+    /// and not |e| enters the bound: f32 loses those digits, and the test shows by how much.
+    #[test]
+    fn f32_step_agrees_with_f64_within_rounding() {
+        let eps = f64::from(f32::EPSILON);
+        let mut worst = 0.0_f64;
+        for (step, [q, _, pose_d, velocity_d], phi_dot) in cases() {
+            let heading = q.z.sin_cos();
+            let double = step
+                .feedback()
+                .torques(&q, heading, &phi_dot, (&pose_d, &velocity_d));
+            let single = step.feedback().to_f32();
+            let to32 = |v: &Vector3<f64>| v.map(|x| x as f32);
+            let q32 = to32(&q);
+            let tau32 = single.torques(
+                &q32,
+                q32.z.sin_cos(),
+                &phi_dot.map(|x| x as f32),
+                (&to32(&pose_d), &to32(&velocity_d)),
+            );
+            let abs_rotation = Matrix3::new(
+                heading.1.abs(),
+                heading.0.abs(),
+                0.0,
+                heading.0.abs(),
+                heading.1.abs(),
+                0.0,
+                0.0,
+                0.0,
+                1.0,
+            );
+            let cmd_abs = velocity_d.abs()
+                + step
+                    .kinematic_gain()
+                    .component_mul(&(pose_d.abs() + q.abs()));
+            let tau_abs = step.steady_state_gain().abs()
+                * (step.model().jacobian().abs() * (abs_rotation * cmd_abs))
+                + step.gain().abs() * phi_dot.abs();
+            for i in 0..4 {
+                let error = (f64::from(tau32[i]) - double[i]).abs();
+                let relative = error / (eps * tau_abs[i]);
+                worst = worst.max(relative);
+                assert!(
+                    relative <= 32.0,
+                    "wheel {i}: f32 {} vs f64 {} (error {error:e} = {relative:.1} ε·τ_abs)",
+                    tau32[i],
+                    double[i]
+                );
+            }
+        }
+        // The bound is not vacuous: f32 does differ from f64 by a few ε·τ_abs.
+        assert!(worst > 0.1, "worst {worst}");
     }
 }

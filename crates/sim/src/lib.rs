@@ -77,7 +77,7 @@ mod time_grid;
 #[cfg(feature = "std")]
 pub use actuator::{ActuatorLimits, Desaturate, TorqueSpeedLine};
 pub use angle::{pose_error, wrap_angle};
-pub use control_step::ControlStep;
+pub use control_step::{ControlStep, FeedbackStep};
 #[cfg(feature = "std")]
 pub use controller::{
     Controller, FixedGainLqr, Gains, HybridLqr, HybridLqrSettings, LqrDesign, OpenLoop,
