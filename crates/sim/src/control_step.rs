@@ -10,13 +10,13 @@
 //! design model's inverse dynamics, which are `f64`, so it stays in [`ControlStep`].
 
 use mecanum_model::Robot;
-use nalgebra::{Matrix3, Matrix4, Matrix4x3, RealField, Vector3, Vector4};
+use nalgebra::{Matrix4, RealField, Vector3, Vector4};
 
 use crate::angle::pose_error;
 
 /// The feedback part of the hybrid control step (equation 28 inside the kinematic outer loop)
-/// in the float type `T` (`f64` by default, or `f32`): J (wheel speeds from body velocity), K,
-/// V and K_p. In `f64` it is the feedback of [`ControlStep`] bit for bit (which calls it).
+/// in the float type `T` (`f64` by default, or `f32`): J (wheel speeds from body velocity, by
+/// its two distinct entries 1/r and (a + b)/r), K, V and K_p. In `f64` it is the feedback of [`ControlStep`] bit for bit (which calls it).
 ///
 /// ```
 /// use mecanum_model::Robot;
@@ -32,7 +32,8 @@ use crate::angle::pose_error;
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct FeedbackStep<T: RealField + Copy = f64> {
-    jacobian: Matrix4x3<T>,
+    /// (J₀₀, J₁₂) = (1/r, (a + b)/r).
+    wheel_factors: (T, T),
     kinematic_gain: Vector3<T>,
     k: Matrix4<T>,
     v: Matrix4<T>,
@@ -43,7 +44,7 @@ impl FeedbackStep {
     pub fn to_f32(&self) -> FeedbackStep<f32> {
         let single = |x: f64| x as f32;
         FeedbackStep {
-            jacobian: self.jacobian.map(single),
+            wheel_factors: (single(self.wheel_factors.0), single(self.wheel_factors.1)),
             kinematic_gain: self.kinematic_gain.map(single),
             k: self.k.map(single),
             v: self.v.map(single),
@@ -67,11 +68,21 @@ impl<T: RealField + Copy> FeedbackStep<T> {
         // Outer loop: e (equation 34, θ wrapped), q̇_cmd = q̇_d + K_p e, φ̇_ref = J R(θ) q̇_cmd (eq. 3).
         let e = pose_error(pose_d, q);
         let q_dot_cmd = velocity_d + self.kinematic_gain.component_mul(&e);
-        let (zero, one) = (T::zero(), T::one());
-        // R(θ) from (sin θ, cos θ) as `mecanum_model::rotation` builds it; J R(θ) q̇ in this
-        // order is what `Robot::wheel_speeds_from_global_with_heading` computes, bit for bit.
-        let rotation = Matrix3::new(c, s, zero, -s, c, zero, zero, zero, one);
-        let wheel_speed_ref = self.jacobian * (rotation * q_dot_cmd);
+        // ν = R(θ) q̇_cmd and φ̇_ref = J ν written out, J = [[k, −k, −kl], [k, k, kl],
+        // [k, k, −kl], [k, −k, kl]]: every product and sum of the matrix expressions, in
+        // nalgebra's order (the zero entries of R(θ) included), so the result is bit for bit
+        // `Robot::wheel_speeds_from_global_with_heading`, at a third of the arithmetic.
+        let zero = T::zero();
+        let [x, y, w] = [q_dot_cmd.x, q_dot_cmd.y, q_dot_cmd.z];
+        let body = [
+            (c * x + s * y) + zero * w,
+            (c * y - s * x) + zero * w,
+            (zero * x + zero * y) + w,
+        ];
+        let (k, kl) = self.wheel_factors;
+        let (kx, ky, kw) = (k * body[0], k * body[1], kl * body[2]);
+        let (difference, sum) = (kx - ky, kx + ky);
+        let wheel_speed_ref = Vector4::new(difference - kw, sum + kw, sum - kw, difference + kw);
         // Inner loop: U = −K X + V Y_d (equation 28).
         self.v * wheel_speed_ref - self.k * wheel_speeds
     }
@@ -110,8 +121,9 @@ impl ControlStep {
         kinematic_gain: Vector3<f64>,
         feedforward: bool,
     ) -> Self {
+        let jacobian = model.jacobian();
         let feedback = FeedbackStep {
-            jacobian: model.jacobian(),
+            wheel_factors: (jacobian[(0, 0)], jacobian[(1, 2)]),
             kinematic_gain,
             k,
             v,
@@ -189,6 +201,7 @@ impl ControlStep {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::Matrix3;
 
     /// A deterministic sequence in [−1, 1) (a 64-bit LCG): the test needs no random crate, and
     /// builds `no_std`.
