@@ -262,7 +262,7 @@ fn wheels_figure_draws_the_actuator_limit_when_the_scenario_has_one() {
         .replace("settling_time = 3.0", "settling_time = 0.5");
     assert_ne!(short, text, "the fixture's duration line moved");
     let scenario = dir.path().join("limited.toml");
-    fs::write(&scenario, short).expect("write scenario");
+    fs::write(&scenario, &short).expect("write scenario");
     let out = dir.path().join("out");
     simulate(&scenario, &out, &["--plot"]);
     let wheels = check_svg(
@@ -293,7 +293,10 @@ fn wheels_figure_draws_the_actuator_limit_when_the_scenario_has_one() {
         &fs::read(out.join("wheels.svg")).expect("wheels"),
     );
     assert!(
-        wheels.texts.iter().any(|t| t == "±max_wheel_speed = 20 rad/s"),
+        wheels
+            .texts
+            .iter()
+            .any(|t| t == "±max_wheel_speed = 20 rad/s"),
         "{:?}",
         wheels.texts
     );
