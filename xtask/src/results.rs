@@ -276,7 +276,7 @@ impl Results {
         robustness: RobustnessRecord,
     ) -> Result<Results> {
         let circle = &base.circle;
-        let hybrid = match &circle.controller {
+        let hybrid = match circle.controller() {
             mecanum::scenario::ControllerSpec::HybridLqr(s) => *s,
             other => bail!(
                 "the circle scenario's controller is {:?}, expected hybrid-lqr",
@@ -284,24 +284,24 @@ impl Results {
             ),
         };
         let setup = Setup {
-            half_length: circle.robot.half_length,
-            half_width: circle.robot.half_width,
-            wheel_mass: circle.robot.wheel_mass,
+            half_length: circle.robot().half_length,
+            half_width: circle.robot().half_width,
+            wheel_mass: circle.robot().wheel_mass,
             kinematic_gain: hybrid.kinematic_gain,
-            step: circle.simulation.step,
+            step: circle.simulation().step,
             durations: [
-                circle.simulation.duration,
-                base.infinity.simulation.duration,
+                circle.simulation().duration,
+                base.infinity.simulation().duration,
             ],
             initial: Track::BOTH.map(|t| {
                 let s = base.get(t);
-                [s.initial.q.into(), s.initial.q_dot.into()]
+                [s.initial().q.into(), s.initial().q_dot.into()]
             }),
             settling_threshold: SETTLING_THRESHOLD,
             error_windows: WINDOW_STARTS,
             velocity_window: VELOCITY_WINDOW_START,
             torque_bound: PAPER_TORQUE_BOUND,
-            model: circle.robot.variant.as_str(),
+            model: circle.robot().variant.as_str(),
             feedforward: hybrid.feedforward,
             tuning_horizon: TUNING_HORIZON,
             seed: SEED,

@@ -1,18 +1,19 @@
 //! Which closed-loop runs the reproduction makes: the paper's Q and R on both trajectories,
-//! the ablations, the sensitivity grid and the tuned weights. Variants are built by editing
-//! the loaded scenario's public fields, never by editing TOML text.
+//! the ablations, the sensitivity grid and the tuned weights. Variants are built by the loaded
+//! scenario's validated modifiers (`Scenario::with_*`), never by editing TOML text; a model
+//! mismatch designs on the scenario's robot and simulates another (`Scenario::run_on`).
 
 use std::path::Path;
 use std::time::Instant;
 
 use anyhow::{Context, Result};
-use mecanum::scenario::{ControllerSpec, Scenario, TrajectorySpec};
-use mecanum_model::{ModelVariant, Robot, RobotParams};
+use mecanum::scenario::{ControllerSpec, Scenario, ScenarioError, TrajectorySpec};
+use mecanum_model::{ModelVariant, RobotParams};
 use mecanum_sim::{
-    DormandPrinceSettings, HybridLqr, Integrator, LogRow, LqrDesign, Recording, SimulationOutput,
-    simulate,
+    DormandPrinceSettings, HybridLqrSettings, Integrator, LogRow, LqrDesign, PlantState, Recording,
+    SimulationOutput, SimulationSettings,
 };
-use mecanum_trajectories::{Heading, Trajectory};
+use mecanum_trajectories::{Heading, Lissajous, Trajectory};
 use rayon::prelude::*;
 
 use crate::analysis::{PAPER_TORQUE_BOUND, RunSummary};
@@ -285,86 +286,116 @@ impl Ablation {
     }
 
     /// Puts the initial state on the reference at t = 0, at the reference velocity.
-    fn start_on_speed(s: &mut Scenario) {
-        let start = s.trajectory.trajectory().reference(0.0);
-        s.initial.q = start.pose;
-        s.initial.q_dot = start.velocity;
+    fn start_on_speed(s: &Scenario) -> Result<Scenario, ScenarioError> {
+        let start = s.trajectory().trajectory().reference(0.0);
+        s.with_initial(PlantState {
+            q: start.pose,
+            q_dot: start.velocity,
+        })
     }
 
     /// Edits the hybrid controller's settings (the paper's scenarios all use it).
-    fn hybrid(s: &mut Scenario, edit: impl FnOnce(&mut mecanum_sim::HybridLqrSettings)) {
-        if let ControllerSpec::HybridLqr(settings) = &mut s.controller {
-            edit(settings);
-        }
+    fn hybrid(
+        s: &Scenario,
+        edit: impl FnOnce(&mut HybridLqrSettings),
+    ) -> Result<Scenario, ScenarioError> {
+        let mut settings = s
+            .hybrid_lqr()
+            .copied()
+            .unwrap_or_else(HybridLqrSettings::paper);
+        edit(&mut settings);
+        s.with_hybrid_lqr(settings)
     }
 
-    /// The baseline scenario changed by this ablation.
-    pub(crate) fn apply(self, base: &Scenario) -> Scenario {
-        let mut s = base.clone();
+    /// The baseline scenario with another dynamic model (design model and plant).
+    fn model(s: &Scenario, variant: ModelVariant) -> Result<Scenario, ScenarioError> {
+        s.with_robot(RobotParams {
+            variant,
+            ..*s.robot()
+        })
+    }
+
+    /// The baseline scenario changed by this ablation: the controller is designed on its
+    /// robot, which is also the plant unless [`Ablation::plant_model`] names another.
+    ///
+    /// # Errors
+    /// The scenario's refusal of the change (none of the ablations is refused for the
+    /// paper's scenarios; a test runs them all).
+    pub(crate) fn apply(self, base: &Scenario) -> Result<Scenario, ScenarioError> {
+        let sim = *base.simulation();
         match self {
-            Ablation::Baseline => {}
-            Ablation::PaperLagrangianPlant => s.robot.variant = ModelVariant::PaperLagrangian,
-            Ablation::AsPrintedPlant => s.robot.variant = ModelVariant::AsPrinted,
-            Ablation::StartOnSpeed => Ablation::start_on_speed(&mut s),
+            Ablation::Baseline => Ok(base.clone()),
+            Ablation::PaperLagrangianPlant => Ablation::model(base, ModelVariant::PaperLagrangian),
+            Ablation::AsPrintedPlant => Ablation::model(base, ModelVariant::AsPrinted),
+            Ablation::StartOnSpeed => Ablation::start_on_speed(base),
             Ablation::StartOnSpeedHalfStep => {
-                Ablation::start_on_speed(&mut s);
-                s.simulation.step /= 2.0;
+                Ablation::start_on_speed(base)?.with_simulation(SimulationSettings {
+                    step: sim.step / 2.0,
+                    ..sim
+                })
             }
-            Ablation::Sampled10ms => {
-                s.simulation.control_period = Some(SAMPLED_PERIOD);
-                Ablation::hybrid(&mut s, |h| {
-                    h.design = LqrDesign::Discrete {
+            Ablation::Sampled10ms => base
+                .with_control_period(Some(SAMPLED_PERIOD))?
+                .with_hybrid_lqr(HybridLqrSettings {
+                    design: LqrDesign::Discrete {
                         period: SAMPLED_PERIOD,
-                    };
-                });
-            }
-            Ablation::KinematicGainLow => Ablation::hybrid(&mut s, |h| h.kinematic_gain = [2.0; 3]),
-            Ablation::KinematicGainHigh => {
-                Ablation::hybrid(&mut s, |h| h.kinematic_gain = [10.0; 3]);
-            }
-            Ablation::HeadingFixed => {
-                if let TrajectorySpec::Infinity(curve) = &mut s.trajectory {
+                    },
+                    ..base
+                        .hybrid_lqr()
+                        .copied()
+                        .unwrap_or_else(HybridLqrSettings::paper)
+                }),
+            Ablation::KinematicGainLow => Ablation::hybrid(base, |h| h.kinematic_gain = [2.0; 3]),
+            Ablation::KinematicGainHigh => Ablation::hybrid(base, |h| h.kinematic_gain = [10.0; 3]),
+            Ablation::HeadingFixed => match base.trajectory() {
+                TrajectorySpec::Infinity(curve) => {
                     let initial = curve.reference(0.0).pose[2];
-                    curve.heading = Heading::Fixed(initial);
+                    base.with_trajectory(TrajectorySpec::Infinity(Lissajous {
+                        heading: Heading::Fixed(initial),
+                        ..*curve
+                    }))
                 }
-            }
-            Ablation::StartAtOriginHeadingZero => {
-                s.initial.q = nalgebra::Vector3::zeros();
-                s.initial.q_dot = nalgebra::Vector3::zeros();
-            }
-            Ablation::Saturated => {
-                s.simulation.actuator = Some(mecanum_sim::ActuatorLimits::clamp(PAPER_TORQUE_BOUND))
-            }
-            Ablation::DormandPrinceDefault => {
-                s.simulation.control_period = None;
-                s.simulation.integrator = Integrator::DormandPrince(DormandPrinceSettings {
-                    max_step: Some(s.simulation.duration / SIMULINK_MAX_STEP_DIVISOR),
+                _ => Ok(base.clone()),
+            },
+            Ablation::StartAtOriginHeadingZero => base.with_initial(PlantState {
+                q: nalgebra::Vector3::zeros(),
+                q_dot: nalgebra::Vector3::zeros(),
+            }),
+            Ablation::Saturated => base.with_simulation(SimulationSettings {
+                actuator: Some(mecanum_sim::ActuatorLimits::clamp(PAPER_TORQUE_BOUND)),
+                ..sim
+            }),
+            Ablation::DormandPrinceDefault => base.with_simulation(SimulationSettings {
+                control_period: None,
+                integrator: Integrator::DormandPrince(DormandPrinceSettings {
+                    max_step: Some(sim.duration / SIMULINK_MAX_STEP_DIVISOR),
                     ..DormandPrinceSettings::ode45()
-                });
+                }),
+                ..sim
+            }),
+            Ablation::DormandPrinceTight => base.with_simulation(SimulationSettings {
+                control_period: None,
+                integrator: Integrator::DormandPrince(DormandPrinceSettings::tight()),
+                ..sim
+            }),
+            Ablation::WithFeedforward | Ablation::FeedforwardAsPrintedPlant => {
+                Ablation::hybrid(base, |h| h.feedforward = true)
             }
-            Ablation::DormandPrinceTight => {
-                s.simulation.control_period = None;
-                s.simulation.integrator = Integrator::DormandPrince(DormandPrinceSettings::tight());
-            }
-            Ablation::WithFeedforward | Ablation::FeedforwardPaperLagrangianDesign => {
-                Ablation::hybrid(&mut s, |h| h.feedforward = true);
-            }
-            Ablation::FeedforwardAsPrintedPlant => {
-                Ablation::hybrid(&mut s, |h| h.feedforward = true);
-                s.robot.variant = ModelVariant::AsPrinted;
-            }
+            Ablation::FeedforwardPaperLagrangianDesign => Ablation::model(
+                &Ablation::hybrid(base, |h| h.feedforward = true)?,
+                ModelVariant::PaperLagrangian,
+            ),
         }
-        s
     }
 
-    /// The model the controller is designed on when it is not the plant (`None`: the plant's).
-    pub(crate) fn design_model(self, base: &Scenario) -> Option<RobotParams> {
+    /// The plant when it is not the design model (`None`: the scenario's robot is both).
+    pub(crate) fn plant_model(self, base: &Scenario) -> Option<RobotParams> {
         match self {
-            Ablation::FeedforwardAsPrintedPlant => Some(base.robot),
-            Ablation::FeedforwardPaperLagrangianDesign => Some(RobotParams {
-                variant: ModelVariant::PaperLagrangian,
-                ..base.robot
+            Ablation::FeedforwardAsPrintedPlant => Some(RobotParams {
+                variant: ModelVariant::AsPrinted,
+                ..*base.robot()
             }),
+            Ablation::FeedforwardPaperLagrangianDesign => Some(*base.robot()),
             _ => None,
         }
     }
@@ -414,12 +445,16 @@ impl SensitivityPoint {
     }
 
     /// The baseline scenario with these parameters (plant and design model alike).
-    pub(crate) fn apply(self, base: &Scenario) -> Scenario {
-        let mut s = base.clone();
-        s.robot.half_length = self.half_length;
-        s.robot.half_width = self.half_width;
-        s.robot.wheel_mass = self.wheel_mass;
-        s
+    ///
+    /// # Errors
+    /// The model's refusal of the parameters (none for the grid's values; a test runs them).
+    pub(crate) fn apply(self, base: &Scenario) -> Result<Scenario, ScenarioError> {
+        base.with_robot(RobotParams {
+            half_length: self.half_length,
+            half_width: self.half_width,
+            wheel_mass: self.wheel_mass,
+            ..*base.robot()
+        })
     }
 
     /// Key used in results.json and the golden file, e.g. `a0.2-b0.15-mw0.5`.
@@ -437,7 +472,7 @@ pub(crate) const GAIN_FACTORS: [f64; 7] = [0.01, 0.1, 1.0, 10.0, 100.0, 1000.0, 
 
 /// The baseline scenario with R divided by `factor`.
 fn with_gain_factor(base: &Scenario, factor: f64) -> Option<Scenario> {
-    let ControllerSpec::HybridLqr(h) = &base.controller else {
+    let ControllerSpec::HybridLqr(h) = &base.controller() else {
         return None;
     };
     base.with_weights(h.q, h.r.map(|r| r / factor)).ok()
@@ -460,40 +495,24 @@ pub(crate) struct RunOutcome {
 struct RunSpec {
     key: String,
     track: Track,
-    scenario: Scenario,
-    /// The controller's design model, when it is not the plant.
-    design: Option<RobotParams>,
+    /// The scenario, or why the variant could not be made.
+    scenario: Result<Scenario, String>,
+    /// The plant, when it is not the scenario's robot (the controller's design model).
+    plant: Option<RobotParams>,
     keep_log: bool,
 }
 
 impl RunSpec {
-    /// Runs the scenario, or, with a separate design model, designs the controller on it and
-    /// simulates the scenario's plant.
+    /// Runs the scenario, on its own robot or on the separate plant.
     fn run(&self) -> Result<SimulationOutput, String> {
-        let Some(design) = self.design else {
-            return self
-                .scenario
-                .run(Recording::FullLog)
-                .map_err(|e| e.to_string());
-        };
-        let ControllerSpec::HybridLqr(settings) = &self.scenario.controller else {
-            return Err(format!(
-                "{}: a design model needs the hybrid LQR controller",
-                self.key
-            ));
-        };
-        let plant = Robot::new(self.scenario.robot).map_err(|e| e.to_string())?;
-        let design = Robot::new(design).map_err(|e| e.to_string())?;
-        let mut controller = HybridLqr::design(&design, settings).map_err(|e| e.to_string())?;
-        simulate(
-            &plant,
-            &mut controller,
-            self.scenario.trajectory.trajectory(),
-            self.scenario.initial,
-            &self.scenario.simulation,
-            Recording::FullLog,
-        )
-        .map_err(|e| format!("{}: {e}", self.scenario.source))
+        let scenario = self
+            .scenario
+            .as_ref()
+            .map_err(|e| format!("{}: {e}", self.key))?;
+        let plant = self.plant.as_ref().unwrap_or(scenario.robot());
+        scenario
+            .run_on(plant, Recording::FullLog)
+            .map_err(|e| e.to_string())
     }
 }
 
@@ -561,8 +580,8 @@ pub(crate) fn run_fixed(base: &Scenarios) -> FixedRuns {
             specs.push(RunSpec {
                 key: format!("{}.{}", ablation.key(), track.key()),
                 track,
-                scenario: ablation.apply(base.get(track)),
-                design: ablation.design_model(base.get(track)),
+                scenario: ablation.apply(base.get(track)).map_err(|e| e.to_string()),
+                plant: ablation.plant_model(base.get(track)),
                 keep_log: matches!(ablation, Ablation::Baseline | Ablation::WithFeedforward),
             });
             tags.push(Tag::Ablation(ablation));
@@ -573,8 +592,8 @@ pub(crate) fn run_fixed(base: &Scenarios) -> FixedRuns {
             specs.push(RunSpec {
                 key: format!("sensitivity.{}.{}", point.key(), track.key()),
                 track,
-                scenario: point.apply(base.get(track)),
-                design: None,
+                scenario: point.apply(base.get(track)).map_err(|e| e.to_string()),
+                plant: None,
                 keep_log: false,
             });
             tags.push(Tag::Sensitivity(point));
@@ -588,8 +607,8 @@ pub(crate) fn run_fixed(base: &Scenarios) -> FixedRuns {
                     specs.push(RunSpec {
                         key,
                         track,
-                        scenario,
-                        design: None,
+                        scenario: Ok(scenario),
+                        plant: None,
                         keep_log: false,
                     });
                     tags.push(Tag::Gain(factor));
@@ -627,18 +646,19 @@ pub(crate) fn run_tuned(base: &Scenarios, tuned: &TunedSet) -> Vec<(String, RunO
             let scenario = base
                 .get(track)
                 .with_weights(method.q, method.r)
-                .map(|mut s| {
-                    s.simulation.actuator =
-                        method.torque_limit.map(mecanum_sim::ActuatorLimits::clamp);
-                    s
+                .and_then(|s| {
+                    s.with_simulation(SimulationSettings {
+                        actuator: method.torque_limit.map(mecanum_sim::ActuatorLimits::clamp),
+                        ..*s.simulation()
+                    })
                 });
             match scenario {
                 Ok(scenario) => {
                     specs.push(RunSpec {
                         key,
                         track,
-                        scenario,
-                        design: None,
+                        scenario: Ok(scenario),
+                        plant: None,
                         keep_log: index == 0 || method.torque_limit.is_some(),
                     });
                     methods.push(method.name.to_owned());
@@ -662,35 +682,36 @@ mod tests {
         Scenario::from_toml_str(text, "short.toml", Path::new(".")).unwrap()
     }
 
-    fn spec(scenario: Scenario, design: Option<RobotParams>) -> RunSpec {
+    fn spec(scenario: Scenario, plant: Option<RobotParams>) -> RunSpec {
         RunSpec {
             key: "test".to_owned(),
             track: Track::Circle,
-            scenario,
-            design,
+            scenario: Ok(scenario),
+            plant,
             keep_log: false,
         }
     }
 
-    /// A separate design model equal to the plant is the scenario's own run, bit for bit; a
+    /// A separate plant equal to the design model is the scenario's own run, bit for bit; a
     /// different one (the mismatch ablations) changes the run.
     #[test]
-    fn design_override_is_the_plant_when_equal() {
+    fn separate_plant_is_the_own_run_when_equal() {
         let base = short_circle();
         let own = base.run(Recording::FullLog).unwrap();
-        let same = spec(base.clone(), Some(base.robot)).run().unwrap();
+        let same = spec(base.clone(), Some(*base.robot())).run().unwrap();
         assert_eq!(own.metrics, same.metrics);
         assert_eq!(own.log, same.log);
 
         let with_ff = Ablation::WithFeedforward
             .apply(&base)
+            .unwrap()
             .run(Recording::MetricsOnly)
             .unwrap();
         for mismatch in [
             Ablation::FeedforwardAsPrintedPlant,
             Ablation::FeedforwardPaperLagrangianDesign,
         ] {
-            let run = spec(mismatch.apply(&base), mismatch.design_model(&base))
+            let run = spec(mismatch.apply(&base).unwrap(), mismatch.plant_model(&base))
                 .run()
                 .unwrap();
             assert_ne!(run.metrics.objective, with_ff.metrics.objective);
@@ -701,32 +722,44 @@ mod tests {
     #[test]
     fn ablations_edit_the_scenario() {
         let base = short_circle();
-        let hybrid = |s: &Scenario| match s.controller {
-            ControllerSpec::HybridLqr(h) => h,
+        let hybrid = |s: &Scenario| match s.controller() {
+            ControllerSpec::HybridLqr(h) => *h,
             ControllerSpec::OpenLoop(_) => panic!("not hybrid"),
         };
         // The paper's method: no feed-forward in the scenario files' defaults here either.
         assert!(!hybrid(&base).feedforward);
-        assert!(hybrid(&Ablation::WithFeedforward.apply(&base)).feedforward);
+        assert!(hybrid(&Ablation::WithFeedforward.apply(&base).unwrap()).feedforward);
         assert_eq!(
-            Ablation::PaperLagrangianPlant.apply(&base).robot.variant,
+            Ablation::PaperLagrangianPlant
+                .apply(&base)
+                .unwrap()
+                .robot()
+                .variant,
             ModelVariant::PaperLagrangian
         );
         assert_eq!(
-            Ablation::AsPrintedPlant.apply(&base).robot.variant,
+            Ablation::AsPrintedPlant
+                .apply(&base)
+                .unwrap()
+                .robot()
+                .variant,
             ModelVariant::AsPrinted
         );
-        let on_speed = Ablation::StartOnSpeed.apply(&base);
+        let on_speed = Ablation::StartOnSpeed.apply(&base).unwrap();
         assert_eq!(
-            on_speed.initial.q_dot,
-            base.trajectory.trajectory().reference(0.0).velocity
+            on_speed.initial().q_dot,
+            base.trajectory().trajectory().reference(0.0).velocity
         );
         assert_eq!(
-            Ablation::StartOnSpeedHalfStep.apply(&base).simulation.step,
-            base.simulation.step / 2.0
+            Ablation::StartOnSpeedHalfStep
+                .apply(&base)
+                .unwrap()
+                .simulation()
+                .step,
+            base.simulation().step / 2.0
         );
-        let sampled = Ablation::Sampled10ms.apply(&base);
-        assert_eq!(sampled.simulation.control_period, Some(SAMPLED_PERIOD));
+        let sampled = Ablation::Sampled10ms.apply(&base).unwrap();
+        assert_eq!(sampled.simulation().control_period, Some(SAMPLED_PERIOD));
         assert_eq!(
             hybrid(&sampled).design,
             LqrDesign::Discrete {
@@ -734,44 +767,62 @@ mod tests {
             }
         );
         assert_eq!(
-            hybrid(&Ablation::KinematicGainLow.apply(&base)).kinematic_gain,
+            hybrid(&Ablation::KinematicGainLow.apply(&base).unwrap()).kinematic_gain,
             [2.0; 3]
         );
         assert_eq!(
-            hybrid(&Ablation::KinematicGainHigh.apply(&base)).kinematic_gain,
+            hybrid(&Ablation::KinematicGainHigh.apply(&base).unwrap()).kinematic_gain,
             [10.0; 3]
         );
         assert_eq!(
-            Ablation::Saturated.apply(&base).simulation.actuator,
+            Ablation::Saturated
+                .apply(&base)
+                .unwrap()
+                .simulation()
+                .actuator,
             Some(mecanum_sim::ActuatorLimits::clamp(PAPER_TORQUE_BOUND))
         );
         let Integrator::DormandPrince(ode45) = Ablation::DormandPrinceDefault
             .apply(&base)
-            .simulation
+            .unwrap()
+            .simulation()
             .integrator
         else {
             panic!("not Dormand–Prince");
         };
         assert_eq!(ode45.rel_tol, 1e-3);
-        assert_eq!(ode45.max_step, Some(base.simulation.duration / 50.0));
+        assert_eq!(ode45.max_step, Some(base.simulation().duration / 50.0));
         assert!(matches!(
             Ablation::DormandPrinceTight
                 .apply(&base)
-                .simulation
+                .unwrap()
+                .simulation()
                 .integrator,
             Integrator::DormandPrince(DormandPrinceSettings { rel_tol: 1e-10, .. })
         ));
+        // The design-model mismatch designs on the paper's Lagrangian and simulates ours; the
+        // plant mismatch designs on ours and simulates the printed equations.
         let mismatch = Ablation::FeedforwardPaperLagrangianDesign;
         assert_eq!(
-            mismatch.design_model(&base).map(|p| p.variant),
-            Some(ModelVariant::PaperLagrangian)
+            mismatch.apply(&base).unwrap().robot().variant,
+            ModelVariant::PaperLagrangian
+        );
+        assert_eq!(mismatch.plant_model(&base), Some(*base.robot()));
+        let printed = Ablation::FeedforwardAsPrintedPlant;
+        assert_eq!(printed.apply(&base).unwrap().robot(), base.robot());
+        assert_eq!(
+            printed.plant_model(&base).map(|p| p.variant),
+            Some(ModelVariant::AsPrinted)
         );
         assert_eq!(
-            mismatch.apply(&base).robot.variant,
-            ModelVariant::Nonholonomic
+            Ablation::Baseline.apply(&base).unwrap().robot(),
+            base.robot()
         );
-        assert_eq!(Ablation::Baseline.apply(&base).robot, base.robot);
-        assert!(Ablation::Baseline.design_model(&base).is_none());
+        assert!(Ablation::Baseline.plant_model(&base).is_none());
+        // Every ablation is accepted by the scenario (a refused one would be a failed run).
+        for ablation in Ablation::ALL {
+            assert!(ablation.apply(&base).is_ok(), "{ablation:?}");
+        }
         assert!(!Ablation::HeadingFixed.applies_to(Track::Circle));
         assert!(Ablation::HeadingFixed.applies_to(Track::Infinity));
     }
@@ -782,13 +833,13 @@ mod tests {
         let text = "[trajectory]\nkind = \"infinity\"\n[controller]\nfeedforward = false\n\
                     [simulation]\nduration = 1.0\nsettling_time = 0.5\n";
         let base = Scenario::from_toml_str(text, "eight.toml", Path::new(".")).unwrap();
-        let fixed = Ablation::HeadingFixed.apply(&base);
-        let start = base.trajectory.trajectory().reference(0.0).pose[2];
+        let fixed = Ablation::HeadingFixed.apply(&base).unwrap();
+        let start = base.trajectory().trajectory().reference(0.0).pose[2];
         for t in [0.0, 1.0, 7.0] {
-            assert_eq!(fixed.trajectory.trajectory().reference(t).pose[2], start);
+            assert_eq!(fixed.trajectory().trajectory().reference(t).pose[2], start);
         }
-        let origin = Ablation::StartAtOriginHeadingZero.apply(&base);
-        assert_eq!(origin.initial.q, nalgebra::Vector3::zeros());
+        let origin = Ablation::StartAtOriginHeadingZero.apply(&base).unwrap();
+        assert_eq!(origin.initial().q, nalgebra::Vector3::zeros());
     }
 
     /// The sensitivity points set a, b and m_w exactly, independently.
@@ -798,10 +849,10 @@ mod tests {
         let grid = SensitivityPoint::grid();
         assert_eq!(grid.len(), 18);
         for point in &grid {
-            let s = point.apply(&base);
-            assert_eq!(s.robot.half_length, point.half_length);
-            assert_eq!(s.robot.half_width, point.half_width);
-            assert_eq!(s.robot.wheel_mass, point.wheel_mass);
+            let s = point.apply(&base).unwrap();
+            assert_eq!(s.robot().half_length, point.half_length);
+            assert_eq!(s.robot().half_width, point.half_width);
+            assert_eq!(s.robot().wheel_mass, point.wheel_mass);
         }
         // Two points with the same a + b but different a: only the hub masses tell them apart.
         let same_sum: Vec<_> = grid
@@ -817,7 +868,7 @@ mod tests {
         let base = short_circle();
         let scaled = with_gain_factor(&base, 10.0).unwrap();
         let (ControllerSpec::HybridLqr(a), ControllerSpec::HybridLqr(b)) =
-            (base.controller, scaled.controller)
+            (base.controller(), scaled.controller())
         else {
             panic!("not hybrid");
         };

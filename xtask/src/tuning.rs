@@ -133,12 +133,14 @@ pub(crate) fn run_all(base: &Scenarios, timings: &mut Timings) -> Result<TunedSe
         let shortened: Vec<_> = Track::BOTH
             .iter()
             .map(|&track| {
-                let mut s = base.get(track).clone();
-                s.simulation.duration = TUNING_HORIZON;
-                s.simulation.actuator = case.torque_limit.map(mecanum_sim::ActuatorLimits::clamp);
-                s
+                let s = base.get(track);
+                s.with_simulation(mecanum_sim::SimulationSettings {
+                    duration: TUNING_HORIZON,
+                    actuator: case.torque_limit.map(mecanum_sim::ActuatorLimits::clamp),
+                    ..*s.simulation()
+                })
             })
-            .collect();
+            .collect::<Result<_, _>>()?;
         let settings = TuningSettings {
             method: case.method,
             seed: SEED,

@@ -28,15 +28,18 @@ fn twist_scenario_reads_integrates_and_runs() {
         "kind = \"twist\"\nfile = \"cmd_vel.csv\"\nstart = [1.0, 0.0]\nheading = 1.5707963267948966",
     )
     .expect("valid");
-    assert_eq!(scenario.trajectory.kind(), "twist");
-    assert!(matches!(scenario.trajectory, TrajectorySpec::Twist { .. }));
+    assert_eq!(scenario.trajectory().kind(), "twist");
+    assert!(matches!(
+        scenario.trajectory(),
+        TrajectorySpec::Twist { .. }
+    ));
     // Heading π/2 at (1, 0): the circle's centre is 0.4 m to the left, at (0.6, 0).
-    let r = scenario.trajectory.trajectory().reference(3.0);
+    let r = scenario.trajectory().trajectory().reference(3.0);
     let radius = ((r.pose.x - 0.6).powi(2) + r.pose.y.powi(2)).sqrt();
     assert!((radius - 0.4).abs() < 1e-12, "{radius}");
     // The initial state defaults to the reference's start; the robot tracks it.
     assert_eq!(
-        scenario.initial.q,
+        scenario.initial().q,
         nalgebra::Vector3::new(1.0, 0.0, std::f64::consts::FRAC_PI_2)
     );
     let output = scenario.run(Recording::MetricsOnly).expect("runs");

@@ -32,21 +32,21 @@ pub struct Args {
 /// # Errors
 /// [`CliError::Input`] when the controller is not `hybrid-lqr` or cannot be designed.
 pub fn design_gains(scenario: &Scenario) -> Result<Gains, CliError> {
-    let ControllerSpec::HybridLqr(settings) = &scenario.controller else {
+    let ControllerSpec::HybridLqr(settings) = &scenario.controller() else {
         return Err(CliError::input(format!(
             "{}: key `controller.kind` = {:?}: expected \"hybrid-lqr\" (only the hybrid LQR \
              controller has gains to design)",
-            scenario.source,
-            scenario.controller.kind()
+            scenario.source(),
+            scenario.controller().kind()
         )));
     };
     let wrap = |error| {
         CliError::from(ScenarioRunError {
-            file: scenario.source.clone(),
+            file: scenario.source().to_owned(),
             error,
         })
     };
-    let robot = Robot::new(scenario.robot).map_err(|e| wrap(e.into()))?;
+    let robot = Robot::new(*scenario.robot()).map_err(|e| wrap(e.into()))?;
     Gains::design(&robot, settings).map_err(wrap)
 }
 
@@ -57,15 +57,15 @@ pub fn design_gains(scenario: &Scenario) -> Result<Gains, CliError> {
 pub fn run(args: &Args) -> Result<(), CliError> {
     let scenario = Scenario::from_toml_path(&args.scenario)?;
     let gains = design_gains(&scenario)?;
-    let text = GainsFile::new(gains, &scenario.source, &scenario.name)
+    let text = GainsFile::new(gains, scenario.source(), scenario.name())
         .to_json()
         .map_err(|e| CliError::runtime(format!("cannot encode the gains: {e}")))?;
     write_atomically(&args.out, text.as_bytes())?;
     let diagonal: Vec<String> = (0..4).map(|i| format!("{:.6}", gains.k[i][i])).collect();
     println!(
         "scenario {} ({}): K diagonal [{}] N m s/rad, feed-forward {}, {} design",
-        scenario.name,
-        scenario.source,
+        scenario.name(),
+        scenario.source(),
         diagonal.join(", "),
         if gains.feedforward { "on" } else { "off" },
         match gains.sample_period {

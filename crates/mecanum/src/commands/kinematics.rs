@@ -118,9 +118,9 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let (robot, label) = match &args.scenario {
         Some(path) => {
             let scenario = Scenario::from_toml_path(path)?;
-            let robot = Robot::new(scenario.robot)
-                .map_err(|e| CliError::input(format!("{}: [robot]: {e}", scenario.source)))?;
-            (robot, format!("the robot of {}", scenario.source))
+            let robot = Robot::new(*scenario.robot())
+                .map_err(|e| CliError::input(format!("{}: [robot]: {e}", scenario.source())))?;
+            (robot, format!("the robot of {}", scenario.source()))
         }
         None => (Robot::paper(), "the paper's robot".to_owned()),
     };

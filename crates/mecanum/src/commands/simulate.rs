@@ -68,7 +68,7 @@ const WHEELS: [&str; 4] = ["front-left", "front-right", "rear-left", "rear-right
 
 /// One warning per wheel whose command was saturated for more than half of the run's time.
 fn saturation_warnings(scenario: &Scenario, metrics: &Metrics) -> Vec<String> {
-    let duration = scenario.simulation.duration;
+    let duration = scenario.simulation().duration;
     (0..4)
         .filter(|&i| metrics.saturated_time[i] > 0.5 * duration)
         .map(|i| {
@@ -76,7 +76,7 @@ fn saturation_warnings(scenario: &Scenario, metrics: &Metrics) -> Vec<String> {
                 "warning: {}: wheel {} ({}) is saturated for {:.1} % of the run ({:.3} s of \
                  {:.3} s): the actuator limits, not the controller, decide the motion; see \
                  `saturation` in summary.json",
-                scenario.source,
+                scenario.source(),
                 i + 1,
                 WHEELS[i],
                 100.0 * metrics.saturated_time[i] / duration,
@@ -89,7 +89,7 @@ fn saturation_warnings(scenario: &Scenario, metrics: &Metrics) -> Vec<String> {
 
 /// Refuses runs whose log would exceed [`MAX_LOGGED_STEPS`] rows.
 fn check_log_size(scenario: &Scenario) -> Result<(), CliError> {
-    let sim = &scenario.simulation;
+    let sim = &scenario.simulation();
     // The simulator shortens the last step to end exactly at the duration.
     let steps = (sim.duration / sim.step).ceil();
     if steps > MAX_LOGGED_STEPS {
@@ -97,7 +97,9 @@ fn check_log_size(scenario: &Scenario) -> Result<(), CliError> {
             "{}: keys `simulation.duration` = {:?}, `simulation.step` = {:?}: expected at most \
              {MAX_LOGGED_STEPS:e} logged steps (duration / step), found {steps:e}; use a \
              longer step or a shorter duration",
-            scenario.source, sim.duration, sim.step
+            scenario.source(),
+            sim.duration,
+            sim.step
         )));
     }
     Ok(())
@@ -105,18 +107,18 @@ fn check_log_size(scenario: &Scenario) -> Result<(), CliError> {
 
 /// The human-readable summary printed after a run.
 fn table(scenario: &Scenario, metrics: &Metrics) -> String {
-    let sim = &scenario.simulation;
+    let sim = &scenario.simulation();
     let row = |label: &str, [x, y, theta]: [f64; 3]| {
         format!("{label:<24}{x:>12.4e}{y:>12.4e}{theta:>12.4e}\n")
     };
     let mut text = format!(
         "scenario {} ({}): {} steps of {} s, {} trajectory, {} controller\n",
-        scenario.name,
-        scenario.source,
+        scenario.name(),
+        scenario.source(),
         metrics.steps,
         sim.step,
-        scenario.trajectory.kind(),
-        scenario.controller.kind()
+        scenario.trajectory().kind(),
+        scenario.controller().kind()
     );
     text.push_str(&format!(
         "{:<24}{:>12}{:>12}{:>12}\n",

@@ -107,10 +107,10 @@ pub fn compare_scenarios(
     comparison.scenarios = scenarios
         .iter()
         .map(|s| ScenarioEntry {
-            name: s.name.clone(),
-            source: s.source.clone(),
-            duration: s.simulation.duration,
-            step: s.simulation.step,
+            name: s.name().to_owned(),
+            source: s.source().to_owned(),
+            duration: s.simulation().duration,
+            step: s.simulation().step,
         })
         .collect();
     Ok(comparison)

@@ -406,10 +406,10 @@ fn horizon_shortens_the_run_and_keeps_the_settling_time_inside() {
         crate::scenario::Scenario::from_toml_str(text, "short.toml", std::path::Path::new("."))
             .expect("scenario");
     let short = with_horizon(&scenario, 1.0).expect("valid horizon");
-    assert_eq!(short.simulation.duration, 1.0);
-    assert_eq!(short.simulation.settling_time, 0.5);
+    assert_eq!(short.simulation().duration, 1.0);
+    assert_eq!(short.simulation().settling_time, 0.5);
     let longer = with_horizon(&scenario, 1.8).expect("valid horizon");
-    assert_eq!(longer.simulation.settling_time, 1.5);
+    assert_eq!(longer.simulation().settling_time, 1.5);
     for bad in [0.0, 0.001, f64::NAN, -1.0] {
         assert!(
             matches!(

@@ -76,7 +76,7 @@ pub fn run_study(
     progress: &(dyn Fn() + Sync),
 ) -> Result<StudyResult, RobustnessError> {
     let setup = StudySetup::new(scenario, study)?;
-    let controller = setup.design(&scenario.source)?;
+    let controller = setup.design(scenario.source())?;
     let period = sample_period(&setup.simulation);
     let every = whole_multiple(study.envelope_interval, period).ok_or_else(|| {
         StudyError::InvalidValue {
@@ -125,7 +125,7 @@ pub fn run_study(
     }
     Ok(StudyResult {
         study: study.clone(),
-        scenario: scenario.name.clone(),
+        scenario: scenario.name().to_owned(),
         simulation: setup.simulation,
         envelope_times: (0..capacity).map(|j| j as f64 * interval).collect(),
         configurations,
@@ -153,7 +153,7 @@ impl RunContext<'_> {
             u32::try_from(run).unwrap_or(u32::MAX),
         );
         let params = perturbed_params(
-            &self.scenario.robot,
+            self.scenario.robot(),
             &configuration.parameters,
             self.study.distribution,
             &mut rng,
@@ -194,8 +194,8 @@ impl RunContext<'_> {
         let result = simulate(
             &plant,
             &mut probe,
-            self.scenario.trajectory.trajectory(),
-            self.scenario.initial,
+            self.scenario.trajectory().trajectory(),
+            *self.scenario.initial(),
             &settings,
             Recording::MetricsOnly,
         );

@@ -91,9 +91,9 @@ pub fn sampled_data_comparison(
     periods: &[f64],
 ) -> Result<SampledDataComparison, RobustnessError> {
     let breakdown = continuous_breakdown_period(scenario)?;
-    let periods = bracketed_periods(periods, breakdown, scenario.simulation.step);
+    let periods = bracketed_periods(periods, breakdown, scenario.simulation().step);
     Ok(SampledDataComparison {
-        scenario: scenario.name.clone(),
+        scenario: scenario.name().to_owned(),
         rows: sampled_data_study(scenario, &periods)?,
         breakdown,
     })

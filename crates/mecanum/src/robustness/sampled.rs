@@ -63,19 +63,19 @@ pub fn sampled_data_study(
     scenario: &Scenario,
     periods: &[f64],
 ) -> Result<Vec<SampledDataRow>, RobustnessError> {
-    let ControllerSpec::HybridLqr(settings) = scenario.controller else {
+    let ControllerSpec::HybridLqr(settings) = *scenario.controller() else {
         return Err(RobustnessError::NotHybridLqr {
-            file: scenario.source.clone(),
-            kind: scenario.controller.kind(),
+            file: scenario.source().to_owned(),
+            kind: scenario.controller().kind(),
         });
     };
-    let robot = Robot::new(scenario.robot).map_err(|e| RobustnessError::Simulation {
-        context: scenario.source.clone(),
+    let robot = Robot::new(*scenario.robot()).map_err(|e| RobustnessError::Simulation {
+        context: scenario.source().to_owned(),
         error: e.into(),
     })?;
-    let context = |period: f64| format!("{}: sample period {period} s", scenario.source);
+    let context = |period: f64| format!("{}: sample period {period} s", scenario.source());
     let (a, b) = wheel_space_design_model(&robot).map_err(|error| RobustnessError::Simulation {
-        context: scenario.source.clone(),
+        context: scenario.source().to_owned(),
         error,
     })?;
     let jobs: Vec<(f64, LqrDesign)> = periods
@@ -97,7 +97,7 @@ pub fn sampled_data_study(
             let settings = HybridLqrSettings { design, ..settings };
             let simulation = SimulationSettings {
                 control_period: Some(period),
-                ..scenario.simulation
+                ..*scenario.simulation()
             };
             simulation.validate().map_err(wrap)?;
             let mut controller = HybridLqr::design(&robot, &settings).map_err(wrap)?;
@@ -106,8 +106,8 @@ pub fn sampled_data_study(
             let result = simulate(
                 &robot,
                 &mut controller,
-                scenario.trajectory.trajectory(),
-                scenario.initial,
+                scenario.trajectory().trajectory(),
+                *scenario.initial(),
                 &simulation,
                 Recording::MetricsOnly,
             );
@@ -145,17 +145,17 @@ pub const BREAKDOWN_SEARCH_LIMIT: f64 = 10.0;
 /// [`RobustnessError::NotHybridLqr`] for an open-loop scenario; [`RobustnessError::Simulation`]
 /// when the robot is rejected or the design fails.
 pub fn continuous_breakdown_period(scenario: &Scenario) -> Result<Option<f64>, RobustnessError> {
-    let ControllerSpec::HybridLqr(settings) = scenario.controller else {
+    let ControllerSpec::HybridLqr(settings) = *scenario.controller() else {
         return Err(RobustnessError::NotHybridLqr {
-            file: scenario.source.clone(),
-            kind: scenario.controller.kind(),
+            file: scenario.source().to_owned(),
+            kind: scenario.controller().kind(),
         });
     };
     let wrap = |error| RobustnessError::Simulation {
-        context: format!("{}: continuous design", scenario.source),
+        context: format!("{}: continuous design", scenario.source()),
         error,
     };
-    let robot = Robot::new(scenario.robot).map_err(|e| wrap(e.into()))?;
+    let robot = Robot::new(*scenario.robot()).map_err(|e| wrap(e.into()))?;
     let settings = HybridLqrSettings {
         design: LqrDesign::Continuous,
         ..settings

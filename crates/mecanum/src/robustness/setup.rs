@@ -30,22 +30,22 @@ impl StudySetup {
     /// or a duration shorter than the settling time); [`RobustnessError::Simulation`] when the
     /// nominal robot is rejected or the controller cannot be designed on it.
     pub fn new(scenario: &Scenario, study: &Study) -> Result<Self, RobustnessError> {
-        let ControllerSpec::HybridLqr(settings) = scenario.controller else {
+        let ControllerSpec::HybridLqr(settings) = *scenario.controller() else {
             return Err(RobustnessError::NotHybridLqr {
-                file: scenario.source.clone(),
-                kind: scenario.controller.kind(),
+                file: scenario.source().to_owned(),
+                kind: scenario.controller().kind(),
             });
         };
         let overrides = study.simulation;
         let simulation = SimulationSettings {
-            duration: overrides.duration.unwrap_or(scenario.simulation.duration),
+            duration: overrides.duration.unwrap_or(scenario.simulation().duration),
             settling_time: overrides
                 .settling_time
-                .unwrap_or(scenario.simulation.settling_time),
+                .unwrap_or(scenario.simulation().settling_time),
             control_period: overrides
                 .control_period
-                .or(scenario.simulation.control_period),
-            ..scenario.simulation
+                .or(scenario.simulation().control_period),
+            ..*scenario.simulation()
         };
         simulation.validate().map_err(|error| match error {
             SimError::InvalidSetting {
@@ -58,7 +58,8 @@ impl StudySetup {
                 value: format!("{value:?}"),
                 expected: format!(
                     "{expected} (with the scenario {}: step = {} s)",
-                    scenario.source, scenario.simulation.step
+                    scenario.source(),
+                    scenario.simulation().step
                 ),
             }),
             other => RobustnessError::Simulation {
@@ -75,8 +76,8 @@ impl StudySetup {
                 ..settings
             },
         };
-        let nominal = Robot::new(scenario.robot).map_err(|e| RobustnessError::Simulation {
-            context: scenario.source.clone(),
+        let nominal = Robot::new(*scenario.robot()).map_err(|e| RobustnessError::Simulation {
+            context: scenario.source().to_owned(),
             error: e.into(),
         })?;
         Ok(Self {

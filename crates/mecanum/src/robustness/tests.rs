@@ -291,7 +291,7 @@ fn discrete_design_is_stable_at_every_period_and_the_continuous_one_breaks_down_
     let breakdown = continuous_breakdown_period(&scenario)
         .expect("design")
         .expect("breaks down below the search limit");
-    let robot = mecanum_model::Robot::new(scenario.robot).expect("robot");
+    let robot = mecanum_model::Robot::new(*scenario.robot()).expect("robot");
     let controller =
         mecanum_sim::HybridLqr::design(&robot, &mecanum_sim::HybridLqrSettings::paper())
             .expect("design");
@@ -352,14 +352,17 @@ fn full_loop_with_feedforward_breaks_down_before_the_inner_loop_does() {
     // continuous design diverges at 90 ms although its inner loop's ρ is still 0.86 — the
     // feed-forward's K_p (q̇_d − q̇) term adds a second velocity feedback (estimate: breakdown
     // at 2 / (max μ + K_p) ≈ 78 ms); at 70 ms it still tracks to round-off.
-    let mut scenario = Scenario::from_toml_path(
+    let fixture = Scenario::from_toml_path(
         &Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/scenarios/paper-circle.toml"),
     )
     .expect("fixture");
     // The fixture is the paper's method; this test is about our feed-forward.
-    if let crate::scenario::ControllerSpec::HybridLqr(settings) = &mut scenario.controller {
-        settings.feedforward = true;
-    }
+    let scenario = fixture
+        .with_hybrid_lqr(mecanum_sim::HybridLqrSettings {
+            feedforward: true,
+            ..*fixture.hybrid_lqr().expect("hybrid")
+        })
+        .expect("feed-forward on");
     let rows = sampled_data_study(&scenario, &[0.07, 0.09]).expect("runs");
     let (at_70, at_90) = (&rows[0].continuous, &rows[1].continuous);
     assert!(

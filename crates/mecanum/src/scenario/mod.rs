@@ -37,22 +37,23 @@
 mod actuator;
 mod blame;
 mod check;
+mod consistency;
 mod controller;
 mod error;
 mod locate;
+mod modify;
 mod raw;
 pub mod report;
 mod robot;
+mod run;
 mod simulation;
 mod trajectory;
 
 use std::path::Path;
 
-use mecanum_model::{Robot, RobotParams};
-use mecanum_sim::{
-    HybridLqr, OpenLoop, PlantState, Recording, SimulationOutput, SimulationSettings, simulate,
-};
-use nalgebra::{Vector3, Vector4};
+use mecanum_model::RobotParams;
+use mecanum_sim::{PlantState, SimulationSettings};
+use nalgebra::Vector3;
 
 pub use controller::{CONTROLLER_KINDS, ControllerSpec, DESIGN_KINDS};
 pub use error::{ScenarioError, ScenarioRunError};
@@ -63,24 +64,22 @@ pub use trajectory::{TRAJECTORY_KINDS, TrajectorySpec};
 use check::{Checker, Range};
 use raw::RawScenario;
 
-/// A validated scenario, ready to run: the plant and the controller's design model are the
-/// same robot.
+/// A validated scenario, ready to run: a robot (the controller's design model, and the plant
+/// unless [`Scenario::run_on`] names another), a desired trajectory, an initial state, a
+/// controller and simulation settings.
+///
+/// The fields are private: a `Scenario` is validated once, when it is read, and every change
+/// goes through a modifier (`with_*`) that validates the result the same way, so a held
+/// `Scenario` is always one a file could have described.
 #[derive(Debug, Clone)]
 pub struct Scenario {
-    /// `name`, or the file name without its extension.
-    pub name: String,
-    /// The file (or source name) the scenario was read from, used in messages.
-    pub source: String,
-    /// `[robot]`: the physical parameters (validated by `Robot::new`).
-    pub robot: RobotParams,
-    /// `[trajectory]`: the desired motion q_d(t).
-    pub trajectory: TrajectorySpec,
-    /// `[initial]`: the plant's state at t = 0.
-    pub initial: PlantState,
-    /// `[controller]`.
-    pub controller: ControllerSpec,
-    /// `[simulation]`, with `[actuator]` as its actuator limits.
-    pub simulation: SimulationSettings,
+    name: String,
+    source: String,
+    robot: RobotParams,
+    trajectory: TrajectorySpec,
+    initial: PlantState,
+    controller: ControllerSpec,
+    simulation: SimulationSettings,
 }
 
 impl Scenario {
@@ -126,18 +125,7 @@ impl Scenario {
         };
         let robot = robot::build(&raw.robot, check)?;
         let trajectory = trajectory::build(&raw.trajectory, check, base_dir)?;
-        let desired = trajectory.trajectory().reference(0.0);
-        // Extreme but finite parameters (a rate of 1e300, say) can overflow the closed form:
-        // that is bad input, to be refused here, not a run that "diverges" at step 0.
-        let finite = |v: &nalgebra::Vector3<f64>| v.iter().all(|x| x.is_finite());
-        if !(finite(&desired.pose) && finite(&desired.velocity) && finite(&desired.acceleration)) {
-            return Err(check.invalid(
-                "trajectory",
-                format!("kind = {:?}", trajectory.kind()),
-                "parameters whose desired pose, velocity and acceleration are finite \
-                 (they overflow at t = 0)",
-            ));
-        }
+        let desired = consistency::check_reference(check, &trajectory)?;
         let pose = check.array_or(
             "initial.pose",
             raw.initial.pose.as_deref(),
@@ -154,7 +142,7 @@ impl Scenario {
             q: Vector3::from(pose),
             q_dot: Vector3::from(velocity),
         };
-        check_initial_state(check, &initial, &desired.pose)?;
+        consistency::check_initial_state(check, &initial, &desired.pose)?;
         // The controller needs the sample period (for a discrete design); `[actuator]` gives the
         // torque limits to the simulation settings: check the simulation table without them
         // first, then attach them and check again.
@@ -162,24 +150,7 @@ impl Scenario {
         let sample_period = unlimited.control_period.unwrap_or(unlimited.step);
         let controller = controller::build(&raw.controller, sample_period, check)?;
         let actuator = actuator::build(raw.actuator.as_ref(), check)?;
-        // A discrete design assumes the zero-order hold that the continuous-time control of the
-        // Dormand–Prince integrator does not have.
-        if let (
-            mecanum_sim::Integrator::DormandPrince(_),
-            ControllerSpec::HybridLqr(mecanum_sim::HybridLqrSettings {
-                design: mecanum_sim::LqrDesign::Discrete { .. },
-                ..
-            }),
-        ) = (unlimited.integrator, controller)
-        {
-            return Err(check.invalid(
-                "controller.design",
-                "\"discrete\"",
-                "\"continuous\" with simulation.integrator = \"dormand-prince\" (its controller \
-                 is evaluated in continuous time, without the zero-order hold a discrete design \
-                 assumes)",
-            ));
-        }
+        consistency::check_integrator_design(check, &unlimited, &controller)?;
         let simulation = SimulationSettings {
             actuator,
             ..unlimited
@@ -200,76 +171,6 @@ impl Scenario {
             simulation,
         })
     }
-
-    /// The same scenario with other diagonals of Q and R (the tuner's decision variables).
-    ///
-    /// The LQR design with the new weights is not tried here (the tuner counts a failed design
-    /// as an infinite cost); [`Scenario::run`] reports it.
-    ///
-    /// # Errors
-    /// [`ScenarioError::InvalidValue`] naming `controller.q[i]` / `controller.r[i]` when an
-    /// entry is not finite, a Q entry is negative or an R entry is not positive, or
-    /// naming `controller.kind` when the scenario's controller is not the hybrid LQR.
-    pub fn with_weights(&self, q: [f64; 4], r: [f64; 4]) -> Result<Scenario, ScenarioError> {
-        let check = Checker { file: &self.source };
-        let ControllerSpec::HybridLqr(settings) = self.controller else {
-            return Err(check.invalid(
-                "controller.kind",
-                format!("{:?}", self.controller.kind()),
-                "\"hybrid-lqr\" (only its Q and R can be changed)",
-            ));
-        };
-        let settings = mecanum_sim::HybridLqrSettings {
-            q: check.array("controller.q", &q, Range::NonNegative)?,
-            r: check.array("controller.r", &r, Range::Positive)?,
-            ..settings
-        };
-        Ok(Scenario {
-            controller: ControllerSpec::HybridLqr(controller::checked_settings(settings, check)?),
-            ..self.clone()
-        })
-    }
-
-    /// Builds the plant, designs the controller on the same robot and simulates.
-    ///
-    /// # Errors
-    /// A [`ScenarioRunError`] wrapping the simulator's error: a failed LQR design, a rejected
-    /// setting, or a divergence ([`ScenarioRunError::is_divergence`]).
-    pub fn run(&self, recording: Recording) -> Result<SimulationOutput, ScenarioRunError> {
-        let wrap = |error| ScenarioRunError {
-            file: self.source.clone(),
-            error,
-        };
-        let plant = Robot::new(self.robot).map_err(|e| wrap(e.into()))?;
-        let trajectory = self.trajectory.trajectory();
-        match &self.controller {
-            ControllerSpec::HybridLqr(settings) => {
-                let mut controller = HybridLqr::design(&plant, settings).map_err(wrap)?;
-                simulate(
-                    &plant,
-                    &mut controller,
-                    trajectory,
-                    self.initial,
-                    &self.simulation,
-                    recording,
-                )
-            }
-            ControllerSpec::OpenLoop(torques) => {
-                let mut controller = OpenLoop {
-                    torques: Vector4::from(*torques),
-                };
-                simulate(
-                    &plant,
-                    &mut controller,
-                    trajectory,
-                    self.initial,
-                    &self.simulation,
-                    recording,
-                )
-            }
-        }
-        .map_err(wrap)
-    }
 }
 
 /// The file name without directories and extension (`fixtures/x/paper-circle.toml` →
@@ -282,40 +183,8 @@ fn default_name(source: &str) -> String {
         .unwrap_or_else(|| source.to_owned())
 }
 
-/// The initial state must be one the simulator can start from: a pose error or a speed beyond
-/// the divergence bounds (`mecanum_sim::divergence`) would be reported as a divergence at step
-/// 0, but it is the file's value that is out of range.
-fn check_initial_state(
-    check: Checker<'_>,
-    initial: &PlantState,
-    desired_pose: &Vector3<f64>,
-) -> Result<(), ScenarioError> {
-    use mecanum_sim::divergence::{MAX_POSITION_ERROR, MAX_SPEED};
-    let error = (desired_pose.xy() - initial.q.xy()).amax();
-    if error > MAX_POSITION_ERROR {
-        return Err(check.invalid(
-            "initial.pose",
-            check::toml_array(&<[f64; 3]>::from(initial.q)),
-            format!(
-                "a start within {MAX_POSITION_ERROR:e} m of the desired position at t = 0 \
-                 ({}, {}) (the simulator stops a run whose position error exceeds that)",
-                check::toml_number(desired_pose[0]),
-                check::toml_number(desired_pose[1])
-            ),
-        ));
-    }
-    if initial.q_dot.amax() > MAX_SPEED {
-        return Err(check.invalid(
-            "initial.velocity",
-            check::toml_array(&<[f64; 3]>::from(initial.q_dot)),
-            format!(
-                "speeds of at most {MAX_SPEED:e} m/s and rad/s (the simulator stops a run \
-                 beyond that)"
-            ),
-        ));
-    }
-    Ok(())
-}
-
 #[cfg(test)]
 mod tests;
+
+#[cfg(test)]
+mod modify_tests;

@@ -2,7 +2,7 @@
 //! (the paper's by default), averaged over the scenarios.
 
 use mecanum_aco::{Bounds, CostError, CostFunction};
-use mecanum_sim::Recording;
+use mecanum_sim::{HybridLqrSettings, Recording};
 
 use super::bounds::{Candidate, parameter_names, search_bounds};
 use super::{Objective, RunMeasures, TuningError};
@@ -77,11 +77,11 @@ impl<'a> ControllerCost<'a> {
         }
         if let Some(scenario) = scenarios
             .iter()
-            .find(|s| !matches!(s.controller, ControllerSpec::HybridLqr(_)))
+            .find(|s| !matches!(s.controller(), ControllerSpec::HybridLqr(_)))
         {
             return Err(TuningError::NotHybridLqr {
-                file: scenario.source.clone(),
-                kind: scenario.controller.kind(),
+                file: scenario.source().to_owned(),
+                kind: scenario.controller().kind(),
             });
         }
         objective.validate()?;
@@ -145,23 +145,26 @@ impl<'a> ControllerCost<'a> {
                 let mut tuned = scenario
                     .with_weights(candidate.q, candidate.r)
                     .map_err(|e| CostError::new(e.to_string()))?;
-                if let (Some(kp), ControllerSpec::HybridLqr(settings)) =
-                    (candidate.kinematic_gain, &mut tuned.controller)
-                {
-                    settings.kinematic_gain = [kp; 3];
-                    settings.validate().map_err(|e| {
+                if let (Some(kp), Some(settings)) = (candidate.kinematic_gain, tuned.hybrid_lqr()) {
+                    let settings = HybridLqrSettings {
+                        kinematic_gain: [kp; 3],
+                        ..*settings
+                    };
+                    let refused = |e: &dyn std::fmt::Display| {
                         CostError::new(format!(
                             "{}: kinematic gain K_p = {kp}: {e}",
-                            scenario.source
+                            scenario.source()
                         ))
-                    })?;
+                    };
+                    settings.validate().map_err(|e| refused(&e))?;
+                    tuned = tuned.with_hybrid_lqr(settings).map_err(|e| refused(&e))?;
                 }
                 let output = tuned
                     .run(Recording::MetricsOnly)
                     .map_err(|e| CostError::new(e.to_string()))?;
                 Ok(RunMeasures::from_metrics(
                     &output.metrics,
-                    tuned.simulation.duration,
+                    tuned.simulation().duration,
                 ))
             })
             .collect()

@@ -138,7 +138,7 @@ pub fn tune(
         .map(|s| {
             s.run(Recording::MetricsOnly)
                 .ok()
-                .map(|o| RunMeasures::from_metrics(&o.metrics, s.simulation.duration))
+                .map(|o| RunMeasures::from_metrics(&o.metrics, s.simulation().duration))
         })
         .collect();
     let baseline_objective = baselines
@@ -151,8 +151,8 @@ pub fn tune(
         .zip(tuned)
         .zip(baselines)
         .map(|((s, tuned), baseline)| ScenarioObjective {
-            name: s.name.clone(),
-            source: s.source.clone(),
+            name: s.name().to_owned(),
+            source: s.source().to_owned(),
             tuned: objective.cost(&tuned),
             baseline: baseline.map(|m| objective.cost(&m)),
             tuned_measures: tuned,
@@ -185,7 +185,7 @@ pub fn tune(
 /// longer than the scenario's `simulation.duration`, shorter than its `simulation.step`, or
 /// the shortened settings are otherwise invalid; the message names the scenario file.
 pub fn with_horizon(scenario: &Scenario, horizon: f64) -> Result<Scenario, TuningError> {
-    let sim = &scenario.simulation;
+    let sim = &scenario.simulation();
     let invalid = |expected: String| TuningError::InvalidSetting {
         name: "horizon",
         value: horizon.to_string(),
@@ -197,25 +197,25 @@ pub fn with_horizon(scenario: &Scenario, horizon: f64) -> Result<Scenario, Tunin
     if horizon > sim.duration {
         return Err(invalid(format!(
             "a time no longer than simulation.duration = {} s of {}",
-            sim.duration, scenario.source
+            sim.duration,
+            scenario.source()
         )));
     }
     if horizon < sim.step {
         return Err(invalid(format!(
             "a time at least simulation.step = {} s of {}",
-            sim.step, scenario.source
+            sim.step,
+            scenario.source()
         )));
     }
-    let mut shortened = scenario.clone();
-    shortened.simulation.duration = horizon;
-    if shortened.simulation.settling_time >= horizon {
-        shortened.simulation.settling_time = 0.5 * horizon;
-    }
-    shortened
-        .simulation
-        .validate()
-        .map_err(|e| invalid(format!("a horizon valid for {}: {e}", scenario.source)))?;
-    Ok(shortened)
+    let settling_time = if sim.settling_time >= horizon {
+        0.5 * horizon
+    } else {
+        sim.settling_time
+    };
+    scenario
+        .with_duration(horizon, settling_time)
+        .map_err(|e| invalid(format!("a horizon valid for {}: {e}", scenario.source())))
 }
 
 #[cfg(test)]

@@ -302,7 +302,7 @@ fn result_reports_per_scenario_objectives_and_the_baseline() {
             .metrics
             .objective;
         assert_eq!(entry.baseline, Some(own));
-        assert_eq!(entry.source, s.source);
+        assert_eq!(entry.source, s.source());
     }
     let baseline = result.baseline_objective.expect("both run");
     assert_eq!(
@@ -564,7 +564,7 @@ fn effort_cost_adds_the_weighted_rms_torque_of_the_run() {
         .map(|s| {
             let m = s.run(Recording::MetricsOnly).expect("runs").metrics;
             assert!(m.effort > 0.0);
-            m.objective + w * (m.effort / s.simulation.duration).sqrt()
+            m.objective + w * (m.effort / s.simulation().duration).sqrt()
         })
         .collect();
     assert_eq!(effort.cost(&x), Ok((each[0] + each[1]) / 2.0));
@@ -579,11 +579,14 @@ fn the_kinematic_gain_is_set_on_the_three_axes() {
     let cost = ControllerCost::with_options(&scenarios, Objective::Paper, true).expect("valid");
     assert_eq!(cost.bounds().dimension(), 9);
     let run_with = |kp: f64| {
-        let mut s = scenarios[0].clone();
-        if let crate::scenario::ControllerSpec::HybridLqr(settings) = &mut s.controller {
-            settings.kinematic_gain = [kp; 3];
-        }
-        s.run(Recording::MetricsOnly)
+        let s = &scenarios[0];
+        let settings = mecanum_sim::HybridLqrSettings {
+            kinematic_gain: [kp; 3],
+            ..*s.hybrid_lqr().expect("hybrid")
+        };
+        s.with_hybrid_lqr(settings)
+            .expect("valid K_p")
+            .run(Recording::MetricsOnly)
             .expect("runs")
             .metrics
             .objective
@@ -660,12 +663,12 @@ fn tuned_kinematic_gain_is_in_bounds_and_beats_the_default_gain() {
 fn with_horizon_sets_the_duration_and_keeps_the_settling_time_inside() {
     let s = rest_circle(); // 1 s, settling at 0.5 s, 2 ms step
     let short = with_horizon(&s, 0.8).expect("valid");
-    assert_eq!(short.simulation.duration, 0.8);
-    assert_eq!(short.simulation.settling_time, 0.5);
+    assert_eq!(short.simulation().duration, 0.8);
+    assert_eq!(short.simulation().settling_time, 0.5);
     let shorter = with_horizon(&s, 0.4).expect("valid");
-    assert_eq!(shorter.simulation.settling_time, 0.2);
+    assert_eq!(shorter.simulation().settling_time, 0.2);
     let same = with_horizon(&s, 1.0).expect("the full duration");
-    assert_eq!(same.simulation, s.simulation);
+    assert_eq!(same.simulation(), s.simulation());
     for (bad, needle) in [
         (1.5, "no longer than simulation.duration = 1 s of rest.toml"),
         (0.001, "at least simulation.step = 0.002 s of rest.toml"),
@@ -696,10 +699,8 @@ fn a_horizon_tunes_exactly_as_the_shortened_scenarios() {
     let manual: Vec<Scenario> = full
         .iter()
         .map(|s| {
-            let mut s = s.clone();
-            s.simulation.duration = horizon;
-            s.simulation.settling_time = s.simulation.settling_time.min(0.1);
-            s
+            s.with_duration(horizon, s.simulation().settling_time.min(0.1))
+                .expect("a valid horizon")
         })
         .collect();
     let without = tune(

@@ -1,0 +1,90 @@
+//! Running a [`Scenario`]: the controller is designed on the scenario's robot and simulated on
+//! a plant, by default the same robot ([`Scenario::run`]), or another one
+//! ([`Scenario::run_on`]: a model mismatch, a perturbed plant).
+
+use mecanum_model::{Robot, RobotParams};
+use mecanum_sim::{
+    Controller, HybridLqr, HybridLqrSettings, OpenLoop, Recording, SimError, SimulationOutput,
+    simulate,
+};
+use nalgebra::Vector4;
+
+use super::{ControllerSpec, Scenario, ScenarioRunError};
+
+impl Scenario {
+    /// Builds the plant, designs the controller on the same robot and simulates.
+    ///
+    /// # Errors
+    /// A [`ScenarioRunError`] wrapping the simulator's error: a failed LQR design, a rejected
+    /// setting, or a divergence ([`ScenarioRunError::is_divergence`]).
+    pub fn run(&self, recording: Recording) -> Result<SimulationOutput, ScenarioRunError> {
+        self.run_on(&self.robot, recording)
+    }
+
+    /// Designs the controller on the scenario's robot and simulates it on `plant` (the
+    /// design model and the plant differ: the paper's model against the physical one, a
+    /// perturbed robot).
+    ///
+    /// # Errors
+    /// As [`Scenario::run`]; also when the model refuses `plant`.
+    pub fn run_on(
+        &self,
+        plant: &RobotParams,
+        recording: Recording,
+    ) -> Result<SimulationOutput, ScenarioRunError> {
+        let plant = Robot::new(*plant).map_err(|e| self.run_error(e.into()))?;
+        match &self.controller {
+            ControllerSpec::HybridLqr(settings) => {
+                let mut controller = self.design(settings)?;
+                self.simulate(&plant, &mut controller, recording)
+            }
+            ControllerSpec::OpenLoop(torques) => {
+                let mut controller = OpenLoop {
+                    torques: Vector4::from(*torques),
+                };
+                self.simulate(&plant, &mut controller, recording)
+            }
+        }
+    }
+
+    /// The hybrid LQR controller with `settings` (the scenario's own, or a study's variant of
+    /// them) designed on the scenario's robot.
+    ///
+    /// # Errors
+    /// A [`ScenarioRunError`] when the robot is refused or the design fails.
+    pub fn design(&self, settings: &HybridLqrSettings) -> Result<HybridLqr, ScenarioRunError> {
+        let robot = Robot::new(self.robot).map_err(|e| self.run_error(e.into()))?;
+        HybridLqr::design(&robot, settings).map_err(|e| self.run_error(e))
+    }
+
+    /// Simulates `controller` (for example the design of [`Scenario::design`] wrapped in noise
+    /// and delay) on `plant`, tracking the scenario's trajectory from its initial state with
+    /// its settings.
+    ///
+    /// # Errors
+    /// A [`ScenarioRunError`] wrapping the simulator's error (a divergence included).
+    pub fn simulate(
+        &self,
+        plant: &Robot,
+        controller: &mut dyn Controller,
+        recording: Recording,
+    ) -> Result<SimulationOutput, ScenarioRunError> {
+        simulate(
+            plant,
+            controller,
+            self.trajectory.trajectory(),
+            self.initial,
+            &self.simulation,
+            recording,
+        )
+        .map_err(|e| self.run_error(e))
+    }
+
+    /// The simulator's `error`, naming this scenario's file.
+    fn run_error(&self, error: SimError) -> ScenarioRunError {
+        ScenarioRunError {
+            file: self.source.clone(),
+            error,
+        }
+    }
+}
