@@ -9,8 +9,8 @@ use std::path::Path;
 
 use anyhow::{Context, Result};
 use mecanum::robustness::{
-    ConfigurationResult, OutputFile, SampledDataComparison, SampledDataRow, Study, StudyResult,
-    Summary, describe, run_study, sampled_data_comparison, sampled_data_files, study_files,
+    ConfigurationResult, OutputFile, Percentiles, SampledDataComparison, SampledDataRow, Study,
+    StudyResult, describe, run_study, sampled_data_comparison, sampled_data_files, study_files,
 };
 use mecanum::scenario::Scenario;
 use serde::Serialize;
@@ -86,13 +86,13 @@ pub(crate) struct ConfigurationRecord {
     /// included), in [0, 1].
     pub(crate) exceeded_share: f64,
     /// The paper's objective over the completed runs.
-    pub(crate) objective: Option<Summary>,
+    pub(crate) objective: Option<Percentiles>,
     /// max(settled max |e_x|, settled max |e_y|), m, over the completed runs.
-    pub(crate) settled_max_position_error: Option<Summary>,
+    pub(crate) settled_max_position_error: Option<Percentiles>,
     /// Settled max |e_θ|, rad, over the completed runs.
-    pub(crate) settled_max_heading_error: Option<Summary>,
+    pub(crate) settled_max_heading_error: Option<Percentiles>,
     /// Peak |τ_i| (after saturation), N m, over the completed runs.
-    pub(crate) peak_torque: Option<Summary>,
+    pub(crate) peak_torque: Option<Percentiles>,
 }
 
 impl ConfigurationRecord {
@@ -172,7 +172,7 @@ pub(crate) fn period_key(period: f64) -> String {
 #[cfg(test)]
 pub(crate) fn sample_record() -> RobustnessRecord {
     use mecanum::robustness::DesignOutcome;
-    let summary = |median: f64, worst: f64| Summary {
+    let summary = |median: f64, worst: f64| Percentiles {
         count: 10,
         p5: median / 2.0,
         p25: median,
@@ -182,7 +182,7 @@ pub(crate) fn sample_record() -> RobustnessRecord {
         worst,
     };
     let configuration =
-        |name: &str, diverged: usize, objective: Option<Summary>| ConfigurationRecord {
+        |name: &str, diverged: usize, objective: Option<Percentiles>| ConfigurationRecord {
             name: name.to_owned(),
             description: "none".to_owned(),
             runs: 10,

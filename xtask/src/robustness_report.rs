@@ -4,14 +4,14 @@
 
 use std::fmt::Write as _;
 
-use mecanum::robustness::{DesignOutcome, Summary};
+use mecanum::robustness::{DesignOutcome, Percentiles};
 
 use crate::report::{cell, sci};
 use crate::results::Results;
 use crate::robustness::{DIRECTORY, RobustnessRecord};
 
 /// "median / p95 / worst" of a summary, or "—" when no run completed.
-fn spread(summary: Option<&Summary>) -> String {
+fn spread(summary: Option<&Percentiles>) -> String {
     summary.map_or_else(
         || "—".to_owned(),
         |s| format!("{} / {} / {}", sci(s.median), sci(s.p95), sci(s.worst)),

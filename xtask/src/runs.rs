@@ -334,17 +334,14 @@ impl Ablation {
                     ..sim
                 })
             }
-            Ablation::Sampled10ms => base
-                .with_control_period(Some(SAMPLED_PERIOD))?
-                .with_hybrid_lqr(HybridLqrSettings {
-                    design: LqrDesign::Discrete {
-                        period: SAMPLED_PERIOD,
-                    },
-                    ..base
-                        .hybrid_lqr()
-                        .copied()
-                        .unwrap_or_else(HybridLqrSettings::paper)
-                }),
+            // The discrete design moves to the new sample period with the control period.
+            Ablation::Sampled10ms => Ablation::hybrid(base, |h| {
+                h.design = LqrDesign::Discrete { period: sim.step };
+            })?
+            .with_simulation(SimulationSettings {
+                control_period: Some(SAMPLED_PERIOD),
+                ..sim
+            }),
             Ablation::KinematicGainLow => Ablation::hybrid(base, |h| h.kinematic_gain = [2.0; 3]),
             Ablation::KinematicGainHigh => Ablation::hybrid(base, |h| h.kinematic_gain = [10.0; 3]),
             Ablation::HeadingFixed => match base.trajectory() {

@@ -93,6 +93,15 @@ pub enum RobustnessError {
         /// What the simulator or the design reported.
         error: SimError,
     },
+    /// A sample period of the sampled-data comparison that the scenario refuses as its control
+    /// period (not a whole multiple of its step, or with the Dormand–Prince integrator).
+    #[error("sample period {period} s: {error}")]
+    SamplePeriod {
+        /// The period, s.
+        period: f64,
+        /// The scenario's refusal, naming its file and key.
+        error: crate::scenario::ScenarioError,
+    },
     /// A perturbed plant that the model rejects (impossible for validated spreads below 1,
     /// reported rather than assumed).
     #[error("configuration `{configuration}`, run {run}: perturbed robot rejected: {error}")]

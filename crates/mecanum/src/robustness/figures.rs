@@ -7,7 +7,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::monte_carlo::StudyResult;
-use super::quantile::Summary;
+use super::quantile::Percentiles;
 use super::statistics::ConfigurationResult;
 
 /// A figure that plotters failed to draw.
@@ -56,7 +56,7 @@ impl BoxPlotMetric {
         }
     }
 
-    fn of(self, r: &ConfigurationResult) -> Option<Summary> {
+    fn of(self, r: &ConfigurationResult) -> Option<Percentiles> {
         match self {
             BoxPlotMetric::Objective => r.objective,
             BoxPlotMetric::SettledPositionError => r.settled_max_position_error,
@@ -212,7 +212,7 @@ fn draw_boxes(
     result: &StudyResult,
     metric: BoxPlotMetric,
 ) -> Result<(), String> {
-    let summaries: Vec<Option<Summary>> =
+    let summaries: Vec<Option<Percentiles>> =
         result.configurations.iter().map(|r| metric.of(r)).collect();
     let (lo, hi) = decades(summaries.iter().flatten().flat_map(|s| [s.p5, s.worst]));
     let clip = |v: f64| v.clamp(lo, hi);

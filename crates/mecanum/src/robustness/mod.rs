@@ -13,7 +13,7 @@
 //! Run r of configuration c draws from its own ChaCha8 stream keyed by (seed, c, r)
 //! ([`run_stream`]); runs are evaluated in parallel and collected in run order, so the results
 //! are bit-identical for any thread count. Per configuration, [`ConfigurationResult`] gives
-//! the nearest-rank median, 95th percentile and worst case ([`Summary`]) of the paper's
+//! the nearest-rank median, 95th percentile and worst case ([`Percentiles`]) of the paper's
 //! objective, the maximum errors and the peak torque, the shares of diverged runs and of runs
 //! beyond an error bound, and the error envelope over time ([`Envelope`]).
 //!
@@ -52,6 +52,7 @@ mod controller;
 mod error;
 mod figures;
 mod monte_carlo;
+mod outcome;
 mod outputs;
 mod perturb;
 mod probe;
@@ -68,14 +69,15 @@ mod study_file;
 pub use controller::{DelayTooLong, PerturbedController};
 pub use error::{RobustnessError, StudyError};
 pub use figures::{BoxPlotMetric, FigureError, box_plot_svg, envelope_svg};
-pub use monte_carlo::{Divergence, RunMetrics, RunOutcome, StudyResult, run_study};
+pub use monte_carlo::{StudyResult, run_study};
+pub use outcome::{Divergence, MonteCarloRun, RunMetrics};
 pub use outputs::{
     OutputError, OutputFile, SampledDataComparison, sampled_data_comparison, sampled_data_files,
     study_files,
 };
 pub use perturb::perturbed_params;
 pub use probe::EnvelopeProbe;
-pub use quantile::{Summary, nearest_rank};
+pub use quantile::{Percentiles, nearest_rank};
 pub use random::{StandardNormal, run_stream};
 pub use report::{describe, envelope_csv, study_json, study_markdown};
 pub use sampled::{

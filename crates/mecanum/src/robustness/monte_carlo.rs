@@ -4,11 +4,12 @@
 //! collected in run order, so the results are identical for any thread count.
 
 use mecanum_model::Robot;
-use mecanum_sim::{ActuatorLimits, HybridLqr, Recording, SimError, SimulationSettings, simulate};
+use mecanum_sim::{ActuatorLimits, HybridLqr, Recording, SimulationSettings};
 use rayon::prelude::*;
 
 use super::controller::PerturbedController;
 use super::error::{RobustnessError, StudyError};
+use super::outcome::{MonteCarloRun, finished};
 use super::perturb::perturbed_params;
 use super::probe::EnvelopeProbe;
 use super::random::run_stream;
@@ -16,39 +17,6 @@ use super::setup::{StudySetup, sample_period, whole_multiple};
 use super::statistics::ConfigurationResult;
 use super::study::{Configuration, Study};
 use crate::scenario::Scenario;
-
-/// Where and why a run diverged ([`SimError::Diverged`]).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Divergence {
-    /// Simulated time, s.
-    pub time: f64,
-    /// The quantity that left its bounds, e.g. `x_dot`.
-    pub quantity: &'static str,
-}
-
-/// The figures of merit of one run.
-#[derive(Debug, Clone, PartialEq)]
-pub struct RunOutcome {
-    /// The metrics of a completed run (`None` if it diverged).
-    pub completed: Option<RunMetrics>,
-    /// Why it stopped early, if it did.
-    pub divergence: Option<Divergence>,
-    /// |(e_x, e_y)| (m) on the envelope grid, up to the divergence if any.
-    pub envelope: Vec<f64>,
-}
-
-/// The metrics of a completed run (see `mecanum_sim::Metrics`).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RunMetrics {
-    /// The paper's objective √(1/N Σ ‖e‖²).
-    pub objective: f64,
-    /// max |e| per axis (x m, y m, θ rad) over the run.
-    pub max_abs_error: [f64; 3],
-    /// max |e| per axis after the settling time.
-    pub settled_max_abs_error: [f64; 3],
-    /// max |τ_i| over wheels and steps (after saturation), N m.
-    pub peak_torque: f64,
-}
 
 /// The results of a study.
 #[derive(Debug, Clone)]
@@ -76,8 +44,8 @@ pub fn run_study(
     progress: &(dyn Fn() + Sync),
 ) -> Result<StudyResult, RobustnessError> {
     let setup = StudySetup::new(scenario, study)?;
-    let controller = setup.design(scenario.source())?;
-    let period = sample_period(&setup.simulation);
+    let controller = setup.design()?;
+    let period = sample_period(setup.simulation());
     let every = whole_multiple(study.envelope_interval, period).ok_or_else(|| {
         StudyError::InvalidValue {
             file: study.source.clone(),
@@ -89,19 +57,26 @@ pub fn run_study(
     let interval = every as f64 * period;
     // Samples at j·interval for j·interval ≤ duration (the controller is called at t = 0 and
     // then every period; the last call is at or before the end).
-    let capacity = (setup.simulation.duration / interval * (1.0 + 1e-9)).floor() as usize + 1;
+    let capacity = (setup.simulation().duration / interval * (1.0 + 1e-9)).floor() as usize + 1;
     let jobs: Vec<(usize, usize)> = (0..study.configurations.len())
         .flat_map(|c| (0..study.runs).map(move |r| (c, r)))
         .collect();
+    // One scenario per configuration, its torque limit validated once for all its runs.
+    let scenarios = study
+        .configurations
+        .iter()
+        .enumerate()
+        .map(|(index, configuration)| configuration_scenario(&setup, study, index, configuration))
+        .collect::<Result<Vec<_>, _>>()?;
     let context = RunContext {
-        scenario,
+        scenarios: &scenarios,
         study,
         setup: &setup,
         controller: &controller,
         every,
         capacity,
     };
-    let outcomes: Vec<Result<RunOutcome, RobustnessError>> = jobs
+    let outcomes: Vec<Result<MonteCarloRun, RobustnessError>> = jobs
         .par_iter()
         .map(|&(c, r)| {
             let outcome = context.run(c, r);
@@ -112,7 +87,7 @@ pub fn run_study(
     let mut outcomes = outcomes.into_iter();
     let mut configurations = Vec::with_capacity(study.configurations.len());
     for configuration in &study.configurations {
-        let runs: Vec<RunOutcome> = outcomes
+        let runs: Vec<MonteCarloRun> = outcomes
             .by_ref()
             .take(study.runs)
             .collect::<Result<_, _>>()?;
@@ -126,7 +101,7 @@ pub fn run_study(
     Ok(StudyResult {
         study: study.clone(),
         scenario: scenario.name().to_owned(),
-        simulation: setup.simulation,
+        simulation: *setup.simulation(),
         envelope_times: (0..capacity).map(|j| j as f64 * interval).collect(),
         configurations,
     })
@@ -134,7 +109,8 @@ pub fn run_study(
 
 /// Everything a run needs, shared by reference across threads.
 struct RunContext<'a> {
-    scenario: &'a Scenario,
+    /// Per configuration: the study's scenario with its torque limit.
+    scenarios: &'a [Scenario],
     study: &'a Study,
     setup: &'a StudySetup,
     controller: &'a HybridLqr,
@@ -144,7 +120,7 @@ struct RunContext<'a> {
 
 impl RunContext<'_> {
     /// Run `run` of configuration `index`.
-    fn run(&self, index: usize, run: usize) -> Result<RunOutcome, RobustnessError> {
+    fn run(&self, index: usize, run: usize) -> Result<MonteCarloRun, RobustnessError> {
         let configuration: &Configuration = &self.study.configurations[index];
         // Indices fit: at most MAX_RUNS runs, and a study file cannot hold 2³² tables.
         let mut rng = run_stream(
@@ -152,8 +128,9 @@ impl RunContext<'_> {
             u32::try_from(index).unwrap_or(u32::MAX),
             u32::try_from(run).unwrap_or(u32::MAX),
         );
+        let scenario = &self.scenarios[index];
         let params = perturbed_params(
-            self.scenario.robot(),
+            scenario.robot(),
             &configuration.parameters,
             self.study.distribution,
             &mut rng,
@@ -178,51 +155,59 @@ impl RunContext<'_> {
             expected: e.to_string(),
         })?;
         let mut probe = EnvelopeProbe::new(perturbed, self.every, self.capacity);
-        let settings = SimulationSettings {
-            // The configuration's torque limit replaces the scenario's `actuator.max_torque`
-            // (keeping its torque-speed line and desaturation), or is a plain clamp.
-            actuator: match (configuration.torque_limit, self.setup.simulation.actuator) {
-                (Some(limit), Some(actuator)) => Some(ActuatorLimits {
-                    max_torque: limit,
-                    ..actuator
-                }),
-                (Some(limit), None) => Some(ActuatorLimits::clamp(limit)),
-                (None, actuator) => actuator,
-            },
-            ..self.setup.simulation
-        };
-        let result = simulate(
-            &plant,
-            &mut probe,
-            self.scenario.trajectory().trajectory(),
-            *self.scenario.initial(),
-            &settings,
-            Recording::MetricsOnly,
-        );
+        let result = scenario.simulate(&plant, &mut probe, Recording::MetricsOnly);
         let envelope = probe.into_samples();
-        match result {
-            Ok(output) => {
-                let m = output.metrics;
-                Ok(RunOutcome {
-                    completed: Some(RunMetrics {
-                        objective: m.objective,
-                        max_abs_error: m.max_abs_error,
-                        settled_max_abs_error: m.settled_max_abs_error,
-                        peak_torque: m.torque_max.abs().max(m.torque_min.abs()),
-                    }),
-                    divergence: None,
-                    envelope,
-                })
-            }
-            Err(SimError::Diverged { time, quantity, .. }) => Ok(RunOutcome {
-                completed: None,
-                divergence: Some(Divergence { time, quantity }),
+        match finished(result) {
+            Ok(Ok(metrics)) => Ok(MonteCarloRun {
+                completed: Some(metrics),
+                divergence: None,
                 envelope,
             }),
-            Err(error) => Err(RobustnessError::Simulation {
+            Ok(Err(divergence)) => Ok(MonteCarloRun {
+                completed: None,
+                divergence: Some(divergence),
+                envelope,
+            }),
+            Err(e) => Err(RobustnessError::Simulation {
                 context: format!("configuration `{}`, run {run}", configuration.name),
-                error,
+                error: e.error,
             }),
         }
     }
+}
+
+/// The study's scenario for `configuration`: its torque limit replaces the scenario's
+/// `actuator.max_torque` (keeping its torque-speed line and desaturation), or is a plain clamp.
+fn configuration_scenario(
+    setup: &StudySetup,
+    study: &Study,
+    index: usize,
+    configuration: &Configuration,
+) -> Result<Scenario, RobustnessError> {
+    let Some(limit) = configuration.torque_limit else {
+        return Ok(setup.scenario.clone());
+    };
+    let simulation = setup.simulation();
+    let actuator = match simulation.actuator {
+        Some(actuator) => ActuatorLimits {
+            max_torque: limit,
+            ..actuator
+        },
+        None => ActuatorLimits::clamp(limit),
+    };
+    setup
+        .scenario
+        .with_simulation(SimulationSettings {
+            actuator: Some(actuator),
+            ..*simulation
+        })
+        .map_err(|e| {
+            StudyError::InvalidValue {
+                file: study.source.clone(),
+                key: format!("configuration[{index}].torque_limit"),
+                value: format!("{limit:?}"),
+                expected: format!("a limit the scenario accepts: {e}"),
+            }
+            .into()
+        })
 }

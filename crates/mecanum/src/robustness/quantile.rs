@@ -26,7 +26,7 @@ pub(super) fn sorted(mut values: Vec<f64>) -> Vec<f64> {
 /// The distribution of one figure of merit over the completed runs of a configuration
 /// (nearest-rank percentiles).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct Summary {
+pub struct Percentiles {
     /// Number of values (completed runs).
     pub count: usize,
     /// 5th percentile.
@@ -43,11 +43,11 @@ pub struct Summary {
     pub worst: f64,
 }
 
-impl Summary {
+impl Percentiles {
     /// The summary of `values`, or `None` when there are none.
-    pub fn of(values: Vec<f64>) -> Option<Summary> {
+    pub fn of(values: Vec<f64>) -> Option<Percentiles> {
         let s = sorted(values);
-        Some(Summary {
+        Some(Percentiles {
             count: s.len(),
             p5: nearest_rank(&s, 5)?,
             p25: nearest_rank(&s, 25)?,
@@ -87,8 +87,8 @@ mod tests {
 
     #[test]
     fn summary_sorts_its_input() {
-        let s = Summary::of(vec![3.0, 1.0, 2.0]).expect("non-empty");
+        let s = Percentiles::of(vec![3.0, 1.0, 2.0]).expect("non-empty");
         assert_eq!((s.count, s.p5, s.median, s.worst), (3, 1.0, 2.0, 3.0));
-        assert!(Summary::of(Vec::new()).is_none());
+        assert!(Percentiles::of(Vec::new()).is_none());
     }
 }

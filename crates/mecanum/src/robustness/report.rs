@@ -5,7 +5,7 @@
 use serde_json::{Value, json};
 
 use super::monte_carlo::StudyResult;
-use super::quantile::Summary;
+use super::quantile::Percentiles;
 use super::statistics::ConfigurationResult;
 use super::study::Configuration;
 
@@ -54,7 +54,7 @@ pub fn study_json(result: &StudyResult) -> Result<String, serde_json::Error> {
 
 fn configuration_json(result: &ConfigurationResult) -> Value {
     let c = &result.configuration;
-    let axes = |s: &[Option<Summary>; 3]| json!({ "x": s[0], "y": s[1], "theta": s[2] });
+    let axes = |s: &[Option<Percentiles>; 3]| json!({ "x": s[0], "y": s[1], "theta": s[2] });
     let spreads: serde_json::Map<String, Value> = c
         .parameters
         .entries()
@@ -171,7 +171,7 @@ fn sci(value: Option<f64>) -> String {
 }
 
 /// "median / p95 / worst" of a summary, each with `format`.
-fn triple(summary: Option<Summary>, format: fn(Option<f64>) -> String) -> String {
+fn triple(summary: Option<Percentiles>, format: fn(Option<f64>) -> String) -> String {
     match summary {
         None => "—".to_owned(),
         Some(s) => format!(

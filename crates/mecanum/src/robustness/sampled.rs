@@ -11,7 +11,7 @@
 use faer::MatRef;
 use mecanum_model::Robot;
 use mecanum_sim::{
-    HybridLqr, HybridLqrSettings, LqrDesign, Recording, SimError, SimulationSettings, simulate,
+    HybridLqr, HybridLqrSettings, LqrDesign, Recording, SimError, SimulationSettings,
     wheel_space_design_model,
 };
 use nalgebra::Matrix4;
@@ -19,7 +19,8 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use super::error::RobustnessError;
-use crate::scenario::{ControllerSpec, Scenario};
+use super::outcome::finished;
+use crate::scenario::{Scenario, ScenarioRunError};
 
 /// The outcome of one design at one sample period.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -63,12 +64,7 @@ pub fn sampled_data_study(
     scenario: &Scenario,
     periods: &[f64],
 ) -> Result<Vec<SampledDataRow>, RobustnessError> {
-    let ControllerSpec::HybridLqr(settings) = *scenario.controller() else {
-        return Err(RobustnessError::NotHybridLqr {
-            file: scenario.source().to_owned(),
-            kind: scenario.controller().kind(),
-        });
-    };
+    let settings = hybrid_settings(scenario)?;
     let robot = Robot::new(*scenario.robot()).map_err(|e| RobustnessError::Simulation {
         context: scenario.source().to_owned(),
         error: e.into(),
@@ -94,24 +90,18 @@ pub fn sampled_data_study(
                 context: context(period),
                 error,
             };
+            let sampled = scenario
+                .with_simulation(SimulationSettings {
+                    control_period: Some(period),
+                    ..*scenario.simulation()
+                })
+                .map_err(|error| RobustnessError::SamplePeriod { period, error })?;
             let settings = HybridLqrSettings { design, ..settings };
-            let simulation = SimulationSettings {
-                control_period: Some(period),
-                ..*scenario.simulation()
-            };
-            simulation.validate().map_err(wrap)?;
-            let mut controller = HybridLqr::design(&robot, &settings).map_err(wrap)?;
+            let mut controller = sampled.design(&settings).map_err(|e| wrap(e.error))?;
             let spectral_radius =
                 inner_loop_spectral_radius(&a, &b, controller.gain(), period).map_err(wrap)?;
-            let result = simulate(
-                &robot,
-                &mut controller,
-                scenario.trajectory().trajectory(),
-                *scenario.initial(),
-                &simulation,
-                Recording::MetricsOnly,
-            );
-            outcome(spectral_radius, result).map_err(wrap)
+            let result = sampled.simulate(&robot, &mut controller, Recording::MetricsOnly);
+            outcome(spectral_radius, result).map_err(|e| wrap(e.error))
         })
         .collect();
     let mut outcomes = outcomes.into_iter();
@@ -145,12 +135,7 @@ pub const BREAKDOWN_SEARCH_LIMIT: f64 = 10.0;
 /// [`RobustnessError::NotHybridLqr`] for an open-loop scenario; [`RobustnessError::Simulation`]
 /// when the robot is rejected or the design fails.
 pub fn continuous_breakdown_period(scenario: &Scenario) -> Result<Option<f64>, RobustnessError> {
-    let ControllerSpec::HybridLqr(settings) = *scenario.controller() else {
-        return Err(RobustnessError::NotHybridLqr {
-            file: scenario.source().to_owned(),
-            kind: scenario.controller().kind(),
-        });
-    };
+    let settings = hybrid_settings(scenario)?;
     let wrap = |error| RobustnessError::Simulation {
         context: format!("{}: continuous design", scenario.source()),
         error,
@@ -210,35 +195,42 @@ pub fn inner_loop_spectral_radius(
         .fold(0.0, f64::max))
 }
 
+/// The scenario's hybrid-LQR settings, the only controller these studies sample.
+fn hybrid_settings(scenario: &Scenario) -> Result<HybridLqrSettings, RobustnessError> {
+    scenario
+        .hybrid_lqr()
+        .copied()
+        .ok_or_else(|| RobustnessError::NotHybridLqr {
+            file: scenario.source().to_owned(),
+            kind: scenario.controller().kind(),
+        })
+}
+
 /// The figures of a run (a divergence is an outcome, any other error is passed on).
 fn outcome(
     spectral_radius: f64,
-    result: Result<mecanum_sim::SimulationOutput, SimError>,
-) -> Result<DesignOutcome, SimError> {
-    match result {
-        Ok(output) => {
-            let m = output.metrics;
-            Ok(DesignOutcome {
-                spectral_radius,
-                objective: Some(m.objective),
-                settled_max_position_error: Some(
-                    m.settled_max_abs_error[0].max(m.settled_max_abs_error[1]),
-                ),
-                settled_max_heading_error: Some(m.settled_max_abs_error[2]),
-                peak_torque: Some(m.torque_max.abs().max(m.torque_min.abs())),
-                diverged_at: None,
-                diverged_quantity: None,
-            })
-        }
-        Err(SimError::Diverged { time, quantity, .. }) => Ok(DesignOutcome {
+    result: Result<mecanum_sim::SimulationOutput, ScenarioRunError>,
+) -> Result<DesignOutcome, ScenarioRunError> {
+    Ok(match finished(result)? {
+        Ok(m) => DesignOutcome {
+            spectral_radius,
+            objective: Some(m.objective),
+            settled_max_position_error: Some(
+                m.settled_max_abs_error[0].max(m.settled_max_abs_error[1]),
+            ),
+            settled_max_heading_error: Some(m.settled_max_abs_error[2]),
+            peak_torque: Some(m.peak_torque),
+            diverged_at: None,
+            diverged_quantity: None,
+        },
+        Err(divergence) => DesignOutcome {
             spectral_radius,
             objective: None,
             settled_max_position_error: None,
             settled_max_heading_error: None,
             peak_torque: None,
-            diverged_at: Some(time),
-            diverged_quantity: Some(quantity),
-        }),
-        Err(error) => Err(error),
-    }
+            diverged_at: Some(divergence.time),
+            diverged_quantity: Some(divergence.quantity),
+        },
+    })
 }

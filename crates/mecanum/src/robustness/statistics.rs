@@ -1,8 +1,8 @@
 //! Per-configuration statistics of a study: distributions of the figures of merit over the
 //! completed runs, the shares of diverged and out-of-bound runs, and the error envelope.
 
-use super::monte_carlo::{Divergence, RunOutcome};
-use super::quantile::{Summary, nearest_rank, sorted};
+use super::outcome::{Divergence, MonteCarloRun, RunMetrics};
+use super::quantile::{Percentiles, nearest_rank, sorted};
 use super::study::Configuration;
 
 /// The error envelope of a configuration: nearest-rank percentiles over all runs of the position
@@ -34,15 +34,15 @@ pub struct ConfigurationResult {
     /// The earliest divergence (run index within the configuration, where and why), if any.
     pub first_divergence: Option<(usize, Divergence)>,
     /// The paper's objective over the completed runs.
-    pub objective: Option<Summary>,
+    pub objective: Option<Percentiles>,
     /// max |e_x| (m), |e_y| (m), |e_θ| (rad) over each whole run.
-    pub max_abs_error: [Option<Summary>; 3],
+    pub max_abs_error: [Option<Percentiles>; 3],
     /// max |e_x|, |e_y|, |e_θ| after the settling time.
-    pub settled_max_abs_error: [Option<Summary>; 3],
+    pub settled_max_abs_error: [Option<Percentiles>; 3],
     /// max(settled max |e_x|, settled max |e_y|), m: the quantity compared with the error bound.
-    pub settled_max_position_error: Option<Summary>,
+    pub settled_max_position_error: Option<Percentiles>,
     /// Peak |τ_i| over wheels and steps, N m (after saturation).
-    pub peak_torque: Option<Summary>,
+    pub peak_torque: Option<Percentiles>,
     /// The error envelope over time.
     pub envelope: Envelope,
 }
@@ -51,17 +51,14 @@ impl ConfigurationResult {
     /// The statistics of `runs` (in run order); `grid_len` is the length of the envelope grid.
     pub fn new(
         configuration: Configuration,
-        runs: &[RunOutcome],
+        runs: &[MonteCarloRun],
         error_bound: f64,
         grid_len: usize,
     ) -> Self {
         let completed: Vec<_> = runs.iter().filter_map(|r| r.completed).collect();
-        let summary = |f: &dyn Fn(&super::monte_carlo::RunMetrics) -> f64| {
-            Summary::of(completed.iter().map(f).collect())
-        };
-        let position = |m: &super::monte_carlo::RunMetrics| {
-            m.settled_max_abs_error[0].max(m.settled_max_abs_error[1])
-        };
+        let summary =
+            |f: &dyn Fn(&RunMetrics) -> f64| Percentiles::of(completed.iter().map(f).collect());
+        let position = |m: &RunMetrics| m.settled_max_abs_error[0].max(m.settled_max_abs_error[1]);
         let diverged = runs.len() - completed.len();
         let exceeded = diverged
             + completed
@@ -109,7 +106,7 @@ fn share(count: usize, total: usize) -> f64 {
 }
 
 /// Percentiles over runs at each grid index, missing samples (after a divergence) as +∞.
-fn envelope(runs: &[RunOutcome], grid_len: usize) -> Envelope {
+fn envelope(runs: &[MonteCarloRun], grid_len: usize) -> Envelope {
     let mut out = Envelope {
         p5: Vec::with_capacity(grid_len),
         median: Vec::with_capacity(grid_len),
@@ -132,10 +129,10 @@ fn envelope(runs: &[RunOutcome], grid_len: usize) -> Envelope {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::robustness::monte_carlo::RunMetrics;
+    use crate::robustness::outcome::RunMetrics;
 
-    fn completed(objective: f64, settled_y: f64, envelope: Vec<f64>) -> RunOutcome {
-        RunOutcome {
+    fn completed(objective: f64, settled_y: f64, envelope: Vec<f64>) -> MonteCarloRun {
+        MonteCarloRun {
             completed: Some(RunMetrics {
                 objective,
                 max_abs_error: [0.1, 0.2, 0.3],
@@ -149,10 +146,10 @@ mod tests {
 
     #[test]
     fn shares_summaries_and_envelope() {
-        let mut runs: Vec<RunOutcome> = (1..=19)
+        let mut runs: Vec<MonteCarloRun> = (1..=19)
             .map(|i| completed(f64::from(i), 0.01 * f64::from(i), vec![f64::from(i); 3]))
             .collect();
-        runs.push(RunOutcome {
+        runs.push(MonteCarloRun {
             completed: None,
             divergence: Some(Divergence {
                 time: 0.5,
@@ -188,7 +185,7 @@ mod tests {
 
     #[test]
     fn all_diverged_has_no_summaries() {
-        let runs = vec![RunOutcome {
+        let runs = vec![MonteCarloRun {
             completed: None,
             divergence: Some(Divergence {
                 time: 1.0,

@@ -130,18 +130,27 @@ impl Scenario {
         self.changed(|s| s.initial = initial)
     }
 
-    /// The same scenario with other simulation settings (actuator limits included).
+    /// The same scenario with other simulation settings (actuator limits included); a
+    /// discrete design moves to the new sample period (the control period, or the step), as
+    /// a file's `design = "discrete"` would.
     ///
     /// # Errors
     /// [`ScenarioError::InvalidValue`] naming the `simulation.*` or `actuator.*` key the
     /// simulator refuses, `simulation.settling_time` when it is not below the duration, or
-    /// `controller.design` when a discrete design no longer matches the sample period or
-    /// meets the Dormand–Prince integrator.
+    /// `controller.design` for a discrete design with the Dormand–Prince integrator.
     pub fn with_simulation(
         &self,
         simulation: SimulationSettings,
     ) -> Result<Scenario, ScenarioError> {
-        self.changed(|s| s.simulation = simulation)
+        let period = simulation.control_period.unwrap_or(simulation.step);
+        self.changed(|s| {
+            s.simulation = simulation;
+            if let ControllerSpec::HybridLqr(settings) = &mut s.controller
+                && let LqrDesign::Discrete { .. } = settings.design
+            {
+                settings.design = LqrDesign::Discrete { period };
+            }
+        })
     }
 
     /// The same scenario over another duration, with another start of the settled-metrics
@@ -158,31 +167,6 @@ impl Scenario {
             duration,
             settling_time,
             ..self.simulation
-        })
-    }
-
-    /// The same scenario with the controller sampled every `control_period` (`None`: every
-    /// step); a discrete design moves to the new sample period, as a file's `design =
-    /// "discrete"` would.
-    ///
-    /// # Errors
-    /// As [`Scenario::with_simulation`].
-    pub fn with_control_period(
-        &self,
-        control_period: Option<f64>,
-    ) -> Result<Scenario, ScenarioError> {
-        let simulation = SimulationSettings {
-            control_period,
-            ..self.simulation
-        };
-        let period = control_period.unwrap_or(simulation.step);
-        self.changed(|s| {
-            s.simulation = simulation;
-            if let ControllerSpec::HybridLqr(settings) = &mut s.controller
-                && let LqrDesign::Discrete { .. } = settings.design
-            {
-                settings.design = LqrDesign::Discrete { period };
-            }
         })
     }
 

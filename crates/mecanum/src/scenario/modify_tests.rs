@@ -73,7 +73,10 @@ fn simulation_modifiers_validate_like_a_file() {
         "{error}"
     );
     let error = s
-        .with_control_period(Some(0.0025))
+        .with_simulation(SimulationSettings {
+            control_period: Some(0.0025),
+            ..*s.simulation()
+        })
         .expect_err("not a multiple of the step");
     assert!(
         error
@@ -94,7 +97,10 @@ fn a_discrete_design_follows_the_sample_period_and_refuses_dormand_prince() {
         .with_hybrid_lqr(discrete)
         .expect("the step is the sample period");
     let sampled = d
-        .with_control_period(Some(0.01))
+        .with_simulation(SimulationSettings {
+            control_period: Some(0.01),
+            ..*d.simulation()
+        })
         .expect("a multiple of the step");
     assert_eq!(
         sampled.hybrid_lqr().map(|h| h.design),
