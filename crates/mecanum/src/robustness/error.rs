@@ -4,6 +4,7 @@
 use mecanum_sim::SimError;
 
 use crate::CliError;
+use crate::scenario::ScenarioError;
 
 /// A study file that cannot be read, parsed or validated. Always bad input (exit status 2).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -48,6 +49,21 @@ pub enum StudyError {
         /// What the key accepts.
         expected: String,
     },
+    /// Valid TOML of the wrong shape (for example `parameters = true`), located by the
+    /// scenario layer's TOML locator.
+    #[error("{file}: line {line}, column {column}: key `{key}`: {message}")]
+    Schema {
+        /// The study file.
+        file: String,
+        /// Key path of the offending entry.
+        key: String,
+        /// 1-based line of the error.
+        line: usize,
+        /// 1-based column of the error.
+        column: usize,
+        /// What was wrong and what was expected.
+        message: String,
+    },
     /// A key the study requires but the file omits.
     #[error("{file}: key `{key}` is missing: expected {expected}")]
     Missing {
@@ -58,6 +74,112 @@ pub enum StudyError {
         /// What the key must hold.
         expected: String,
     },
+}
+
+/// The study file is read by the scenario layer's reader machinery (locator, checker); its
+/// errors keep the study file's message forms (`invalid TOML: line …`, `unknown key … (accepted
+/// here: …)`).
+impl From<ScenarioError> for StudyError {
+    fn from(error: ScenarioError) -> Self {
+        match error {
+            ScenarioError::Read { file, message } => StudyError::Read { file, message },
+            ScenarioError::Syntax {
+                file,
+                line,
+                column,
+                message,
+            } => StudyError::Syntax {
+                file,
+                message: format!("line {line}, column {column}: {message}"),
+            },
+            ScenarioError::UnknownKey {
+                file,
+                key,
+                line,
+                column,
+                message,
+            } => StudyError::UnknownKey {
+                file,
+                key,
+                accepted: accepted_keys(&message)
+                    .map(|keys| format!("{keys}; line {line}, column {column}"))
+                    .unwrap_or_else(|| format!("line {line}, column {column}: {message}")),
+            },
+            ScenarioError::Schema {
+                file,
+                key,
+                line,
+                column,
+                message,
+            } => StudyError::Schema {
+                file,
+                key,
+                line,
+                column,
+                message,
+            },
+            ScenarioError::InvalidValue {
+                file,
+                key,
+                value,
+                expected,
+            } => StudyError::InvalidValue {
+                file,
+                key,
+                value,
+                expected,
+            },
+            ScenarioError::Missing {
+                file,
+                key,
+                expected,
+            } => StudyError::Missing {
+                file,
+                key,
+                expected,
+            },
+            ScenarioError::WrongLength {
+                file,
+                key,
+                found,
+                expected,
+            } => StudyError::InvalidValue {
+                file,
+                key,
+                value: format!("(an array of {found})"),
+                expected: format!("an array of {expected}"),
+            },
+            // Not produced by the study reader (no kinds, moved keys or CSV files); kept whole,
+            // with its file and key, should that change.
+            ref other @ (ScenarioError::KeyNotForKind {
+                ref file, ref key, ..
+            }
+            | ScenarioError::Moved {
+                ref file, ref key, ..
+            }) => StudyError::InvalidValue {
+                file: file.clone(),
+                key: key.clone(),
+                value: "(as written)".to_owned(),
+                expected: other.to_string(),
+            },
+            ScenarioError::Waypoints { file, csv, message } => StudyError::InvalidValue {
+                file,
+                key: "trajectory.file".to_owned(),
+                value: format!("{csv:?}"),
+                expected: message,
+            },
+        }
+    }
+}
+
+/// `a, b, c` from serde's "unknown field `x`, expected one of `a`, `b`, `c`" (or "expected
+/// `a`" for a single key).
+fn accepted_keys(message: &str) -> Option<String> {
+    let list = message
+        .split_once("expected one of ")
+        .or_else(|| message.split_once("expected "))?
+        .1;
+    Some(list.replace('`', ""))
 }
 
 impl From<StudyError> for CliError {

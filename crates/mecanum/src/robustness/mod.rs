@@ -65,6 +65,7 @@ mod setup;
 mod statistics;
 mod study;
 mod study_file;
+mod study_raw;
 
 pub use controller::{DelayTooLong, PerturbedController};
 pub use error::{RobustnessError, StudyError};

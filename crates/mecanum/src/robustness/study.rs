@@ -1,11 +1,6 @@
 //! What a robustness study runs: the perturbation configurations, the run count, the seed and
-//! the figures of merit's settings. Read from a TOML study file ([`Study::from_toml_path`],
-//! format in `docs/robustness.md` and `fixtures/robustness/default.toml`).
-
-use std::path::Path;
-
-use super::error::StudyError;
-use super::study_file;
+//! the figures of merit's settings. Read from a TOML study file ([`Study::from_toml_path`], in
+//! `study_file.rs`; format in `docs/robustness.md` and `fixtures/robustness/default.toml`).
 
 /// Largest control delay, in whole sample periods, a configuration may ask for (the delay line
 /// is a fixed-size ring buffer, so that the controller never allocates).
@@ -177,38 +172,6 @@ pub const DEFAULT_SAMPLED_DATA_PERIODS: [f64; 8] =
     [0.001, 0.002, 0.005, 0.01, 0.02, 0.03, 0.04, 0.05];
 
 impl Study {
-    /// Reads and validates a study file.
-    ///
-    /// # Errors
-    /// [`StudyError::Read`] when the file cannot be read, otherwise as [`Study::from_toml_str`].
-    pub fn from_toml_path(path: &Path) -> Result<Study, StudyError> {
-        let source = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| StudyError::Read {
-            file: source.clone(),
-            message: e.to_string(),
-        })?;
-        Study::from_toml_str(&text, &source)
-    }
-
-    /// Parses and validates study text; `source` names the file in messages.
-    ///
-    /// # Errors
-    /// A [`StudyError`] naming `source` and the key path: invalid TOML, an unknown key, a wrong
-    /// type, a value out of range, a missing or duplicate configuration name.
-    pub fn from_toml_str(text: &str, source: &str) -> Result<Study, StudyError> {
-        study_file::parse(text, source)
-    }
-
-    /// The built-in default study ([`DEFAULT_STUDY_TOML`], named after its file
-    /// `fixtures/robustness/default.toml` in messages).
-    ///
-    /// # Errors
-    /// Never for the shipped file (a test parses it); a [`StudyError`] if it were edited into
-    /// an invalid state.
-    pub fn builtin() -> Result<Study, StudyError> {
-        Study::from_toml_str(DEFAULT_STUDY_TOML, "fixtures/robustness/default.toml")
-    }
-
     /// Total number of closed-loop runs: configurations × runs.
     pub fn total_runs(&self) -> usize {
         self.configurations.len() * self.runs

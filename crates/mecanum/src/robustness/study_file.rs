@@ -1,44 +1,19 @@
-//! The study file reader: walks the TOML tree by hand so that every table is closed (an
-//! unknown key is an error, as with serde's `deny_unknown_fields`) and every error names the
-//! full key path, for example `configuration[3].parameters.wheel_radius`.
+//! The study file reader: serde reads the closed tables ([`super::study_raw`]), the scenario
+//! layer's TOML locator names the key path and line of an unknown key or a wrong type, and its
+//! checker validates every value, as for a scenario file; the errors are the scenario layer's,
+//! shown as [`StudyError`]s.
 
-use toml::{Table, Value};
+use std::path::Path;
 
 use super::error::StudyError;
 use super::study::{
-    Configuration, DEFAULT_SAMPLED_DATA_PERIODS, Distribution, MAX_DELAY, MAX_RUNS,
-    ParameterSpreads, SimulationOverrides, Study,
+    Configuration, DEFAULT_SAMPLED_DATA_PERIODS, DEFAULT_STUDY_TOML, Distribution, MAX_DELAY,
+    MAX_RUNS, ParameterSpreads, SimulationOverrides, Study,
 };
-
-const TOP_KEYS: [&str; 8] = [
-    "seed",
-    "runs",
-    "distribution",
-    "error_bound",
-    "envelope_interval",
-    "simulation",
-    "sampled_data",
-    "configuration",
-];
-const SIMULATION_KEYS: [&str; 3] = ["duration", "settling_time", "control_period"];
-const SAMPLED_DATA_KEYS: [&str; 1] = ["periods"];
-const CONFIGURATION_KEYS: [&str; 6] = [
-    "name",
-    "parameters",
-    "pose_noise",
-    "wheel_speed_noise",
-    "delay",
-    "torque_limit",
-];
-const PARAMETER_KEYS: [&str; 7] = [
-    "platform_mass",
-    "platform_inertia",
-    "wheel_inertia",
-    "wheel_mass",
-    "mass_center_offset",
-    "wheel_radius",
-    "friction_coefficient",
-];
+use super::study_raw::{RawConfiguration, RawParameters, RawStudy};
+use crate::scenario::ScenarioError;
+use crate::scenario::check::{Checker, Range, toml_number};
+use crate::scenario::locate;
 
 /// Defaults of the top-level keys (documented in `docs/robustness.md`).
 const DEFAULT_SEED: u64 = 1;
@@ -46,68 +21,106 @@ const DEFAULT_RUNS: usize = 100;
 const DEFAULT_ERROR_BOUND: f64 = 0.05;
 const DEFAULT_ENVELOPE_INTERVAL: f64 = 0.05;
 
-/// Parses and validates a study file's text.
-pub(super) fn parse(text: &str, file: &str) -> Result<Study, StudyError> {
-    let root: Table = text
-        .parse()
-        .map_err(|e: toml::de::Error| StudyError::Syntax {
-            file: file.to_owned(),
-            message: e.to_string().trim_end().to_owned(),
+impl Study {
+    /// Reads and validates a study file.
+    ///
+    /// # Errors
+    /// [`StudyError::Read`] when the file cannot be read, otherwise as [`Study::from_toml_str`].
+    pub fn from_toml_path(path: &Path) -> Result<Study, StudyError> {
+        let source = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| StudyError::Read {
+            file: source.clone(),
+            message: e.to_string(),
         })?;
-    let top = Reader {
-        file,
-        path: String::new(),
-        table: &root,
-    };
-    top.closed(&TOP_KEYS)?;
-    let seed = match top.integer("seed", 0, i64::MAX)? {
+        Study::from_toml_str(&text, &source)
+    }
+
+    /// Parses and validates study text; `source` names the file in messages.
+    ///
+    /// # Errors
+    /// A [`StudyError`] naming `source` and the key path: invalid TOML, an unknown key, a wrong
+    /// type, a value out of range, a missing or duplicate configuration name.
+    pub fn from_toml_str(text: &str, source: &str) -> Result<Study, StudyError> {
+        let raw: RawStudy =
+            toml::from_str(text).map_err(|e| locate::toml_error(source, text, &e))?;
+        Ok(validate(&raw, Checker { file: source })?)
+    }
+
+    /// The built-in default study ([`DEFAULT_STUDY_TOML`], named after its file
+    /// `fixtures/robustness/default.toml` in messages).
+    ///
+    /// # Errors
+    /// Never for the shipped file (a test parses it); a [`StudyError`] if it were edited into
+    /// an invalid state.
+    pub fn builtin() -> Result<Study, StudyError> {
+        Study::from_toml_str(DEFAULT_STUDY_TOML, "fixtures/robustness/default.toml")
+    }
+}
+
+/// Validates the file's values.
+fn validate(raw: &RawStudy, check: Checker<'_>) -> Result<Study, ScenarioError> {
+    let seed = match &raw.seed {
         // Non-negative by the range check.
-        Some(seed) => seed.unsigned_abs(),
+        Some(v) => check.value_integer("seed", v, 0, i64::MAX)?.unsigned_abs(),
         None => DEFAULT_SEED,
     };
-    let runs = match top.integer("runs", 1, MAX_RUNS as i64)? {
-        Some(runs) => usize::try_from(runs).unwrap_or(DEFAULT_RUNS),
+    let runs = match &raw.runs {
+        Some(v) => usize::try_from(check.value_integer("runs", v, 1, MAX_RUNS as i64)?)
+            .unwrap_or(DEFAULT_RUNS),
         None => DEFAULT_RUNS,
     };
-    let distribution = match top.string("distribution")? {
-        None | Some("uniform") => Distribution::Uniform,
-        Some("normal") => Distribution::Normal,
-        Some(other) => {
-            return Err(top.invalid(
-                "distribution",
-                format!("{other:?}"),
-                "\"uniform\" or \"normal\"",
-            ));
-        }
+    let distribution = match &raw.distribution {
+        None => Distribution::Uniform,
+        Some(v) => match check.value_string("distribution", v)? {
+            "uniform" => Distribution::Uniform,
+            "normal" => Distribution::Normal,
+            other => {
+                return Err(check.invalid(
+                    "distribution",
+                    format!("{other:?}"),
+                    "\"uniform\" or \"normal\"",
+                ));
+            }
+        },
     };
-    let error_bound = top.positive("error_bound")?.unwrap_or(DEFAULT_ERROR_BOUND);
-    let envelope_interval = top
-        .positive("envelope_interval")?
+    let number = |key: &str, value: &Option<toml::Value>, range| {
+        value
+            .as_ref()
+            .map(|v| check.value_number(key, v, range))
+            .transpose()
+    };
+    let error_bound =
+        number("error_bound", &raw.error_bound, Range::Positive)?.unwrap_or(DEFAULT_ERROR_BOUND);
+    let envelope_interval = number("envelope_interval", &raw.envelope_interval, Range::Positive)?
         .unwrap_or(DEFAULT_ENVELOPE_INTERVAL);
-    let simulation = match top.table("simulation")? {
+    let simulation = match &raw.simulation {
         None => SimulationOverrides::default(),
-        Some(sim) => {
-            sim.closed(&SIMULATION_KEYS)?;
-            SimulationOverrides {
-                duration: sim.positive("duration")?,
-                settling_time: sim.non_negative("settling_time")?,
-                control_period: sim.positive("control_period")?,
-            }
-        }
+        Some(sim) => SimulationOverrides {
+            duration: number("simulation.duration", &sim.duration, Range::Positive)?,
+            settling_time: number(
+                "simulation.settling_time",
+                &sim.settling_time,
+                Range::NonNegative,
+            )?,
+            control_period: number(
+                "simulation.control_period",
+                &sim.control_period,
+                Range::Positive,
+            )?,
+        },
     };
-    let sampled_data_periods = match top.table("sampled_data")? {
+    let sampled_data_periods = match raw.sampled_data.as_ref().and_then(|s| s.periods.as_ref()) {
         None => DEFAULT_SAMPLED_DATA_PERIODS.to_vec(),
-        Some(sampled) => {
-            sampled.closed(&SAMPLED_DATA_KEYS)?;
-            match sampled.get("periods") {
-                None => DEFAULT_SAMPLED_DATA_PERIODS.to_vec(),
-                Some(value) => sampled.positive_list("periods", value)?,
-            }
-        }
+        Some(periods) => check.value_list(
+            "sampled_data.periods",
+            periods,
+            Range::Positive,
+            "a non-empty array of finite numbers > 0",
+        )?,
     };
-    let configurations = configurations(&top, distribution)?;
+    let configurations = configurations(raw, check, distribution)?;
     Ok(Study {
-        source: file.to_owned(),
+        source: check.file.to_owned(),
         seed,
         runs,
         distribution,
@@ -121,38 +134,25 @@ pub(super) fn parse(text: &str, file: &str) -> Result<Study, StudyError> {
 
 /// `[[configuration]]`: at least one, unique valid names.
 fn configurations(
-    top: &Reader<'_>,
+    raw: &RawStudy,
+    check: Checker<'_>,
     distribution: Distribution,
-) -> Result<Vec<Configuration>, StudyError> {
+) -> Result<Vec<Configuration>, ScenarioError> {
     let expected = "an array of tables [[configuration]], at least one";
-    let Some(value) = top.get("configuration") else {
-        return Err(StudyError::Missing {
-            file: top.file.to_owned(),
-            key: "configuration".to_owned(),
-            expected: expected.to_owned(),
-        });
+    let items = match &raw.configuration {
+        None => return Err(check.missing("configuration", expected)),
+        Some(items) if items.is_empty() => {
+            return Err(check.invalid("configuration", "[]", expected));
+        }
+        Some(items) => items,
     };
-    let Value::Array(items) = value else {
-        return Err(top.invalid("configuration", value.to_string(), expected));
-    };
-    if items.is_empty() {
-        return Err(top.invalid("configuration", "[]", expected));
-    }
     let mut out: Vec<Configuration> = Vec::with_capacity(items.len());
     for (i, item) in items.iter().enumerate() {
         let path = format!("configuration[{i}]");
-        let Value::Table(table) = item else {
-            return Err(top.invalid(&path, item.to_string(), "a table"));
-        };
-        let reader = Reader {
-            file: top.file,
-            path,
-            table,
-        };
-        let configuration = configuration(&reader, distribution)?;
+        let configuration = configuration(item, &path, check, distribution)?;
         if out.iter().any(|c| c.name == configuration.name) {
-            return Err(reader.invalid(
-                "name",
+            return Err(check.invalid(
+                &format!("{path}.name"),
                 format!("{:?}", configuration.name),
                 "a name no other configuration has",
             ));
@@ -162,52 +162,66 @@ fn configurations(
     Ok(out)
 }
 
-/// One `[[configuration]]` table.
+/// One `[[configuration]]` table at key path `path`.
 fn configuration(
-    reader: &Reader<'_>,
+    raw: &RawConfiguration,
+    path: &str,
+    check: Checker<'_>,
     distribution: Distribution,
-) -> Result<Configuration, StudyError> {
-    reader.closed(&CONFIGURATION_KEYS)?;
+) -> Result<Configuration, ScenarioError> {
+    let key = |name: &str| format!("{path}.{name}");
     let name_expected = "a non-empty name of ASCII letters, digits, '-' and '_'";
-    let name = match reader.string("name")? {
-        None => {
-            return Err(StudyError::Missing {
-                file: reader.file.to_owned(),
-                key: reader.key("name"),
-                expected: name_expected.to_owned(),
-            });
-        }
-        Some(name)
-            if name.is_empty()
-                || !name
-                    .chars()
-                    .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_') =>
-        {
-            return Err(reader.invalid("name", format!("{name:?}"), name_expected));
-        }
-        Some(name) => name.to_owned(),
+    let name = match &raw.name {
+        None => return Err(check.missing(&key("name"), name_expected)),
+        Some(v) => check.value_string(&key("name"), v)?,
     };
-    let parameters = parameter_spreads(reader, distribution)?;
-    let pose_noise = match reader.get("pose_noise") {
+    if name.is_empty()
+        || !name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
+    {
+        return Err(check.invalid(&key("name"), format!("{name:?}"), name_expected));
+    }
+    let parameters = parameter_spreads(
+        raw.parameters.as_ref(),
+        &key("parameters"),
+        check,
+        distribution,
+    )?;
+    let pose_noise = match &raw.pose_noise {
         None => [0.0; 3],
         Some(value) => {
-            let list = reader.non_negative_list("pose_noise", value)?;
+            let list = check.value_list(
+                &key("pose_noise"),
+                value,
+                Range::NonNegative,
+                "an array of finite numbers >= 0",
+            )?;
             <[f64; 3]>::try_from(list.as_slice()).map_err(|_| {
-                reader.invalid(
-                    "pose_noise",
+                check.invalid(
+                    &key("pose_noise"),
                     value.to_string(),
                     "an array of 3 standard deviations [x m, y m, theta rad], each >= 0",
                 )
             })?
         }
     };
-    let wheel_speed_noise = reader.non_negative("wheel_speed_noise")?.unwrap_or(0.0);
-    let delay = reader
-        .integer("delay", 0, MAX_DELAY as i64)?
-        .map_or(0, |d| usize::try_from(d).unwrap_or(0));
-    let torque_limit = reader.positive("torque_limit")?;
+    let wheel_speed_noise = match &raw.wheel_speed_noise {
+        None => 0.0,
+        Some(v) => check.value_number(&key("wheel_speed_noise"), v, Range::NonNegative)?,
+    };
+    let delay = match &raw.delay {
+        None => 0,
+        Some(v) => usize::try_from(check.value_integer(&key("delay"), v, 0, MAX_DELAY as i64)?)
+            .unwrap_or(0),
+    };
+    let torque_limit = raw
+        .torque_limit
+        .as_ref()
+        .map(|v| check.value_number(&key("torque_limit"), v, Range::Positive))
+        .transpose()?;
     Ok(Configuration {
-        name,
+        name: name.to_owned(),
         parameters,
         pose_noise,
         wheel_speed_noise,
@@ -216,37 +230,37 @@ fn configuration(
     })
 }
 
-/// `parameters`: one spread for every group, or a table of spreads per group.
+/// `parameters` at key path `key`: one spread for every group, or a table of spreads per
+/// group; each spread below 1 / the distribution's bound, so that a parameter keeps its sign.
 fn parameter_spreads(
-    reader: &Reader<'_>,
+    raw: Option<&RawParameters>,
+    key: &str,
+    check: Checker<'_>,
     distribution: Distribution,
-) -> Result<ParameterSpreads, StudyError> {
+) -> Result<ParameterSpreads, ScenarioError> {
     let limit = 1.0 / distribution.bound();
     let expected = format!(
         "a relative spread in [0, {limit:.4}) for distribution \"{}\" (a perturbed parameter \
          must keep its sign)",
         distribution.name()
     );
-    let check = |reader: &Reader<'_>, key: &str, value: f64| {
+    let spread = |key: &str, value: f64| {
         if value.is_finite() && (0.0..limit).contains(&value) {
             Ok(value)
         } else {
-            Err(reader.invalid(key, number(value), expected.clone()))
+            Err(check.invalid(key, toml_number(value), expected.clone()))
         }
     };
-    match reader.get("parameters") {
+    match raw {
         None => Ok(ParameterSpreads::default()),
-        Some(Value::Table(table)) => {
-            let inner = Reader {
-                file: reader.file,
-                path: reader.key("parameters"),
-                table,
-            };
-            inner.closed(&PARAMETER_KEYS)?;
+        Some(RawParameters::Uniform(value)) => Ok(ParameterSpreads::uniform(spread(key, *value)?)),
+        Some(RawParameters::Groups(groups)) => {
             let mut spreads = [0.0; 7];
-            for (slot, key) in spreads.iter_mut().zip(PARAMETER_KEYS) {
-                if let Some(value) = inner.number(key)? {
-                    *slot = check(&inner, key, value)?;
+            for (slot, (name, value)) in spreads.iter_mut().zip(groups.entries()) {
+                if let Some(value) = value {
+                    let key = format!("{key}.{name}");
+                    let number = check.value_number(&key, value, Range::Finite)?;
+                    *slot = spread(&key, number)?;
                 }
             }
             let [
@@ -268,179 +282,5 @@ fn parameter_spreads(
                 friction_coefficient,
             })
         }
-        Some(_) => {
-            let value = reader.number("parameters")?.unwrap_or(0.0);
-            Ok(ParameterSpreads::uniform(check(
-                reader,
-                "parameters",
-                value,
-            )?))
-        }
-    }
-}
-
-/// A number the way TOML spells it, for quoting it back.
-fn number(value: f64) -> String {
-    if value.is_nan() {
-        "nan".to_owned()
-    } else if value.is_infinite() {
-        if value > 0.0 { "inf" } else { "-inf" }.to_owned()
-    } else {
-        format!("{value:?}")
-    }
-}
-
-/// One table of the study file with its key path.
-struct Reader<'a> {
-    file: &'a str,
-    /// Key path of this table (empty at the top level).
-    path: String,
-    table: &'a Table,
-}
-
-impl Reader<'_> {
-    /// The full key path of `key` in this table.
-    fn key(&self, key: &str) -> String {
-        if self.path.is_empty() {
-            key.to_owned()
-        } else {
-            format!("{}.{key}", self.path)
-        }
-    }
-
-    fn get(&self, key: &str) -> Option<&Value> {
-        self.table.get(key)
-    }
-
-    fn invalid(
-        &self,
-        key: &str,
-        value: impl Into<String>,
-        expected: impl Into<String>,
-    ) -> StudyError {
-        StudyError::InvalidValue {
-            file: self.file.to_owned(),
-            key: self.key(key),
-            value: value.into(),
-            expected: expected.into(),
-        }
-    }
-
-    /// Rejects the first key (in the table's sorted order) not in `accepted`.
-    fn closed(&self, accepted: &[&str]) -> Result<(), StudyError> {
-        match self.table.keys().find(|k| !accepted.contains(&k.as_str())) {
-            Some(key) => Err(StudyError::UnknownKey {
-                file: self.file.to_owned(),
-                key: self.key(key),
-                accepted: accepted.join(", "),
-            }),
-            None => Ok(()),
-        }
-    }
-
-    fn table(&self, key: &str) -> Result<Option<Reader<'_>>, StudyError> {
-        match self.get(key) {
-            None => Ok(None),
-            Some(Value::Table(table)) => Ok(Some(Reader {
-                file: self.file,
-                path: self.key(key),
-                table,
-            })),
-            Some(other) => Err(self.invalid(key, other.to_string(), "a table")),
-        }
-    }
-
-    fn string(&self, key: &str) -> Result<Option<&str>, StudyError> {
-        match self.get(key) {
-            None => Ok(None),
-            Some(Value::String(s)) => Ok(Some(s.as_str())),
-            Some(other) => Err(self.invalid(key, other.to_string(), "a string")),
-        }
-    }
-
-    /// A number (TOML float or integer).
-    fn number(&self, key: &str) -> Result<Option<f64>, StudyError> {
-        match self.get(key) {
-            None => Ok(None),
-            Some(value) => as_number(value)
-                .map(Some)
-                .ok_or_else(|| self.invalid(key, value.to_string(), "a number")),
-        }
-    }
-
-    fn positive(&self, key: &str) -> Result<Option<f64>, StudyError> {
-        self.ranged(key, |v| v > 0.0, "a finite number > 0")
-    }
-
-    fn non_negative(&self, key: &str) -> Result<Option<f64>, StudyError> {
-        self.ranged(key, |v| v >= 0.0, "a finite number >= 0")
-    }
-
-    fn ranged(
-        &self,
-        key: &str,
-        admits: fn(f64) -> bool,
-        expected: &str,
-    ) -> Result<Option<f64>, StudyError> {
-        match self.number(key)? {
-            Some(v) if !(v.is_finite() && admits(v)) => Err(self.invalid(key, number(v), expected)),
-            other => Ok(other),
-        }
-    }
-
-    /// A TOML integer in [min, max].
-    fn integer(&self, key: &str, min: i64, max: i64) -> Result<Option<i64>, StudyError> {
-        let expected = || format!("an integer in [{min}, {max}]");
-        match self.get(key) {
-            None => Ok(None),
-            Some(Value::Integer(v)) if (min..=max).contains(v) => Ok(Some(*v)),
-            Some(other) => Err(self.invalid(key, other.to_string(), expected())),
-        }
-    }
-
-    fn positive_list(&self, key: &str, value: &Value) -> Result<Vec<f64>, StudyError> {
-        self.list(
-            key,
-            value,
-            |v| v > 0.0,
-            "a non-empty array of finite numbers > 0",
-        )
-    }
-
-    fn non_negative_list(&self, key: &str, value: &Value) -> Result<Vec<f64>, StudyError> {
-        self.list(key, value, |v| v >= 0.0, "an array of finite numbers >= 0")
-    }
-
-    fn list(
-        &self,
-        key: &str,
-        value: &Value,
-        admits: fn(f64) -> bool,
-        expected: &str,
-    ) -> Result<Vec<f64>, StudyError> {
-        let Value::Array(items) = value else {
-            return Err(self.invalid(key, value.to_string(), expected));
-        };
-        if items.is_empty() {
-            return Err(self.invalid(key, "[]", expected));
-        }
-        items
-            .iter()
-            .enumerate()
-            .map(|(i, item)| match as_number(item) {
-                Some(v) if v.is_finite() && admits(v) => Ok(v),
-                _ => Err(self.invalid(&format!("{key}[{i}]"), item.to_string(), expected)),
-            })
-            .collect()
-    }
-}
-
-/// A TOML float, or an integer (exact in f64 below 2⁵³, far beyond any sensible value here).
-#[allow(clippy::cast_precision_loss)]
-fn as_number(value: &Value) -> Option<f64> {
-    match value {
-        Value::Float(v) => Some(*v),
-        Value::Integer(v) => Some(*v as f64),
-        _ => None,
     }
 }

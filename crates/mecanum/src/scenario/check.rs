@@ -1,5 +1,5 @@
-//! Range and shape checks for scenario values; each failure names the file, the key path and
-//! what was expected.
+//! Range and shape checks for the values of every input file (scenarios, robustness study
+//! files, lqr problems); each failure names the file, the key path and what was expected.
 
 use super::ScenarioError;
 
@@ -175,6 +175,68 @@ impl Checker<'_> {
             *slot = self.value_number(&format!("{key}[{i}]"), item, range)?;
         }
         Ok(out)
+    }
+}
+
+impl Checker<'_> {
+    /// A TOML value that must be an integer in [`min`, `max`].
+    pub(crate) fn value_integer(
+        &self,
+        key: &str,
+        value: &toml::Value,
+        min: i64,
+        max: i64,
+    ) -> Result<i64, ScenarioError> {
+        match value {
+            toml::Value::Integer(v) if (min..=max).contains(v) => Ok(*v),
+            other => Err(self.invalid(
+                key,
+                other.to_string(),
+                format!("an integer in [{min}, {max}]"),
+            )),
+        }
+    }
+
+    /// A TOML value that must be a string.
+    pub(crate) fn value_string<'v>(
+        &self,
+        key: &str,
+        value: &'v toml::Value,
+    ) -> Result<&'v str, ScenarioError> {
+        match value {
+            toml::Value::String(s) => Ok(s),
+            other => Err(self.invalid(key, other.to_string(), "a string")),
+        }
+    }
+
+    /// A TOML value that must be a non-empty array of numbers in `range`; every error says
+    /// `expected` (and names `key[i]` for a bad entry).
+    pub(crate) fn value_list(
+        &self,
+        key: &str,
+        value: &toml::Value,
+        range: Range,
+        expected: &str,
+    ) -> Result<Vec<f64>, ScenarioError> {
+        let toml::Value::Array(items) = value else {
+            return Err(self.invalid(key, value.to_string(), expected));
+        };
+        if items.is_empty() {
+            return Err(self.invalid(key, "[]", expected));
+        }
+        items
+            .iter()
+            .enumerate()
+            .map(|(i, item)| {
+                let key = format!("{key}[{i}]");
+                match item {
+                    toml::Value::Float(_) | toml::Value::Integer(_) => self
+                        .value_number(&key, item, range)
+                        .map_err(|_| self.invalid(&key, item.to_string(), expected)),
+                    _ => Err(self.invalid(&key, item.to_string(), expected)),
+                }
+            })
+            .collect()
     }
 }
 

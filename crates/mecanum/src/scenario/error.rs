@@ -28,7 +28,24 @@ pub enum ScenarioError {
         /// toml's description of the error.
         message: String,
     },
-    /// Valid TOML that does not fit the schema: an unknown key or a value of the wrong type.
+    /// A key the format does not have (every table is closed, so that a misspelt key is never
+    /// silently ignored).
+    #[error("{file}: line {line}, column {column}: unknown key `{key}`: {message}")]
+    UnknownKey {
+        /// The file.
+        file: String,
+        /// Key path of the unknown key, for example `robot.platfrom_inertia` or
+        /// `configuration[2].dealy`.
+        key: String,
+        /// 1-based line of the key.
+        line: usize,
+        /// 1-based column of the key.
+        column: usize,
+        /// serde's description, with the keys accepted in that table ("unknown field `x`,
+        /// expected one of `a`, `b`").
+        message: String,
+    },
+    /// Valid TOML that does not fit the schema: a value of the wrong type.
     #[error("{file}: line {line}, column {column}: key `{key}`: {message}")]
     Schema {
         /// The scenario file.

@@ -9,7 +9,8 @@ use super::ScenarioError;
 /// Maps a toml deserialization error of `text` (read from `file`) to a scenario error.
 ///
 /// Syntax errors keep toml's message with its line and column; schema errors (unknown key,
-/// wrong type) also get the key path of the entry the error points at.
+/// wrong type) also get the key path of the entry the error points at. Used by every TOML
+/// reader (scenarios and robustness study files).
 pub(crate) fn toml_error(file: &str, text: &str, error: &toml::de::Error) -> ScenarioError {
     let offset = error.span().map_or(0, |span| span.start);
     let (line, column) = line_column(text, offset);
@@ -26,12 +27,22 @@ pub(crate) fn toml_error(file: &str, text: &str, error: &toml::de::Error) -> Sce
                 .span()
                 .and_then(|span| key_path_in_table(document.get_ref(), span.start))
                 .unwrap_or_else(|| "<document>".to_owned());
-            ScenarioError::Schema {
-                file: file.to_owned(),
-                key,
-                line,
-                column,
-                message,
+            if message.starts_with("unknown field") {
+                ScenarioError::UnknownKey {
+                    file: file.to_owned(),
+                    key,
+                    line,
+                    column,
+                    message,
+                }
+            } else {
+                ScenarioError::Schema {
+                    file: file.to_owned(),
+                    key,
+                    line,
+                    column,
+                    message,
+                }
             }
         }
     }

@@ -36,11 +36,11 @@
 
 mod actuator;
 mod blame;
-mod check;
+pub(crate) mod check;
 mod consistency;
 mod controller;
 mod error;
-mod locate;
+pub(crate) mod locate;
 mod modify;
 mod raw;
 pub mod report;
