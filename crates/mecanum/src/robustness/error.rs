@@ -14,7 +14,9 @@ pub enum StudyError {
     Read {
         /// The study file as given.
         file: String,
-        /// The operating system's reason.
+        /// What kind of failure it was (`NotFound`, `PermissionDenied`, `InvalidData`, ...).
+        kind: std::io::ErrorKind,
+        /// The operating system's reason, as it words it.
         message: String,
     },
     /// The text is not valid TOML.
@@ -82,7 +84,15 @@ pub enum StudyError {
 impl From<ScenarioError> for StudyError {
     fn from(error: ScenarioError) -> Self {
         match error {
-            ScenarioError::Read { file, message } => StudyError::Read { file, message },
+            ScenarioError::Read {
+                file,
+                kind,
+                message,
+            } => StudyError::Read {
+                file,
+                kind,
+                message,
+            },
             ScenarioError::Syntax {
                 file,
                 line,

@@ -30,6 +30,7 @@ impl Study {
         let source = path.display().to_string();
         let text = std::fs::read_to_string(path).map_err(|e| StudyError::Read {
             file: source.clone(),
+            kind: e.kind(),
             message: e.to_string(),
         })?;
         Study::from_toml_str(&text, &source)

@@ -1,5 +1,5 @@
-//! Range and shape checks for the values of every input file (scenarios, robustness study
-//! files, lqr problems); each failure names the file, the key path and what was expected.
+//! Range and shape checks for the values of the TOML input files (scenarios, robustness study
+//! files); each failure names the file, the key path and what was expected.
 
 use super::ScenarioError;
 

@@ -13,7 +13,10 @@ pub enum ScenarioError {
     Read {
         /// The scenario file as given.
         file: String,
-        /// The operating system's reason.
+        /// What kind of failure it was (`NotFound`, `PermissionDenied`, `InvalidData` for a
+        /// file that is not UTF-8, ...), for a caller that acts on it.
+        kind: std::io::ErrorKind,
+        /// The operating system's reason, as it words it.
         message: String,
     },
     /// The text is not valid TOML.

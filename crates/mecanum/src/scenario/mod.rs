@@ -93,6 +93,7 @@ impl Scenario {
         let source = path.display().to_string();
         let text = std::fs::read_to_string(path).map_err(|e| ScenarioError::Read {
             file: source.clone(),
+            kind: e.kind(),
             message: e.to_string(),
         })?;
         // `x.toml` has the empty parent: relative waypoint files then stay relative to the

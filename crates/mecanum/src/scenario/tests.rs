@@ -399,7 +399,13 @@ fn with_weights_replaces_only_q_and_r_and_checks_them() {
 #[test]
 fn missing_files_are_read_errors_naming_the_file() {
     let error = Scenario::from_toml_path(Path::new("no/such/scenario.toml")).expect_err("missing");
-    assert!(matches!(error, ScenarioError::Read { .. }));
+    assert!(matches!(
+        error,
+        ScenarioError::Read {
+            kind: std::io::ErrorKind::NotFound,
+            ..
+        }
+    ));
     assert!(
         error
             .to_string()
