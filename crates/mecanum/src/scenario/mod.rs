@@ -20,7 +20,7 @@
 //!     settling_time = 0.25
 //! "#;
 //! let scenario = Scenario::from_toml_str(text, "short.toml", Path::new("."))?;
-//! assert!(matches!(scenario.controller, ControllerSpec::HybridLqr(_)));
+//! assert!(matches!(scenario.controller(), ControllerSpec::HybridLqr(_)));
 //! let output = scenario.run(Recording::MetricsOnly)?;
 //! assert_eq!(output.metrics.steps, 500);
 //! assert!(output.metrics.max_abs_error[0] < 0.01);
