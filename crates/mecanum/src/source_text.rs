@@ -7,7 +7,7 @@
 //! failed is far more likely than a deliberately empty file) and when it is a terminal (the
 //! command would wait for typing instead of reporting what it expected).
 
-use std::io::{IsTerminal, Read};
+use std::io::{self, IsTerminal, Read};
 use std::path::Path;
 
 /// The argument that names standard input.
@@ -36,26 +36,33 @@ pub fn source_name(path: &Path) -> String {
 /// completes the message for an empty or interactive standard input.
 ///
 /// # Errors
-/// The reason, without the input's name (callers put [`source_name`] in front): the operating
-/// system's error, invalid UTF-8, or a standard input that is a terminal or empty.
-pub fn read(path: &Path, expected: &str) -> Result<String, String> {
+/// The reason, without the input's name (callers put [`source_name`] in front), with its
+/// kind: the operating system's error, invalid UTF-8 (`InvalidData`), or a standard input
+/// that is a terminal or empty (`InvalidInput`).
+pub fn read(path: &Path, expected: &str) -> Result<String, io::Error> {
     if !is_stdin(path) {
-        return std::fs::read_to_string(path).map_err(|e| e.to_string());
+        return std::fs::read_to_string(path);
     }
     let mut stdin = std::io::stdin().lock();
     if stdin.is_terminal() {
-        return Err(format!(
-            "standard input is a terminal: expected {expected} piped or redirected into it \
-             (`< FILE`), or give the file's path instead of `-`"
+        return Err(io::Error::new(
+            io::ErrorKind::InvalidInput,
+            format!(
+                "standard input is a terminal: expected {expected} piped or redirected into \
+                 it (`< FILE`), or give the file's path instead of `-`"
+            ),
         ));
     }
     let mut text = String::new();
     stdin
         .read_to_string(&mut text)
-        .map_err(|e| format!("cannot read standard input: {e}"))?;
+        .map_err(|e| io::Error::new(e.kind(), format!("cannot read standard input: {e}")))?;
     if text.trim().is_empty() {
-        return Err(format!(
-            "standard input is empty: expected {expected} (was the file redirected into it?)"
+        return Err(io::Error::new(
+            io::ErrorKind::InvalidInput,
+            format!(
+                "standard input is empty: expected {expected} (was the file redirected into it?)"
+            ),
         ));
     }
     Ok(text)

@@ -33,8 +33,8 @@ const TRACKING_BOUND: f64 = 1e-4;
 #[test]
 fn platform_square_stops_at_each_corner_and_is_followed_without_saturation() {
     let scenario = Scenario::from_toml_path(&fixture("platform-square.toml")).expect("valid");
-    let TrajectorySpec::Polyline(path) = &scenario.trajectory else {
-        panic!("expected a polyline, got {}", scenario.trajectory.kind());
+    let TrajectorySpec::Polyline(path) = &scenario.trajectory() else {
+        panic!("expected a polyline, got {}", scenario.trajectory().kind());
     };
     let corners = [[1.0, 0.0], [1.0, 1.0], [0.0, 1.0], [0.0, 0.0]];
     assert_eq!(path.arrival_times().len(), corners.len());
@@ -45,7 +45,7 @@ fn platform_square_stops_at_each_corner_and_is_followed_without_saturation() {
         assert_eq!(r.velocity.norm(), 0.0, "at the corner {corner:?}, t = {t}");
         assert!((r.pose.x - corner[0]).abs() < 1e-12 && (r.pose.y - corner[1]).abs() < 1e-12);
     }
-    assert!(path.duration() < scenario.simulation.duration);
+    assert!(path.duration() < scenario.simulation().duration);
 
     let metrics = run(&scenario);
     for (axis, error) in ["x", "y", "theta"].iter().zip(metrics.max_abs_error) {
@@ -80,8 +80,8 @@ fn the_same_square_near_the_motors_free_speed_saturates() {
 #[test]
 fn platform_waypoints_start_and_stop_at_rest_and_turn_as_the_theta_column_says() {
     let scenario = Scenario::from_toml_path(&fixture("platform-waypoints.toml")).expect("valid");
-    let TrajectorySpec::Waypoints { spline, .. } = &scenario.trajectory else {
-        panic!("expected waypoints, got {}", scenario.trajectory.kind());
+    let TrajectorySpec::Waypoints { spline, .. } = &scenario.trajectory() else {
+        panic!("expected waypoints, got {}", scenario.trajectory().kind());
     };
     // The rows of platform-waypoints.csv: (t, theta).
     let theta = [
@@ -238,7 +238,7 @@ fn a_fixed_heading_polyline_reads_and_holds_its_heading() {
                 points = [[0, 0], [0.5, 0], [0.5, 0.5]]\nmax_speed = 0.5\nmax_acceleration = 1\n\
                 [simulation]\nduration = 2.0\nsettling_time = 1.0\n";
     let scenario = Scenario::from_toml_str(text, "x.toml", dir.path()).expect("valid");
-    let TrajectorySpec::Polyline(path) = &scenario.trajectory else {
+    let TrajectorySpec::Polyline(path) = &scenario.trajectory() else {
         panic!("expected a polyline");
     };
     // Two sides of 0.5 m at 0.5 m/s and 1 m/s²: 0.5 s up, 0.5 s cruising, 0.5 s down each.
@@ -246,7 +246,7 @@ fn a_fixed_heading_polyline_reads_and_holds_its_heading() {
     for t in [0.0, 0.7, 1.5, 2.2, 10.0] {
         assert_eq!(path.reference(t).pose.z, 0.25, "t = {t}");
     }
-    assert_eq!(scenario.initial.q, nalgebra::Vector3::new(0.0, 0.0, 0.25));
+    assert_eq!(scenario.initial().q, nalgebra::Vector3::new(0.0, 0.0, 0.25));
 }
 
 #[test]

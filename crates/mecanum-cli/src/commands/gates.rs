@@ -30,7 +30,7 @@ impl Gates {
     /// # Errors
     /// [`CliError::Runtime`] when a bound is exceeded.
     pub fn check(&self, scenario: &Scenario, metrics: &Metrics) -> Result<(), CliError> {
-        let sim = &scenario.simulation;
+        let sim = &scenario.simulation();
         let mut failures = Vec::new();
         if let Some(bound) = self.max_error {
             let error = Self::settled_error(metrics);
@@ -56,7 +56,7 @@ impl Gates {
         } else {
             Err(CliError::runtime(format!(
                 "{}: {} (the outputs are written)",
-                scenario.source,
+                scenario.source(),
                 failures.join("; ")
             )))
         }

@@ -138,7 +138,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
 /// nominal configuration included) then differ from `mecanum simulate` on the same file, and the
 /// line says why before the table shows it.
 fn summary_line(scenario: &Scenario, study: &Study, builtin: bool) -> String {
-    let sim = &scenario.simulation;
+    let sim = &scenario.simulation();
     let overrides = &study.simulation;
     let period = |p: Option<f64>| match p {
         Some(p) => format!("{p} s"),
@@ -178,7 +178,7 @@ fn summary_line(scenario: &Scenario, study: &Study, builtin: bool) -> String {
         study.configurations.len(),
         study.runs,
         study.seed,
-        scenario.source
+        scenario.source()
     )
 }
 

@@ -12,7 +12,7 @@ use crate::figure::{
 };
 
 use super::monte_carlo::StudyResult;
-use super::quantile::Summary;
+use super::quantile::Percentiles;
 use super::statistics::ConfigurationResult;
 
 /// A figure that plotters failed to draw.
@@ -61,7 +61,7 @@ impl BoxPlotMetric {
         }
     }
 
-    fn of(self, r: &ConfigurationResult) -> Option<Summary> {
+    fn of(self, r: &ConfigurationResult) -> Option<Percentiles> {
         match self {
             BoxPlotMetric::Objective => r.objective,
             BoxPlotMetric::SettledPositionError => r.settled_max_position_error,
@@ -199,7 +199,7 @@ pub fn box_plot_svg(result: &StudyResult, metric: BoxPlotMetric) -> Result<Strin
 }
 
 fn draw_boxes(root: &Area<'_>, result: &StudyResult, metric: BoxPlotMetric) -> Result<(), String> {
-    let summaries: Vec<Option<Summary>> =
+    let summaries: Vec<Option<Percentiles>> =
         result.configurations.iter().map(|r| metric.of(r)).collect();
     let (lo, hi) = decades(summaries.iter().flatten().flat_map(|s| [s.p5, s.worst]));
     let clip = |v: f64| v.clamp(lo, hi);

@@ -20,7 +20,7 @@ const SETTLING_THRESHOLD: f64 = 1e-3;
 /// The SVG text of `errors.svg`. `log` is not empty.
 pub(super) fn errors_svg(scenario: &Scenario, log: &[LogRow]) -> Result<String, String> {
     let rows = thinned(log);
-    let name = &scenario.name;
+    let name = &scenario.name();
     let threshold = Limit {
         label: format!("settling threshold {}", log_label(&SETTLING_THRESHOLD)),
         level: SETTLING_THRESHOLD,

@@ -46,7 +46,7 @@ fn outline_rows(log: &[LogRow]) -> Vec<&LogRow> {
 /// The SVG text of `path.svg`.
 pub(super) fn path_svg(scenario: &Scenario, log: &[LogRow]) -> Result<String, String> {
     let rows = thinned(log);
-    let robot = &scenario.robot;
+    let robot = &scenario.robot();
     let outlines: Vec<_> = outline_rows(log)
         .into_iter()
         .map(|r| outline(robot, [r.state.q[0], r.state.q[1], r.state.q[2]]))
@@ -56,8 +56,8 @@ pub(super) fn path_svg(scenario: &Scenario, log: &[LogRow]) -> Result<String, St
     let panel = PathPanel {
         title: format!(
             "{}: desired and actual path ({} trajectory)",
-            scenario.name,
-            scenario.trajectory.kind()
+            scenario.name(),
+            scenario.trajectory().kind()
         ),
         paths: vec![
             PlanePath {

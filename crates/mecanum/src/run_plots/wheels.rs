@@ -13,8 +13,8 @@ const SIZE: (u32, u32) = (800, 560);
 /// The SVG text of `wheels.svg`. `log` is not empty.
 pub(super) fn wheels_svg(scenario: &Scenario, log: &[LogRow]) -> Result<String, String> {
     let rows = thinned(log);
-    let name = &scenario.name;
-    let actuator = scenario.simulation.actuator;
+    let name = &scenario.name();
+    let actuator = scenario.simulation().actuator;
     let torque_limit = actuator.map(|a| Limit {
         label: format!("±max_torque = {} N m", a.max_torque),
         level: a.max_torque,

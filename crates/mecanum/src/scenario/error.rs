@@ -11,7 +11,10 @@ pub enum ScenarioError {
     Read {
         /// The scenario file as given.
         file: String,
-        /// The operating system's reason.
+        /// What kind of failure it was (`NotFound`, `PermissionDenied`, `InvalidData` for a
+        /// file that is not UTF-8, ...), for a caller that acts on it.
+        kind: std::io::ErrorKind,
+        /// The operating system's reason, as it words it.
         message: String,
     },
     /// The text is not valid TOML.
@@ -26,7 +29,24 @@ pub enum ScenarioError {
         /// toml's description of the error.
         message: String,
     },
-    /// Valid TOML that does not fit the schema: an unknown key or a value of the wrong type.
+    /// A key the format does not have (every table is closed, so that a misspelt key is never
+    /// silently ignored).
+    #[error("{file}: line {line}, column {column}: unknown key `{key}`: {message}")]
+    UnknownKey {
+        /// The file.
+        file: String,
+        /// Key path of the unknown key, for example `robot.platfrom_inertia` or
+        /// `configuration[2].dealy`.
+        key: String,
+        /// 1-based line of the key.
+        line: usize,
+        /// 1-based column of the key.
+        column: usize,
+        /// serde's description, with the keys accepted in that table ("unknown field `x`,
+        /// expected one of `a`, `b`").
+        message: String,
+    },
+    /// Valid TOML that does not fit the schema: a value of the wrong type.
     #[error("{file}: line {line}, column {column}: key `{key}`: {message}")]
     Schema {
         /// The scenario file.
