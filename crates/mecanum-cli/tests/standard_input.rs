@@ -118,7 +118,8 @@ fn a_scenario_on_standard_input_finds_its_waypoints_from_the_current_directory()
 #[test]
 fn a_scenario_on_standard_input_without_a_name_is_named_stdin() {
     let root = repository_root();
-    let text = "[robot]\nplatform_mass = 8.0\n[simulation]\nduration = 0.5\nsettling_time = 0.25\n";
+    let text = "[robot]\npreset = \"paper\"\nplatform_mass = 8.0\n[trajectory]\n\
+                [simulation]\nduration = 0.5\nsettling_time = 0.25\n";
     let out = tempfile::tempdir().expect("temporary directory");
     let gains = out.path().join("gains.json");
     let output = run_with_input(

@@ -275,7 +275,10 @@ fn wheels_figure_draws_the_actuator_limit_when_the_scenario_has_one() {
         wheels.texts
     );
     assert!(
-        !wheels.texts.iter().any(|t| t.contains("rad/s")),
+        !wheels
+            .texts
+            .iter()
+            .any(|t| t.starts_with('±') && t.contains("rad/s")),
         "no speed bound in the fixture, none drawn: {:?}",
         wheels.texts
     );
