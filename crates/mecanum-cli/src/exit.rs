@@ -14,6 +14,7 @@ use std::process::ExitCode;
 
 use mecanum::comparison::ComparisonError;
 use mecanum::design::GainsFileError;
+use mecanum::lqr_problem::LqrProblemError;
 use mecanum::output::OutputError;
 use mecanum::robustness::{RobustnessError, StudyError};
 use mecanum::scenario::{ScenarioError, ScenarioRunError};
@@ -114,6 +115,13 @@ impl From<TuningError> for CliError {
             }
             _ => Self::input(error.to_string()),
         }
+    }
+}
+
+impl From<LqrProblemError> for CliError {
+    /// Every fault of an lqr problem file is bad input.
+    fn from(error: LqrProblemError) -> Self {
+        Self::input(error.to_string())
     }
 }
 

@@ -21,6 +21,7 @@
 pub mod comparison;
 pub mod design;
 pub mod figure;
+pub mod lqr_problem;
 pub mod output;
 pub mod robustness;
 pub mod run_plots;
