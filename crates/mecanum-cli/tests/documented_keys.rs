@@ -195,6 +195,28 @@ fn gains_file_keys_are_the_documented_ones() {
 }
 
 #[test]
+fn comparison_json_keys_are_the_documented_ones() {
+    let out = tempfile::tempdir().expect("temporary directory");
+    let dir = out.path().join("run");
+    // Two seeds of a 60-evaluation budget over 0.2 s: the keys do not depend on the sizes.
+    run(&[
+        "compare-tuners",
+        "fixtures/scenarios/paper-circle.toml",
+        "--seeds",
+        "2",
+        "--budget",
+        "60",
+        "--horizon",
+        "0.2",
+        "--out",
+        dir.to_str().expect("a UTF-8 path"),
+    ]);
+    let text = std::fs::read_to_string(dir.join("comparison.json")).expect("comparison.json");
+    let value: Value = serde_json::from_str(&text).expect("comparison.json is JSON");
+    assert_same_keys("comparison.json", "### `comparison.json` keys", &value);
+}
+
+#[test]
 fn a_key_missing_from_the_documentation_is_found() {
     // The check itself: an extra written key and a documented key not written both show.
     let documented: BTreeSet<String> = ["a", "b.x", "l[].n"].map(String::from).into();
