@@ -16,7 +16,7 @@ use mecanum_sim::LogRow;
 use plotters::prelude::*;
 
 use crate::analysis::PAPER_TORQUE_BOUND;
-use crate::runs::{Ablation, FixedRuns, RunOutcome};
+use crate::runs::{Ablation, ClosedLoopRun, FixedRuns};
 use crate::tracks::Track;
 use crate::tuning::{TunedMethod, TunedSet};
 
@@ -385,7 +385,7 @@ fn convergence(out: &Path, tuned: &TunedSet, figures: &mut Vec<Figure>) -> Resul
 pub(crate) fn write_all(
     out: &Path,
     fixed: &FixedRuns,
-    tuned_runs: &[(String, RunOutcome)],
+    tuned_runs: &[(String, ClosedLoopRun)],
     tuned: &TunedSet,
 ) -> Result<Vec<Figure>> {
     let mut figures = Vec::new();

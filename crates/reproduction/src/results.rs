@@ -10,7 +10,7 @@ use crate::analysis::{
 };
 use crate::paper::{self, Band, Measure};
 use crate::robustness::RobustnessRecord;
-use crate::runs::{Ablation, AblationGroup, FixedRuns, RunOutcome};
+use crate::runs::{Ablation, AblationGroup, ClosedLoopRun, FixedRuns};
 use crate::tracks::{Scenarios, Track};
 use crate::tuning::{EFFORT_ACO, SATURATED_ACO, SEED, TUNING_HORIZON, TunedMethod, TunedSet};
 
@@ -65,7 +65,7 @@ pub(crate) struct RunRecord {
 }
 
 impl RunRecord {
-    fn from_outcome(outcome: &RunOutcome) -> Self {
+    fn from_outcome(outcome: &ClosedLoopRun) -> Self {
         Self {
             key: outcome.key.clone(),
             trajectory: outcome.track.key(),
@@ -273,7 +273,7 @@ impl Results {
         base: &Scenarios,
         fixed: &FixedRuns,
         tuned: &TunedSet,
-        tuned_runs: &[(String, RunOutcome)],
+        tuned_runs: &[(String, ClosedLoopRun)],
         robustness: RobustnessRecord,
     ) -> Result<Results> {
         let circle = &base.circle;

@@ -406,7 +406,7 @@ fn with_gain_factor(base: &Scenario, factor: f64) -> Option<Scenario> {
 
 /// A closed-loop run, finished: its summary (or why it failed) and, if kept, its log.
 #[derive(Debug, Clone)]
-pub(crate) struct RunOutcome {
+pub(crate) struct ClosedLoopRun {
     /// Unique key, e.g. `baseline.circle`.
     pub(crate) key: String,
     /// The trajectory.
@@ -444,7 +444,7 @@ impl RunSpec {
 
 /// Runs every spec in parallel; the outcomes come back in the specs' order (rayon's indexed
 /// collect), so nothing depends on the number of threads.
-fn run_all(specs: Vec<RunSpec>) -> Vec<RunOutcome> {
+fn run_all(specs: Vec<RunSpec>) -> Vec<ClosedLoopRun> {
     specs
         .into_par_iter()
         .map(|spec| {
@@ -455,7 +455,7 @@ fn run_all(specs: Vec<RunSpec>) -> Vec<RunOutcome> {
                 }
                 Err(e) => (Err(e), None),
             };
-            RunOutcome {
+            ClosedLoopRun {
                 key: spec.key,
                 track: spec.track,
                 summary,
@@ -470,16 +470,16 @@ fn run_all(specs: Vec<RunSpec>) -> Vec<RunOutcome> {
 #[derive(Debug, Clone)]
 pub(crate) struct FixedRuns {
     /// `ablation.track` for every ablation and the tracks it applies to.
-    pub(crate) ablations: Vec<(Ablation, RunOutcome)>,
+    pub(crate) ablations: Vec<(Ablation, ClosedLoopRun)>,
     /// Grid point and outcome for every sensitivity point and track.
-    pub(crate) sensitivity: Vec<(SensitivityPoint, RunOutcome)>,
+    pub(crate) sensitivity: Vec<(SensitivityPoint, ClosedLoopRun)>,
     /// Gain factor and outcome for every factor of [`GAIN_FACTORS`] and track.
-    pub(crate) gain_sweep: Vec<(f64, RunOutcome)>,
+    pub(crate) gain_sweep: Vec<(f64, ClosedLoopRun)>,
 }
 
 impl FixedRuns {
     /// The outcome of `ablation` on `track`.
-    pub(crate) fn ablation(&self, ablation: Ablation, track: Track) -> Option<&RunOutcome> {
+    pub(crate) fn ablation(&self, ablation: Ablation, track: Track) -> Option<&ClosedLoopRun> {
         self.ablations
             .iter()
             .find(|(a, o)| *a == ablation && o.track == track)
@@ -563,7 +563,7 @@ pub(crate) fn run_fixed(base: &Scenarios) -> FixedRuns {
 /// Each tuner's best weights on the full trajectories, `tuned-<method>.<track>`, in the
 /// order of the tuned set; the logs of the first method (the paper's ACO) and of the
 /// torque-limited tuning are kept (they are plotted).
-pub(crate) fn run_tuned(base: &Scenarios, tuned: &TunedSet) -> Vec<(String, RunOutcome)> {
+pub(crate) fn run_tuned(base: &Scenarios, tuned: &TunedSet) -> Vec<(String, ClosedLoopRun)> {
     let mut specs = Vec::new();
     let mut methods = Vec::new();
     for (index, method) in tuned.methods.iter().enumerate() {

@@ -11,7 +11,7 @@ use nalgebra::{Vector3, Vector4};
 use crate::analysis::{ErrorWindow, RunSummary, WINDOW_STARTS};
 use crate::results::Results;
 use crate::robustness::sample_record;
-use crate::runs::{Ablation, FixedRuns, RunOutcome, SensitivityPoint};
+use crate::runs::{Ablation, ClosedLoopRun, FixedRuns, SensitivityPoint};
 use crate::tracks::{Scenarios, Track};
 use crate::tuning::{EFFORT_ACO, SATURATED_ACO, TunedMethod, TunedSet};
 
@@ -81,8 +81,12 @@ pub(crate) fn summary(level: f64) -> RunSummary {
 }
 
 /// A finished run with key `key` on `track`.
-pub(crate) fn outcome(key: &str, track: Track, summary: Result<RunSummary, String>) -> RunOutcome {
-    RunOutcome {
+pub(crate) fn outcome(
+    key: &str,
+    track: Track,
+    summary: Result<RunSummary, String>,
+) -> ClosedLoopRun {
+    ClosedLoopRun {
         key: key.to_owned(),
         track,
         summary,
@@ -169,7 +173,7 @@ pub(crate) fn tuned_set() -> TunedSet {
 }
 
 /// Every tuned method's runs on both tracks (error level 1e-5).
-pub(crate) fn tuned_runs(set: &TunedSet) -> Vec<(String, RunOutcome)> {
+pub(crate) fn tuned_runs(set: &TunedSet) -> Vec<(String, ClosedLoopRun)> {
     let mut runs = Vec::new();
     for m in &set.methods {
         for track in Track::BOTH {

@@ -18,8 +18,8 @@ use std::time::Instant;
 use crate::CliError;
 use crate::progress::progress_bar;
 use mecanum::comparison::{
-    self, ComparisonError, DEFAULT_BUDGET, DEFAULT_COLONY, DEFAULT_SEEDS, RunOutcome,
-    StudySettings, figure, report,
+    self, ComparisonError, DEFAULT_BUDGET, DEFAULT_COLONY, DEFAULT_SEEDS, StudySettings, TunerRun,
+    figure, report,
 };
 use mecanum::output::OutputSet;
 use mecanum::scenario::Scenario;
@@ -69,7 +69,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let started = Instant::now();
     let runs = settings.methods.len() * settings.seeds.len();
     let bar = progress_bar(runs as u64, "runs", None);
-    let tick = |_: &RunOutcome| bar.inc(1);
+    let tick = |_: &TunerRun| bar.inc(1);
     let result = comparison::compare_scenarios(&scenarios, &settings, Some(&tick));
     bar.finish_and_clear();
     let comparison = result.map_err(option_error)?;

@@ -57,8 +57,8 @@ use rayon::prelude::*;
 
 pub use error::ComparisonError;
 pub use result::{
-    Comparison, CurvePoint, MethodResult, PairwiseComparison, RunOutcome, SIGNIFICANCE_LEVEL,
-    ScenarioEntry, Verdict,
+    Comparison, CurvePoint, MethodResult, PairwiseComparison, SIGNIFICANCE_LEVEL, ScenarioEntry,
+    TunerRun, Verdict,
 };
 pub use settings::{DEFAULT_BUDGET, DEFAULT_COLONY, DEFAULT_SEEDS, StudySettings, parse_method};
 pub use statistics::{RankSumTest, Summary};
@@ -68,7 +68,7 @@ use crate::tuning::{ControllerCost, paper_bounds};
 
 /// Called once per finished run, from whichever thread ran it (so in no fixed order); for
 /// progress display only.
-pub type RunProgress<'a> = &'a (dyn Fn(&RunOutcome) + Sync);
+pub type RunProgress<'a> = &'a (dyn Fn(&TunerRun) + Sync);
 
 /// Compares `methods` on the controller cost of `scenarios` ([`ControllerCost`]: the mean of
 /// the paper's objective over the scenarios, over Q₁..Q₄, R₁..R₄ in [`paper_bounds`]), with
@@ -138,7 +138,7 @@ pub fn compare_cost(
         .flat_map(|m| settings.seeds.iter().map(move |&seed| (m, seed)))
         .collect();
     // Indexed collect: the outcomes come back in job order whatever thread ran them.
-    let outcomes: Vec<Result<RunOutcome, ComparisonError>> = jobs
+    let outcomes: Vec<Result<TunerRun, ComparisonError>> = jobs
         .par_iter()
         .map(|&(m, seed)| {
             let method = settings.methods[m];
@@ -154,15 +154,15 @@ pub fn compare_cost(
                         .map_or_else(|| "none recorded".to_owned(), |f| f.reason.to_string()),
                 });
             }
-            let outcome = RunOutcome::new(method, &result, &grid);
+            let outcome = TunerRun::new(method, &result, &grid);
             if let Some(progress) = progress {
                 progress(&outcome);
             }
             Ok(outcome)
         })
         .collect();
-    let outcomes: Vec<RunOutcome> = outcomes.into_iter().collect::<Result<_, _>>()?;
-    let mut per_method: Vec<Vec<RunOutcome>> = vec![Vec::new(); settings.methods.len()];
+    let outcomes: Vec<TunerRun> = outcomes.into_iter().collect::<Result<_, _>>()?;
+    let mut per_method: Vec<Vec<TunerRun>> = vec![Vec::new(); settings.methods.len()];
     for (&(m, _), outcome) in jobs.iter().zip(outcomes) {
         per_method[m].push(outcome);
     }

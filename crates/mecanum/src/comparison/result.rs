@@ -13,7 +13,7 @@ pub const SIGNIFICANCE_LEVEL: f64 = 0.05;
 
 /// One run of one method with one seed.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct RunOutcome {
+pub struct TunerRun {
     /// The method.
     pub method: Method,
     /// The seed.
@@ -36,7 +36,7 @@ pub struct RunOutcome {
     pub best_so_far: Vec<Option<f64>>,
 }
 
-impl RunOutcome {
+impl TunerRun {
     /// The outcome of `result` with its best-so-far sampled on `grid`.
     pub(crate) fn new(method: Method, result: &OptimizationResult, grid: &[usize]) -> Self {
         Self {
@@ -91,12 +91,12 @@ pub struct MethodResult {
     /// Best-so-far statistics on the evaluation grid.
     pub curve: Vec<CurvePoint>,
     /// The runs, in seed order.
-    pub runs: Vec<RunOutcome>,
+    pub runs: Vec<TunerRun>,
 }
 
 impl MethodResult {
     /// The statistics of `runs` (all of `method`, in seed order, finite best objectives).
-    pub(crate) fn new(method: Method, runs: Vec<RunOutcome>, grid: &[usize]) -> Option<Self> {
+    pub(crate) fn new(method: Method, runs: Vec<TunerRun>, grid: &[usize]) -> Option<Self> {
         let finals: Vec<f64> = runs.iter().map(|r| r.best_objective).collect();
         let final_objective = Summary::of(&finals)?;
         let curve = grid
