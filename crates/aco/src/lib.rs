@@ -71,6 +71,7 @@ mod cost;
 mod error;
 pub mod graph;
 mod grid;
+mod memo;
 mod method;
 mod optimizer;
 #[cfg(feature = "pso")]
@@ -88,6 +89,7 @@ pub use cost::{CostFunction, evaluate_guarded};
 pub use error::{AcoError, CostError, EvaluationFailure};
 pub use graph::{GraphAco, GraphAcoSettings};
 pub use grid::MAX_LEVELS_PER_PARAMETER;
+pub use memo::Memoized;
 pub use method::Method;
 pub use optimizer::Optimizer;
 #[cfg(feature = "pso")]

@@ -52,7 +52,7 @@ pub mod report;
 mod result;
 mod settings;
 
-use mecanum_aco::IterationRecord;
+use mecanum_aco::{IterationRecord, Memoized};
 use mecanum_sim::Recording;
 
 pub use bounds::{
@@ -110,9 +110,15 @@ pub fn tune(
     };
     let cost =
         ControllerCost::with_options(scenarios, settings.objective, settings.tune_kinematic_gain)?;
+    let bounds = cost.bounds();
+    // A closed-loop run is a deterministic function of the weights, and the graph ACO's grid
+    // makes its ants ask for the same weights again once the pheromone concentrates: each
+    // distinct candidate is simulated once (same values, same evaluation count).
+    let remembered = Memoized::new(cost);
     let (optimizer, budget) = settings.optimizer()?;
     let optimization =
-        optimizer.minimize(&cost, &cost.bounds(), &budget, settings.seed, progress)?;
+        optimizer.minimize(&remembered, &bounds, &budget, settings.seed, progress)?;
+    let cost = remembered.inner();
     let all_failed = || TuningError::AllCandidatesFailed {
         evaluations: optimization.evaluations,
         first_failure: optimization
