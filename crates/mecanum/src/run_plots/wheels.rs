@@ -22,16 +22,16 @@ pub(super) fn wheels_svg(scenario: &Scenario, log: &[LogRow]) -> Result<String, 
     // One dashed bound per panel: the tighter of the speed cap and the motor's free speed
     // (the wheel cannot pass either), named by its key.
     let speed_limit = actuator
-        .map(|a| {
-            [
+        .and_then(|a| {
+            let bounds = [
                 a.max_wheel_speed.map(|level| ("max_wheel_speed", level)),
                 a.torque_speed.map(|line| ("free_speed", line.free_speed)),
-            ]
+            ];
+            bounds
+                .into_iter()
+                .flatten()
+                .min_by(|a, b| a.1.total_cmp(&b.1))
         })
-        .into_iter()
-        .flatten()
-        .flatten()
-        .min_by(|a, b| a.1.total_cmp(&b.1))
         .map(|(key, level)| Limit {
             label: format!("±{key} = {level} rad/s"),
             level,

@@ -91,6 +91,11 @@ const FIELDS: [Field; 11] = [
     },
 ];
 
+/// Every `[robot]` parameter key, in field order.
+pub(crate) fn robot_keys() -> impl Iterator<Item = &'static str> {
+    FIELDS.iter().map(|f| f.key)
+}
+
 /// The `[robot]` parameter keys (not `model`) that the file does not give, in field order.
 pub(crate) fn robot_keys_not_given(raw: &RawRobot) -> impl Iterator<Item = &'static str> + '_ {
     FIELDS.iter().filter(|f| !(f.given)(raw)).map(|f| f.key)

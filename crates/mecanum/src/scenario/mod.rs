@@ -213,7 +213,7 @@ fn required_tables<'a>(
             format!(
                 "a scenario names its robot: {ROBOT} (the other [robot] keys then override \
                  it), or give its parameters {}",
-                robot::ROBOT_PARAMETERS
+                robot::required_parameters()
             ),
         )),
         (Some(_), None) => Err(missing("table `[trajectory]` is", TRAJECTORY.to_owned())),

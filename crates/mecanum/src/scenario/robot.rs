@@ -22,14 +22,28 @@ pub const MODEL_VARIANTS: [&str; 3] = [
 /// The accepted values of `robot.preset`.
 pub const ROBOT_PRESETS: [&str; 1] = ["paper"];
 
-/// The `[robot]` keys that keep a default without a preset: the dynamic model (the physically
-/// correct one), g on Earth, and the numerical smoothing of the friction's sign.
+/// The `[robot]` parameters that keep a default without a preset: g on Earth and the
+/// numerical smoothing of the friction's sign (`model`, not a parameter, defaults too: to the
+/// physically correct dynamics).
 const DEFAULTED_WITHOUT_PRESET: [&str; 2] = ["gravity", "friction_smoothing"];
 
-/// The parameters a `[robot]` without a preset must give, for the message of a missing table.
-pub(crate) const ROBOT_PARAMETERS: &str = "platform_mass, wheel_mass, platform_inertia, \
-     wheel_inertia, wheel_radius, half_length, half_width, mass_center_offset and \
-     friction_coefficient (model, gravity and friction_smoothing have defaults)";
+/// The parameters a `[robot]` without a preset must give, as a sentence ("platform_mass, …
+/// and friction_coefficient (model, gravity and friction_smoothing have defaults)"), for the
+/// message of a missing table: the `[robot]` keys less the defaulted ones.
+pub(crate) fn required_parameters() -> String {
+    let keys: Vec<&str> = blame::robot_keys()
+        .filter(|key| !DEFAULTED_WITHOUT_PRESET.contains(key))
+        .collect();
+    let list = match keys.split_last() {
+        Some((last, [])) => (*last).to_owned(),
+        Some((last, rest)) => format!("{} and {last}", rest.join(", ")),
+        None => String::new(),
+    };
+    format!(
+        "{list} (model, {} have defaults)",
+        DEFAULTED_WITHOUT_PRESET.join(" and ")
+    )
+}
 
 /// Validates `[robot]`: the preset's values (or, without one, checks that every parameter is
 /// given) with the given keys over them, then `Robot::new` (which calls

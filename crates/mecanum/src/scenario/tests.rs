@@ -1033,6 +1033,15 @@ fn a_scenario_must_name_its_robot_and_its_path() {
             && no_robot.contains("preset = \"paper\""),
         "{no_robot}"
     );
+    // The parameters to give are the [robot] keys less the defaulted ones, listed once.
+    assert!(
+        no_robot.ends_with(
+            "or give its parameters platform_mass, wheel_mass, platform_inertia, \
+             wheel_inertia, wheel_radius, half_length, half_width, mass_center_offset and \
+             friction_coefficient (model, gravity and friction_smoothing have defaults)"
+        ),
+        "{no_robot}"
+    );
     let no_path = missing("[robot]\npreset = \"paper\"\n");
     assert!(
         no_path.starts_with("x.toml: table `[trajectory]` is missing: "),
