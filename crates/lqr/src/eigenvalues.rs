@@ -5,7 +5,8 @@ use num_complex::Complex64;
 
 use crate::LqrError;
 use crate::dense::Dense;
-use crate::schur::{real_schur, schur_eigenvalues};
+use crate::schur::{NoConvergence, real_schur, schur_eigenvalues};
+use crate::square::{Fixed, Square};
 
 /// Sorts eigenvalues by (re, im), the order documented on [`crate::RiccatiSolution`].
 pub(crate) fn sort_eigenvalues(values: &mut [Complex64]) {
@@ -31,20 +32,40 @@ impl EigenScratch {
 }
 
 /// The eigenvalues of a small matrix through the real Schur form, sorted by (re, im), into
-/// `values` (cleared first), with the caller's scratch.
+/// `values` (cleared first), with the caller's scratch. Orders up to 4 run on a stack copy of
+/// compile-time order ([`Fixed`]): the same arithmetic, so the same bits, with fewer bounds
+/// checks (see [`crate::square`]).
 pub(crate) fn eigenvalues_into(
     m: &Dense,
     scratch: &mut EigenScratch,
     values: &mut Vec<Complex64>,
 ) -> Result<(), LqrError> {
-    let t = &mut scratch.t;
-    t.copy_from(m);
-    real_schur(t, None, &mut scratch.schur).map_err(|e| LqrError::SchurDidNotConverge {
+    match m.rows() {
+        1 => schur_pairs(&mut Fixed::<1>::from_dense(m), scratch),
+        2 => schur_pairs(&mut Fixed::<2>::from_dense(m), scratch),
+        3 => schur_pairs(&mut Fixed::<3>::from_dense(m), scratch),
+        4 => schur_pairs(&mut Fixed::<4>::from_dense(m), scratch),
+        _ => {
+            let mut t = std::mem::replace(&mut scratch.t, Dense::zeros(0, 0));
+            t.copy_from(m);
+            let pairs = schur_pairs(&mut t, scratch);
+            scratch.t = t;
+            pairs
+        }
+    }
+    .map_err(|e| LqrError::SchurDidNotConverge {
         iterations: e.iterations,
     })?;
-    schur_eigenvalues(t, &mut scratch.pairs);
     values.clear();
     values.extend(scratch.pairs.iter().map(|&(re, im)| Complex64::new(re, im)));
     sort_eigenvalues(values);
+    Ok(())
+}
+
+/// Brings `t` to real Schur form (no Schur vectors) and leaves its eigenvalues, in diagonal
+/// order, in `scratch.pairs`.
+fn schur_pairs<M: Square>(t: &mut M, scratch: &mut EigenScratch) -> Result<(), NoConvergence> {
+    real_schur(t, None, &mut scratch.schur)?;
+    schur_eigenvalues(t, &mut scratch.pairs);
     Ok(())
 }

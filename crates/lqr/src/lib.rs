@@ -55,6 +55,7 @@ mod refine;
 mod reorder;
 mod schur;
 mod solution;
+mod square;
 mod stabilizable;
 mod subspace;
 pub mod tolerance;

@@ -8,8 +8,8 @@
 //! negligible, and the block reconstructs the original). A rejected swap is reported, never
 //! applied.
 
-use crate::dense::Dense;
 use crate::schur::{rotate_cols, rotate_rows, standardize_block};
+use crate::square::Square;
 
 /// A block swap failed the stability tests: the two blocks' eigenvalues are too close to be
 /// separated reliably.
@@ -21,7 +21,7 @@ pub(crate) struct SwapRejected {
 
 /// Size (1 or 2) of the diagonal block starting at row k.
 #[inline]
-fn block_size(t: &Dense, k: usize) -> usize {
+fn block_size<M: Square>(t: &M, k: usize) -> usize {
     if k + 1 < t.rows() && t.get(k + 1, k) != 0.0 {
         2
     } else {
@@ -31,7 +31,7 @@ fn block_size(t: &Dense, k: usize) -> usize {
 
 /// An eigenvalue (re, im ≥ 0) of the block starting at row k, and the block's size.
 #[inline]
-fn block_eigenvalue(t: &Dense, k: usize) -> ((f64, f64), usize) {
+fn block_eigenvalue<M: Square>(t: &M, k: usize) -> ((f64, f64), usize) {
     if block_size(t, k) == 2 {
         let im = t.get(k, k + 1).abs().sqrt() * t.get(k + 1, k).abs().sqrt();
         // Standardized blocks have equal diagonal entries; the mean is exact either way.
@@ -46,9 +46,9 @@ fn block_eigenvalue(t: &Dense, k: usize) -> ((f64, f64), usize) {
 ///
 /// The swap count is bounded by the number of block inversions; a cap (n² + 10) guards against
 /// a block that keeps splitting and rejoining, turning it into an error instead of a hang.
-pub(crate) fn reorder_schur(
-    t: &mut Dense,
-    u: &mut Dense,
+pub(crate) fn reorder_schur<M: Square>(
+    t: &mut M,
+    u: &mut M,
     select: impl Fn(f64, f64) -> bool,
 ) -> Result<usize, SwapRejected> {
     let n = t.rows();
@@ -98,9 +98,9 @@ pub(crate) fn reorder_schur(
 }
 
 /// Swaps the adjacent diagonal blocks of sizes n1 (at row j1) and n2 (at row j1 + n1).
-pub(crate) fn swap_blocks(
-    t: &mut Dense,
-    u: &mut Dense,
+pub(crate) fn swap_blocks<M: Square>(
+    t: &mut M,
+    u: &mut M,
     j1: usize,
     n1: usize,
     n2: usize,

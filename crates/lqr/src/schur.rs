@@ -8,7 +8,7 @@
 //! deflation criterion (Ahues & Tisseur) and exceptional shifts. Written for matrices of a few
 //! tens of rows, where the unblocked algorithm is the fastest one.
 
-use crate::dense::Dense;
+use crate::square::Square;
 
 /// Unit roundoff used by the deflation tests (LAPACK's `dlamch('P')`).
 const ULP: f64 = f64::EPSILON;
@@ -25,7 +25,7 @@ pub(crate) struct NoConvergence {
 /// Reduces `a` (n×n) to upper Hessenberg form in place by Householder reflections, and
 /// post-multiplies `u` by the accumulated orthogonal factor (so that, starting from the
 /// identity, `uᵀ·a_in·u = a_out`).
-pub(crate) fn hessenberg(a: &mut Dense, u: Option<&mut Dense>, v: &mut Vec<f64>) {
+pub(crate) fn hessenberg<M: Square>(a: &mut M, u: Option<&mut M>, v: &mut Vec<f64>) {
     let n = a.rows();
     let mut u = u;
     if n < 3 {
@@ -61,7 +61,7 @@ pub(crate) fn hessenberg(a: &mut Dense, u: Option<&mut Dense>, v: &mut Vec<f64>)
             c.iter_mut().zip(vk).for_each(|(x, y)| *x -= s * y);
         }
         // Right: m[.., k+1..] -= tau (m v) vᵀ for m = a and u.
-        let mut apply_right = |m: &mut Dense| {
+        let mut apply_right = |m: &mut M| {
             let rows = m.rows();
             let w = &mut w[..rows];
             w.iter_mut().for_each(|x| *x = 0.0);
@@ -205,8 +205,8 @@ pub(crate) fn standardize_2x2(a: f64, b: f64, c: f64, d: f64) -> Standardized {
 
 /// Applies the plane rotation `[[cs, sn], [−sn, cs]]` to rows r1, r2 of `t` over columns `cols`.
 #[inline]
-pub(crate) fn rotate_rows(
-    t: &mut Dense,
+pub(crate) fn rotate_rows<M: Square>(
+    t: &mut M,
     r1: usize,
     r2: usize,
     cols: std::ops::Range<usize>,
@@ -224,8 +224,8 @@ pub(crate) fn rotate_rows(
 /// Applies the plane rotation to columns c1, c2 of `t` over rows `rows` (right-multiplication
 /// by `[[cs, −sn], [sn, cs]]`).
 #[inline]
-pub(crate) fn rotate_cols(
-    t: &mut Dense,
+pub(crate) fn rotate_cols<M: Square>(
+    t: &mut M,
     c1: usize,
     c2: usize,
     rows: std::ops::Range<usize>,
@@ -242,7 +242,7 @@ pub(crate) fn rotate_cols(
 
 /// Standardizes the 2×2 diagonal block of `t` at (k, k), applying the rotation to the rest of
 /// `t` and to the columns of `u`. Returns true when the block stays a complex pair.
-pub(crate) fn standardize_block(t: &mut Dense, u: Option<&mut Dense>, k: usize) -> bool {
+pub(crate) fn standardize_block<M: Square>(t: &mut M, u: Option<&mut M>, k: usize) -> bool {
     let n = t.rows();
     let s = standardize_2x2(
         t.get(k, k),
@@ -302,9 +302,9 @@ fn reflect2((x, y): (&mut [f64], &mut [f64]), rows: usize, v2: f64, t1: f64, t2:
 ///
 /// The sweep count is capped at 30·max(10, n) as in LAPACK; exceeding it is an error, never
 /// a hang.
-pub(crate) fn hessenberg_to_schur(
-    h: &mut Dense,
-    mut u: Option<&mut Dense>,
+pub(crate) fn hessenberg_to_schur<M: Square>(
+    h: &mut M,
+    mut u: Option<&mut M>,
 ) -> Result<usize, NoConvergence> {
     let n = h.rows();
     if n == 0 {
@@ -549,9 +549,9 @@ pub(crate) fn hessenberg_to_schur(
 /// Full real Schur decomposition: on return `a` holds T and `u` holds U with
 /// U_inᵀ-free convention U·T·Uᵀ = A (u starts as whatever orthogonal matrix the caller wants to
 /// accumulate into, normally the identity).
-pub(crate) fn real_schur(
-    a: &mut Dense,
-    u: Option<&mut Dense>,
+pub(crate) fn real_schur<M: Square>(
+    a: &mut M,
+    u: Option<&mut M>,
     scratch: &mut Vec<f64>,
 ) -> Result<usize, NoConvergence> {
     let mut u = u;
@@ -560,7 +560,7 @@ pub(crate) fn real_schur(
 }
 
 /// Eigenvalues (re, im) of a matrix in real Schur form, in diagonal order.
-pub(crate) fn schur_eigenvalues(t: &Dense, out: &mut Vec<(f64, f64)>) {
+pub(crate) fn schur_eigenvalues<M: Square>(t: &M, out: &mut Vec<(f64, f64)>) {
     out.clear();
     let n = t.rows();
     let mut k = 0;

@@ -6,6 +6,7 @@ use crate::LqrError;
 use crate::dense::{Dense, Lu};
 use crate::reorder::reorder_schur;
 use crate::schur::{real_schur, schur_eigenvalues};
+use crate::square::{Fixed, Square};
 use crate::tolerance::{MIN_RECIPROCAL_CONDITION, boundary_tolerance};
 
 /// Which side of which boundary counts as stable.
@@ -88,25 +89,80 @@ impl SubspaceScratch {
     }
 }
 
-/// Computes the stable invariant subspace of `h` (2n×2n, overwritten by its Schur form) and
-/// P = U₂₁U₁₁⁻¹.
+/// Computes the stable invariant subspace of `h` (2n×2n, used as workspace: its contents
+/// afterwards are unspecified) and P = U₂₁U₁₁⁻¹.
 pub(crate) fn stable_subspace(h: &mut Dense, n: usize, stability: Stability) -> SubspaceResult {
     stable_subspace_with(h, n, stability, &mut SubspaceScratch::new())
 }
 
 /// [`stable_subspace`] with the caller's storage (no allocation once `scratch` has grown to
 /// the size of the problem).
+///
+/// For n ≤ 4 (the paper's size and below) the Schur form and U live in stack arrays of
+/// compile-time order ([`Fixed`]); the arithmetic is the same generic code, so the answer is
+/// the same bit for bit, but the short loops lose their bounds checks and unroll.
 pub(crate) fn stable_subspace_with(
     h: &mut Dense,
     n: usize,
     stability: Stability,
     scratch: &mut SubspaceScratch,
 ) -> SubspaceResult {
-    let size = 2 * n;
-    debug_assert_eq!(h.rows(), size);
-    let h_norm = h.norm_fro();
-    let u = &mut scratch.u;
-    u.set_identity(size);
+    debug_assert_eq!(h.rows(), 2 * n);
+    let problem = Problem {
+        n,
+        h_norm: h.norm_fro(),
+        stability,
+    };
+    match 2 * n {
+        2 => on_fixed::<2>(h, problem, scratch),
+        4 => on_fixed::<4>(h, problem, scratch),
+        6 => on_fixed::<6>(h, problem, scratch),
+        8 => on_fixed::<8>(h, problem, scratch),
+        _ => on_dense(h, problem, scratch),
+    }
+}
+
+/// [`stable_subspace_with`] on `h` itself, with U in `scratch`.
+fn on_dense(h: &mut Dense, problem: Problem, scratch: &mut SubspaceScratch) -> SubspaceResult {
+    let mut u = std::mem::replace(&mut scratch.u, Dense::zeros(0, 0));
+    u.set_identity(2 * problem.n);
+    let result = stable_subspace_of(h, &mut u, problem, scratch);
+    scratch.u = u;
+    result
+}
+
+/// [`stable_subspace_with`] on a copy of `h` in a [`Fixed`] of order N = 2n.
+fn on_fixed<const N: usize>(
+    h: &Dense,
+    problem: Problem,
+    scratch: &mut SubspaceScratch,
+) -> SubspaceResult {
+    let mut t = Fixed::<N>::from_dense(h);
+    let mut u = Fixed::<N>::identity();
+    stable_subspace_of(&mut t, &mut u, problem, scratch)
+}
+
+/// What [`stable_subspace_of`] needs besides the matrices: n, ‖H‖_F of the matrix as given
+/// and the stable region.
+#[derive(Clone, Copy)]
+struct Problem {
+    n: usize,
+    h_norm: f64,
+    stability: Stability,
+}
+
+/// The body of [`stable_subspace_with`] on either storage: `h` becomes its reordered Schur
+/// form and `u` (the identity on entry) its Schur vectors.
+fn stable_subspace_of<M: Square>(
+    h: &mut M,
+    u: &mut M,
+    Problem {
+        n,
+        h_norm,
+        stability,
+    }: Problem,
+    scratch: &mut SubspaceScratch,
+) -> SubspaceResult {
     let sweeps = real_schur(h, Some(&mut *u), &mut scratch.schur).map_err(|e| {
         LqrError::SchurDidNotConverge {
             iterations: e.iterations,
@@ -226,4 +282,79 @@ pub(crate) fn nearest_power_of_two(x: f64) -> f64 {
         return 1.0;
     }
     2.0_f64.powi(x.log2().round().clamp(-1000.0, 1000.0) as i32)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    /// A random Hamiltonian `[[A, −G], [−Q, −Aᵀ]]` with G = BBᵀ and Q = CᵀC + I/10: its
+    /// stable subspace exists (almost surely).
+    fn hamiltonian(n: usize, rng: &mut ChaCha8Rng) -> Dense {
+        let mut draw = |r: usize, c: usize| {
+            let mut m = Dense::zeros(r, c);
+            for j in 0..c {
+                for i in 0..r {
+                    m.set(i, j, rng.random_range(-1.0..1.0));
+                }
+            }
+            m
+        };
+        let (a, b, c) = (draw(n, n), draw(n, n), draw(n, n));
+        let g = b.mul(&b.transpose());
+        let q = c.tr_mul(&c).add_scaled(0.1, &Dense::identity(n));
+        let mut h = Dense::zeros(2 * n, 2 * n);
+        for j in 0..n {
+            for i in 0..n {
+                h.set(i, j, a.get(i, j));
+                h.set(i, n + j, -g.get(i, j));
+                h.set(n + i, j, -q.get(i, j));
+                h.set(n + i, n + j, -a.get(j, i));
+            }
+        }
+        h
+    }
+
+    /// The stack path for 2n ≤ 8 gives the bits of the heap path: P, the conditioning, the
+    /// sweep count, the boundary distance and the asymmetry (or the same error).
+    #[test]
+    fn fixed_path_gives_the_bits_of_the_dense_path() {
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let mut scratch = SubspaceScratch::new();
+        let bits = |m: &Dense| -> Vec<u64> {
+            (0..m.cols())
+                .flat_map(|j| m.col(j).iter().map(|x| x.to_bits()).collect::<Vec<_>>())
+                .collect()
+        };
+        let mut solved = 0;
+        for n in 1..=4 {
+            for _ in 0..50 {
+                let h = hamiltonian(n, &mut rng);
+                let problem = Problem {
+                    n,
+                    h_norm: h.norm_fro(),
+                    stability: Stability::LeftHalfPlane,
+                };
+                let fixed =
+                    stable_subspace_with(&mut h.clone(), n, problem.stability, &mut scratch);
+                let dense = on_dense(&mut h.clone(), problem, &mut scratch);
+                match (fixed, dense) {
+                    (Ok(x), Ok(y)) => {
+                        assert_eq!(bits(&x.p), bits(&y.p), "n = {n}");
+                        solved += 1;
+                        let scalars = |s: &Subspace| {
+                            [s.u11_reciprocal_condition, s.boundary_distance, s.asymmetry]
+                                .map(f64::to_bits)
+                        };
+                        assert_eq!(scalars(&x), scalars(&y), "n = {n}");
+                        assert_eq!(x.sweeps, y.sweeps, "n = {n}");
+                    }
+                    (x, y) => assert_eq!(format!("{x:?}"), format!("{y:?}"), "n = {n}"),
+                }
+            }
+        }
+        assert!(solved > 190, "{solved} of 200 solved");
+    }
 }

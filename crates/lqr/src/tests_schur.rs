@@ -6,6 +6,7 @@ use rand_chacha::ChaCha8Rng;
 use crate::dense::Dense;
 use crate::reorder::reorder_schur;
 use crate::schur::{real_schur, schur_eigenvalues};
+use crate::square::Fixed;
 
 fn random(n: usize, rng: &mut ChaCha8Rng) -> Dense {
     let mut m = Dense::zeros(n, n);
@@ -142,4 +143,49 @@ fn reordering_moves_selected_cluster_first_and_preserves_eigenvalues() {
             assert!(ok, "not standardized after reordering");
         }
     }
+}
+
+/// The bits of every entry, column by column.
+fn bits(m: &Dense) -> Vec<u64> {
+    (0..m.cols())
+        .flat_map(|j| m.col(j).iter().map(|x| x.to_bits()).collect::<Vec<_>>())
+        .collect()
+}
+
+/// Schur form, Schur vectors and reordering on a [`Fixed`] of order N: the bits of the same
+/// steps on a [`Dense`], for random matrices (real and complex eigenvalues, both selections).
+fn fixed_equals_dense<const N: usize>(rng: &mut ChaCha8Rng) {
+    for trial in 0..40 {
+        let a = random(N, rng);
+        let select = |re: f64, im: f64| {
+            if trial % 2 == 0 {
+                re < 0.0
+            } else {
+                re.hypot(im) < 0.5
+            }
+        };
+        let (mut t, mut u) = (a.clone(), Dense::identity(N));
+        let dense_sweeps = real_schur(&mut t, Some(&mut u), &mut Vec::new()).expect("converges");
+        let dense_count = reorder_schur(&mut t, &mut u, select).expect("swaps accepted");
+        let (mut tf, mut uf) = (Fixed::<N>::from_dense(&a), Fixed::<N>::identity());
+        let fixed_sweeps = real_schur(&mut tf, Some(&mut uf), &mut Vec::new()).expect("converges");
+        let fixed_count = reorder_schur(&mut tf, &mut uf, select).expect("swaps accepted");
+        let (mut t_back, mut u_back) = (Dense::zeros(0, 0), Dense::zeros(0, 0));
+        tf.copy_into(&mut t_back);
+        uf.copy_into(&mut u_back);
+        assert_eq!((dense_sweeps, dense_count), (fixed_sweeps, fixed_count));
+        assert_eq!(bits(&t), bits(&t_back), "N = {N}, trial {trial}: T");
+        assert_eq!(bits(&u), bits(&u_back), "N = {N}, trial {trial}: U");
+    }
+}
+
+#[test]
+fn fixed_storage_gives_the_bits_of_dense_storage() {
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    fixed_equals_dense::<1>(&mut rng);
+    fixed_equals_dense::<2>(&mut rng);
+    fixed_equals_dense::<3>(&mut rng);
+    fixed_equals_dense::<4>(&mut rng);
+    fixed_equals_dense::<6>(&mut rng);
+    fixed_equals_dense::<8>(&mut rng);
 }
