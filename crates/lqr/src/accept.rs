@@ -3,8 +3,9 @@
 //! residual within its bound. Nothing leaves the solver unchecked.
 
 use crate::LqrError;
+use crate::certificate::{CertificateScratch, certifies_stability};
 use crate::dense::Dense;
-use crate::eigenvalues::{EigenScratch, eigenvalues_into};
+use crate::eigenvalues::{EigenScratch, eigenvalues_into, sort_eigenvalues};
 use crate::solution::{RiccatiSolution, copy_to_faer};
 use crate::stabilizable::explain;
 use crate::subspace::{Stability, Subspace};
@@ -12,6 +13,20 @@ use crate::tolerance::{
     MIN_RECIPROCAL_CONDITION, residual_bound_measured, solution_symmetry_tolerance,
 };
 use crate::validate::Validated;
+use num_complex::Complex64;
+
+/// Where the reported eigenvalues of A − BK come from.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum Spectrum<'a> {
+    /// Computed from A − BK, which also decides its stability.
+    FromClosedLoop,
+    /// The eigenvalues (re, im) of the Schur form of the (balanced, scaled) Hamiltonian whose
+    /// stable invariant subspace gave P, before any Newton step: its n stable ones are those
+    /// of A − GP (similarity invariants of the balancing). Used, sorted, when a Lyapunov
+    /// certificate proves A − BK stable (see [`crate::certificate`]); otherwise the
+    /// eigenvalues are computed from A − BK as for [`Spectrum::FromClosedLoop`].
+    Hamiltonian(&'a [(f64, f64)]),
+}
 
 /// How the solve went, reported with the answer.
 #[derive(Clone, Copy, Debug)]
@@ -34,6 +49,21 @@ pub(crate) struct Diagnostics {
 }
 
 impl Diagnostics {
+    /// Whether U₁₁ is conditioned well enough for a refusal to blame the problem rather than
+    /// the basis.
+    fn well_conditioned(&self) -> bool {
+        self.u11_reciprocal_condition >= MIN_RECIPROCAL_CONDITION
+    }
+
+    /// The refusal that blames U₁₁.
+    fn ill_conditioned(&self) -> LqrError {
+        LqrError::IllConditioned {
+            matrix: "u11",
+            reciprocal_condition: self.u11_reciprocal_condition,
+            tolerance: MIN_RECIPROCAL_CONDITION,
+        }
+    }
+
     /// The diagnostics of `subspace`, before any refinement step.
     pub(crate) fn of(subspace: &Subspace, beta: f64) -> Self {
         Self {
@@ -71,7 +101,7 @@ pub(crate) fn accept(
     let mut out = RiccatiSolution::empty();
     accept_into(
         data,
-        region,
+        (region, Spectrum::FromClosedLoop),
         (&p, &k, k_balanced),
         residual,
         diagnostics,
@@ -81,12 +111,14 @@ pub(crate) fn accept(
     Ok(out)
 }
 
-/// Storage for [`accept_into`]: B_bK_b, the closed loop and its Schur form's scratch.
+/// Storage for [`accept_into`]: B_bK_b, the closed loop, its Schur form's scratch and the
+/// Lyapunov certificate's.
 #[derive(Debug)]
 pub(crate) struct AcceptScratch {
     bk: Dense,
     closed_loop: Dense,
     eigen: EigenScratch,
+    certificate: CertificateScratch,
 }
 
 impl AcceptScratch {
@@ -95,6 +127,7 @@ impl AcceptScratch {
             bk: Dense::zeros(0, 0),
             closed_loop: Dense::zeros(0, 0),
             eigen: EigenScratch::new(),
+            certificate: CertificateScratch::new(),
         }
     }
 }
@@ -103,9 +136,88 @@ impl AcceptScratch {
 /// the answer only when this returns `Ok`.
 pub(crate) fn accept_into(
     (v, balanced): (&Validated, &Validated),
-    region: Stability,
+    (region, spectrum): (Stability, Spectrum<'_>),
     (p, k, k_balanced): (&Dense, &Dense, &Dense),
     residual: f64,
+    diagnostics: Diagnostics,
+    scratch: &mut AcceptScratch,
+    out: &mut RiccatiSolution,
+) -> Result<(), LqrError> {
+    let n = v.a.rows();
+    if !(certified_spectrum(
+        v,
+        spectrum,
+        (p, k),
+        scratch,
+        &mut out.closed_loop_eigenvalues,
+    )) {
+        closed_loop_spectrum(balanced, region, k_balanced, diagnostics, scratch, out)?;
+    }
+    let bound = residual_bound_measured(n, diagnostics.amplification);
+    if !(residual <= bound) && !diagnostics.well_conditioned() {
+        return Err(explain(balanced, region, diagnostics.ill_conditioned()));
+    }
+    if !(residual <= bound) {
+        let tolerance = solution_symmetry_tolerance(n, diagnostics.u11_reciprocal_condition);
+        if !(diagnostics.asymmetry <= tolerance) {
+            return Err(LqrError::SolutionNotSymmetric {
+                asymmetry: diagnostics.asymmetry,
+                tolerance,
+            });
+        }
+        return Err(LqrError::ResidualTooLarge { residual, bound });
+    }
+    copy_to_faer(p, &mut out.p);
+    copy_to_faer(k, &mut out.k);
+    out.residual = residual;
+    out.imaginary_axis_distance = diagnostics.boundary_distance;
+    out.u11_reciprocal_condition = diagnostics.u11_reciprocal_condition;
+    out.residual_bound = bound;
+    out.schur_sweeps = diagnostics.sweeps;
+    out.scaling = diagnostics.beta;
+    out.newton_steps = diagnostics.newton_steps;
+    Ok(())
+}
+
+/// The eigenvalues of A − BK from the Hamiltonian's Schur form, into `eigenvalues` (sorted),
+/// when `spectrum` offers them and the Lyapunov certificate on the caller's data proves
+/// A − BK stable; false (and `eigenvalues` unspecified) otherwise.
+fn certified_spectrum(
+    v: &Validated,
+    spectrum: Spectrum<'_>,
+    (p, k): (&Dense, &Dense),
+    scratch: &mut AcceptScratch,
+    eigenvalues: &mut Vec<Complex64>,
+) -> bool {
+    let Spectrum::Hamiltonian(pairs) = spectrum else {
+        return false;
+    };
+    eigenvalues.clear();
+    eigenvalues.extend(
+        pairs
+            .iter()
+            .filter(|&&(re, im)| Stability::LeftHalfPlane.is_stable(re, im))
+            .map(|&(re, im)| Complex64::new(re, im)),
+    );
+    if eigenvalues.len() != v.a.rows()
+        || !certifies_stability(&v.a, &v.b, k, p, &mut scratch.certificate)
+    {
+        return false;
+    }
+    sort_eigenvalues(eigenvalues);
+    true
+}
+
+/// The eigenvalues of A − BK computed from the closed loop, into `out`, and its stability in
+/// `region` judged from them.
+///
+/// # Errors
+/// [`LqrError::ClosedLoopUnstable`] (or [`LqrError::IllConditioned`] when U₁₁ explains it, or
+/// the stabilizability explanation of either) and [`LqrError::SchurDidNotConverge`].
+fn closed_loop_spectrum(
+    balanced: &Validated,
+    region: Stability,
+    k_balanced: &Dense,
     diagnostics: Diagnostics,
     scratch: &mut AcceptScratch,
     out: &mut RiccatiSolution,
@@ -134,43 +246,13 @@ pub(crate) fn accept_into(
             (worst, worst < 0.0)
         }
     };
-    let ill_conditioned = LqrError::IllConditioned {
-        matrix: "u11",
-        reciprocal_condition: diagnostics.u11_reciprocal_condition,
-        tolerance: MIN_RECIPROCAL_CONDITION,
-    };
-    let well_conditioned = diagnostics.u11_reciprocal_condition >= MIN_RECIPROCAL_CONDITION;
     if !stable {
-        let error = if well_conditioned {
+        let error = if diagnostics.well_conditioned() {
             LqrError::ClosedLoopUnstable { worst }
         } else {
-            ill_conditioned
+            diagnostics.ill_conditioned()
         };
         return Err(explain(balanced, region, error));
     }
-    let n = v.a.rows();
-    let bound = residual_bound_measured(n, diagnostics.amplification);
-    if !(residual <= bound) && !well_conditioned {
-        return Err(explain(balanced, region, ill_conditioned));
-    }
-    if !(residual <= bound) {
-        let tolerance = solution_symmetry_tolerance(n, diagnostics.u11_reciprocal_condition);
-        if !(diagnostics.asymmetry <= tolerance) {
-            return Err(LqrError::SolutionNotSymmetric {
-                asymmetry: diagnostics.asymmetry,
-                tolerance,
-            });
-        }
-        return Err(LqrError::ResidualTooLarge { residual, bound });
-    }
-    copy_to_faer(p, &mut out.p);
-    copy_to_faer(k, &mut out.k);
-    out.residual = residual;
-    out.imaginary_axis_distance = diagnostics.boundary_distance;
-    out.u11_reciprocal_condition = diagnostics.u11_reciprocal_condition;
-    out.residual_bound = bound;
-    out.schur_sweeps = diagnostics.sweeps;
-    out.scaling = diagnostics.beta;
-    out.newton_steps = diagnostics.newton_steps;
     Ok(())
 }

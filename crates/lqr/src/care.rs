@@ -4,7 +4,7 @@
 use faer::MatRef;
 
 use crate::LqrError;
-use crate::accept::{AcceptScratch, Diagnostics, accept_into};
+use crate::accept::{AcceptScratch, Diagnostics, Spectrum, accept_into};
 use crate::balance::{BalanceScratch, Scaled};
 use crate::control_weight::gain_matrix_into;
 use crate::dense::Dense;
@@ -248,9 +248,17 @@ pub fn solve_care_in<'w>(
     v.r_chol.solve_in_place(k);
 
     s.balanced_gain_into(k, kb);
+    // Before any Newton step, the Hamiltonian's stable eigenvalues are those of A − BK: they
+    // are reported if a Lyapunov certificate proves A − BK stable (no second eigenvalue
+    // computation). After one, the closed loop's own eigenvalues are computed.
+    let spectrum = if steps == 0 {
+        Spectrum::Hamiltonian(subspace_scratch.eigenvalues())
+    } else {
+        Spectrum::FromClosedLoop
+    };
     let accepted = accept_into(
         (v, &s.v),
-        Stability::LeftHalfPlane,
+        (Stability::LeftHalfPlane, spectrum),
         (&p, k, kb),
         residual,
         diagnostics,

@@ -14,8 +14,9 @@
 //!
 //! Nothing is returned unchecked: input is validated (shapes, finiteness, symmetry with a
 //! relative tolerance, definiteness of Q and R), and every answer passes a residual bound,
-//! a symmetry test and a stability test of A − BK. Failures are [`LqrError`] values naming
-//! the matrix and the quantity at fault; the tolerances are in [`tolerance`].
+//! a symmetry test and a stability test of A − BK (a Lyapunov certificate, or its
+//! eigenvalues). Failures are [`LqrError`] values naming the matrix and the quantity at
+//! fault; the tolerances are in [`tolerance`].
 //!
 //! # Example
 //! ```
@@ -45,6 +46,7 @@
 mod accept;
 mod balance;
 mod care;
+mod certificate;
 mod control_weight;
 mod dare;
 mod dense;

@@ -17,6 +17,11 @@ pub struct RiccatiSolution {
     pub k: Mat<f64>,
     /// The eigenvalues of the closed loop A − BK, sorted by increasing real part, then by
     /// increasing imaginary part (a conjugate pair therefore lists −im before +im).
+    ///
+    /// For the continuous equation solved without Newton steps, these are the stable
+    /// eigenvalues of the Hamiltonian's Schur form, used once a Lyapunov certificate has
+    /// proven A − BK stable; they agree with the eigenvalues of A − BK to backward-error
+    /// accuracy. Otherwise they are computed from A − BK itself.
     pub closed_loop_eigenvalues: Vec<Complex64>,
     /// The scale-free relative residual of P: the residual matrix relative to the terms of the
     /// equation, ‖AᵀP + PA + Q − PGP‖_F / (‖AᵀP‖_F + ‖PA‖_F + ‖Q‖_F + ‖PGP‖_F) for the

@@ -83,6 +83,12 @@ impl SubspaceScratch {
         }
     }
 
+    /// The eigenvalues (re, im) of the last Schur form, in its diagonal order before the
+    /// reordering.
+    pub(crate) fn eigenvalues(&self) -> &[(f64, f64)] {
+        &self.eigenvalues
+    }
+
     /// Returns the storage of a [`Subspace::p`] for the next solve.
     pub(crate) fn recycle(&mut self, p: Dense) {
         self.p = p;

@@ -65,6 +65,22 @@ fn common_checks(sol: &RiccatiSolution, a: &Mat<f64>, b: &Mat<f64>, discrete: bo
         }
     }
     assert_eq!(sol.closed_loop_eigenvalues.len(), n);
+    // The reported eigenvalues (for the CARE, the Hamiltonian's stable eigenvalues when a
+    // Lyapunov certificate proves A − BK stable) are those of A − BK: each lies near one of
+    // faer's, within what backward-stable eigenvalue computations of a matrix of this size
+    // can promise (a few ε·‖A − BK‖ amplified by the eigenvalues' condition numbers, which
+    // random draws keep below about 10⁵).
+    let scale = 1.0 + fro(&acl);
+    for l in &sol.closed_loop_eigenvalues {
+        let nearest = ev
+            .iter()
+            .map(|e| (e - l).norm())
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            nearest <= 1e-8 * scale,
+            "reported {l} is {nearest:e} from faer's {ev:?}"
+        );
+    }
 }
 
 /// The residual a backward-stable solver with Newton refinement reaches: 1000·n·ε times the
