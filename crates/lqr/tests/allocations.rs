@@ -36,8 +36,14 @@ fn a_warm_workspace_solves_without_allocating() {
         r.as_ref(),
     )
     .expect("solves");
-    // Other weights (a tuning loop's), prepared before counting.
+    // Other weights (a tuning loop's), and their answers from the fresh wrapper, prepared
+    // before counting.
     let problems: Vec<[Mat<f64>; 4]> = [0.5, 2.0, 10.0, 0.1].map(problem).into();
+    let expected: Vec<u64> = problems
+        .iter()
+        .map(|[a, b, q, r]| solve_care(a.as_ref(), b.as_ref(), q.as_ref(), r.as_ref()))
+        .map(|sol| sol.expect("solves").k[(0, 0)].to_bits())
+        .collect();
     let mut k00 = Vec::with_capacity(problems.len());
     let info = allocation_counter::measure(|| {
         for [a, b, q, r] in &problems {
@@ -49,15 +55,12 @@ fn a_warm_workspace_solves_without_allocating() {
                 r.as_ref(),
             )
             .expect("solves");
-            k00.push(sol.k[(0, 0)]);
+            k00.push(sol.k[(0, 0)].to_bits());
         }
     });
     assert_eq!(info.count_total, 0, "{info:?}");
     // The solves were real: each gain is the fresh wrapper's, and the weights changed it.
-    for ([a, b, q, r], k) in problems.iter().zip(&k00) {
-        let fresh = solve_care(a.as_ref(), b.as_ref(), q.as_ref(), r.as_ref()).expect("solves");
-        assert_eq!(fresh.k[(0, 0)].to_bits(), k.to_bits());
-    }
+    assert_eq!(k00, expected);
     assert!(k00.windows(2).all(|w| w[0] != w[1]), "{k00:?}");
     // The counter itself counts: the wrapper allocates its workspace and its answer.
     let wrapper = allocation_counter::measure(|| {
