@@ -27,15 +27,11 @@ fn problem(w: f64) -> [Mat<f64>; 4] {
 #[test]
 fn a_warm_workspace_solves_without_allocating() {
     let mut workspace = CareWorkspace::new(4, 4);
-    let [a, b, q, r] = problem(1.0);
-    solve_care_in(
-        &mut workspace,
-        a.as_ref(),
-        b.as_ref(),
-        q.as_ref(),
-        r.as_ref(),
-    )
-    .expect("solves");
+    let solve_in = |workspace: &mut CareWorkspace, [a, b, q, r]: &[Mat<f64>; 4]| {
+        let sol = solve_care_in(workspace, a.as_ref(), b.as_ref(), q.as_ref(), r.as_ref());
+        sol.expect("solves").k[(0, 0)].to_bits()
+    };
+    solve_in(&mut workspace, &problem(1.0));
     // Other weights (a tuning loop's), and their answers from the fresh wrapper, prepared
     // before counting.
     let problems: Vec<[Mat<f64>; 4]> = [0.5, 2.0, 10.0, 0.1].map(problem).into();
@@ -46,16 +42,8 @@ fn a_warm_workspace_solves_without_allocating() {
         .collect();
     let mut k00 = Vec::with_capacity(problems.len());
     let info = allocation_counter::measure(|| {
-        for [a, b, q, r] in &problems {
-            let sol = solve_care_in(
-                &mut workspace,
-                a.as_ref(),
-                b.as_ref(),
-                q.as_ref(),
-                r.as_ref(),
-            )
-            .expect("solves");
-            k00.push(sol.k[(0, 0)].to_bits());
+        for p in &problems {
+            k00.push(solve_in(&mut workspace, p));
         }
     });
     assert_eq!(info.count_total, 0, "{info:?}");
@@ -63,6 +51,7 @@ fn a_warm_workspace_solves_without_allocating() {
     assert_eq!(k00, expected);
     assert!(k00.windows(2).all(|w| w[0] != w[1]), "{k00:?}");
     // The counter itself counts: the wrapper allocates its workspace and its answer.
+    let [a, b, q, r] = &problems[0];
     let wrapper = allocation_counter::measure(|| {
         solve_care(a.as_ref(), b.as_ref(), q.as_ref(), r.as_ref()).expect("solves");
     });
