@@ -266,4 +266,31 @@ mod tests {
             "{certified} {refused_unstable}"
         );
     }
+
+    /// A stable mode that Q does not see makes P singular: the certificate cannot decide,
+    /// and the solver computes the closed loop's eigenvalues instead (A = diag(−1, 0),
+    /// B = e₂, Q = diag(0, 1), R = 1: P = diag(0, 1), K = [0, 1], eigenvalues −1 and −1).
+    #[test]
+    fn a_singular_solution_falls_back_to_the_closed_loop_eigenvalues() {
+        let a = faer::mat![[-1.0, 0.0], [0.0, 0.0]];
+        let b = faer::mat![[0.0], [1.0]];
+        let q = faer::mat![[0.0, 0.0], [0.0, 1.0]];
+        let r = faer::mat![[1.0]];
+        let sol = crate::solve_care(a.as_ref(), b.as_ref(), q.as_ref(), r.as_ref())
+            .expect("stabilizable and detectable");
+        assert!(!certifies_stability(
+            &Dense::from_faer(a.as_ref()),
+            &Dense::from_faer(b.as_ref()),
+            &Dense::from_faer(sol.k.as_ref()),
+            &Dense::from_faer(sol.p.as_ref()),
+            &mut CertificateScratch::new(),
+        ));
+        for l in &sol.closed_loop_eigenvalues {
+            assert!(
+                (l.re + 1.0).abs() < 1e-12 && l.im == 0.0,
+                "{:?}",
+                sol.closed_loop_eigenvalues
+            );
+        }
+    }
 }
