@@ -6,12 +6,42 @@
 
 use faer::{Mat, MatRef};
 
+/// `with_size!(n, |k| body)`: `body` with `k` = n, compiled twice, once with k the constant 4
+/// (the paper's size) so that its loops over k are unrolled there: the same source and the
+/// same operations either way.
+macro_rules! with_size {
+    ($n:expr, |$k:ident| $body:expr) => {
+        if $n == 4 {
+            let $k = 4;
+            $body
+        } else {
+            #[allow(clippy::redundant_locals)] // `|n|` for an `n` of the caller's: the same value
+            let $k = $n;
+            $body
+        }
+    };
+}
+
 /// A dense column-major matrix of `f64` owned by the solver (not part of the public API).
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct Dense {
     rows: usize,
     cols: usize,
     data: Vec<f64>,
+}
+
+impl Dense {
+    /// The entries in storage (column-major) order.
+    #[inline(always)]
+    pub(crate) fn data(&self) -> &[f64] {
+        &self.data
+    }
+
+    /// The entries in storage (column-major) order, mutable.
+    #[inline(always)]
+    pub(crate) fn data_mut(&mut self) -> &mut [f64] {
+        &mut self.data
+    }
 }
 
 impl Dense {
@@ -41,6 +71,15 @@ impl Dense {
         self.data.resize(rows * cols, 0.0);
     }
 
+    /// Resizes to `rows × cols` reusing the allocation, without clearing: the entries keep
+    /// stale values, for kernels that overwrite every entry (a zero fill would be wasted).
+    #[inline]
+    pub(crate) fn reshape_for_overwrite(&mut self, rows: usize, cols: usize) {
+        self.rows = rows;
+        self.cols = cols;
+        self.data.resize(rows * cols, 0.0);
+    }
+
     /// Overwrites `self` with a copy of `other`, reusing the allocation.
     pub(crate) fn copy_from(&mut self, other: &Self) {
         self.rows = other.rows;
@@ -66,10 +105,20 @@ impl Dense {
 
     /// Overwrites `self` with a faer matrix, reusing the allocation.
     pub(crate) fn copy_from_faer(&mut self, m: MatRef<'_, f64>) {
-        self.reset_zeros(m.nrows(), m.ncols());
-        for j in 0..m.ncols() {
-            for i in 0..m.nrows() {
-                self.set(i, j, m[(i, j)]);
+        let rows = m.nrows();
+        self.reshape_for_overwrite(rows, m.ncols());
+        if rows == 0 {
+            return;
+        }
+        for (j, out) in self.data.chunks_exact_mut(rows).enumerate() {
+            match m.col(j).try_as_col_major() {
+                // Contiguous columns (every owned faer matrix): one slice copy each.
+                Some(column) => out.copy_from_slice(column.as_slice()),
+                None => {
+                    for (i, o) in out.iter_mut().enumerate() {
+                        *o = m[(i, j)];
+                    }
+                }
             }
         }
     }
@@ -156,7 +205,12 @@ impl Dense {
     /// scaled by the largest |entry| first, so that data of size 10^±180 (squares out of range)
     /// still get an accurate norm.
     pub(crate) fn norm_fro(&self) -> f64 {
-        let plain = self.data.iter().map(|x| x * x).sum::<f64>();
+        self.norm_fro_from_squares(self.data.iter().map(|x| x * x).sum::<f64>())
+    }
+
+    /// [`norm_fro`](Self::norm_fro) given `plain`, the sum of the squared entries in storage
+    /// order (a caller that passes over the entries anyway accumulates it on the way).
+    pub(crate) fn norm_fro_from_squares(&self, plain: f64) -> f64 {
         if plain.is_finite() && plain > 1e-280 && plain < 1e280 {
             return plain.sqrt();
         }
@@ -196,10 +250,15 @@ impl Dense {
 
     /// The transpose, into `t` (its allocation reused).
     pub(crate) fn transpose_into(&self, t: &mut Self) {
-        t.reset_zeros(self.cols, self.rows);
-        for j in 0..self.cols {
-            for i in 0..self.rows {
-                t.set(j, i, self.get(i, j));
+        let (rows, cols) = (self.rows, self.cols);
+        t.reshape_for_overwrite(cols, rows);
+        if rows == 0 || cols == 0 {
+            return;
+        }
+        // Column i of the transpose is row i of `self`: every `rows`-th entry from i.
+        for (i, out) in t.data.chunks_exact_mut(cols).enumerate() {
+            for (o, x) in out.iter_mut().zip(self.data[i..].iter().step_by(rows)) {
+                *o = *x;
             }
         }
     }
@@ -213,21 +272,24 @@ impl Dense {
 
     /// `self · other` into `out` (its allocation reused; the same operations as
     /// [`mul`](Self::mul)).
+    ///
+    /// Entry (i, j) is accumulated from +0 over k in increasing order, skipping the k where
+    /// other(k, j) is zero. The 4-row case (the paper's size) is the same loop with the row
+    /// count known to the compiler, which unrolls it.
     pub(crate) fn mul_into(&self, other: &Self, out: &mut Self) {
         debug_assert_eq!(self.cols, other.rows);
-        out.reset_zeros(self.rows, other.cols);
-        for j in 0..other.cols {
-            for k in 0..self.cols {
-                let b = other.get(k, j);
-                if b == 0.0 {
-                    continue;
-                }
-                let column = self.col(k);
-                for (o, x) in out.col_mut(j).iter_mut().zip(column) {
-                    *o += x * b;
-                }
-            }
+        out.reshape_for_overwrite(self.rows, other.cols);
+        if self.rows == 0 || other.cols == 0 {
+            return;
         }
+        if self.cols == 0 {
+            out.data.fill(0.0);
+            return;
+        }
+        let out = &mut out.data;
+        with_size!(self.rows, |rows| {
+            mul_columns(rows, &self.data, &other.data, self.cols, out)
+        });
     }
 
     /// `selfᵀ · other`.
@@ -238,20 +300,24 @@ impl Dense {
     }
 
     /// `selfᵀ · other` into `out` (its allocation reused).
+    ///
+    /// Entry (i, j) is the `sum` of self(k, i)·other(k, j) over k in increasing order; the
+    /// 4-row case is the same loop with the length known to the compiler.
     pub(crate) fn tr_mul_into(&self, other: &Self, out: &mut Self) {
         debug_assert_eq!(self.rows, other.rows);
-        out.reset_zeros(self.cols, other.cols);
-        for j in 0..other.cols {
-            for i in 0..self.cols {
-                let s: f64 = self
-                    .col(i)
-                    .iter()
-                    .zip(other.col(j))
-                    .map(|(x, y)| x * y)
-                    .sum();
-                out.set(i, j, s);
-            }
+        out.reshape_for_overwrite(self.cols, other.cols);
+        if self.cols == 0 || other.cols == 0 {
+            return;
         }
+        if self.rows == 0 {
+            // Empty sums (the neutral element of `sum`).
+            out.data.fill(std::iter::empty::<f64>().sum());
+            return;
+        }
+        let out = &mut out.data;
+        with_size!(self.rows, |rows| {
+            tr_mul_columns(rows, &self.data, &other.data, out)
+        });
     }
 
     /// `self + alpha · other`.
@@ -317,6 +383,52 @@ impl Dense {
     }
 }
 
+/// Forward substitution L·x = `column` in place, by the columns of the column-major n×n `l`
+/// (unit diagonal unless `divide`): x_i receives its subtractions l_ik·x_k in increasing k,
+/// then its division by l_ii, the operations of the row-by-row loop in the same order.
+#[inline(always)]
+fn lower_solve_column(n: usize, l: &[f64], column: &mut [f64], divide: bool) {
+    for (k, l_column) in l.chunks_exact(n).enumerate() {
+        let (done, rest) = column.split_at_mut(k + 1);
+        if divide {
+            done[k] /= l_column[k];
+        }
+        let x = done[k];
+        for (t, l) in rest.iter_mut().zip(&l_column[k + 1..]) {
+            *t -= l * x;
+        }
+    }
+}
+
+/// out = left·right for column-major `left` (`rows` × inner) and `right` (inner × cols),
+/// `rows` and inner ≥ 1; see [`Dense::mul_into`] for the order of the operations.
+#[inline(always)]
+fn mul_columns(rows: usize, left: &[f64], right: &[f64], inner: usize, out: &mut [f64]) {
+    for (o, b_column) in out.chunks_exact_mut(rows).zip(right.chunks_exact(inner)) {
+        o.fill(0.0);
+        for (column, &b) in left.chunks_exact(rows).zip(b_column) {
+            if b == 0.0 {
+                continue;
+            }
+            for (o, x) in o.iter_mut().zip(column) {
+                *o += x * b;
+            }
+        }
+    }
+}
+
+/// out = leftᵀ·right for column-major `left` and `right` with `rows` ≥ 1 rows each; see
+/// [`Dense::tr_mul_into`] for the order of the operations.
+#[inline(always)]
+fn tr_mul_columns(rows: usize, left: &[f64], right: &[f64], out: &mut [f64]) {
+    let out_rows = left.len() / rows;
+    for (o, y) in out.chunks_exact_mut(out_rows).zip(right.chunks_exact(rows)) {
+        for (o, x) in o.iter_mut().zip(left.chunks_exact(rows)) {
+            *o = x.iter().zip(y).map(|(x, y)| x * y).sum();
+        }
+    }
+}
+
 /// An LU factorization with partial pivoting of a small square matrix, P·A = L·U.
 #[derive(Clone, Debug)]
 pub(crate) struct Lu {
@@ -348,43 +460,48 @@ impl Lu {
         lu.copy_from(a);
         perm.clear();
         perm.extend(0..n);
-        for k in 0..n {
-            let mut p = k;
-            let mut best = lu.get(k, k).abs();
-            for i in k + 1..n {
-                let v = lu.get(i, k).abs();
-                if v > best {
-                    best = v;
-                    p = i;
+        let data = &mut lu.data;
+        with_size!(n, |n| {
+            for k in 0..n {
+                let column = &data[k * n..(k + 1) * n];
+                let mut p = k;
+                let mut best = column[k].abs();
+                for (i, x) in column.iter().enumerate().skip(k + 1) {
+                    let v = x.abs();
+                    if v > best {
+                        best = v;
+                        p = i;
+                    }
+                }
+                if best == 0.0 || !best.is_finite() {
+                    return false;
+                }
+                if p != k {
+                    perm.swap(p, k);
+                    for column in data.chunks_exact_mut(n) {
+                        column.swap(k, p);
+                    }
+                }
+                // Column k (the multipliers) and the columns right of it, updated one by one.
+                let (left, right) = data.split_at_mut((k + 1) * n);
+                let column = &mut left[k * n..];
+                let pivot = column[k];
+                for l in &mut column[k + 1..] {
+                    *l /= pivot;
+                }
+                let multipliers = &column[k + 1..];
+                for column_j in right.chunks_exact_mut(n) {
+                    let u = column_j[k];
+                    if u == 0.0 {
+                        continue;
+                    }
+                    for (x, l) in column_j[k + 1..].iter_mut().zip(multipliers) {
+                        *x -= l * u;
+                    }
                 }
             }
-            if best == 0.0 || !best.is_finite() {
-                return false;
-            }
-            if p != k {
-                perm.swap(p, k);
-                for j in 0..n {
-                    let t = lu.get(k, j);
-                    lu.set(k, j, lu.get(p, j));
-                    lu.set(p, j, t);
-                }
-            }
-            let pivot = lu.get(k, k);
-            for i in k + 1..n {
-                let l = lu.get(i, k) / pivot;
-                lu.set(i, k, l);
-            }
-            for j in k + 1..n {
-                let u = lu.get(k, j);
-                if u == 0.0 {
-                    continue;
-                }
-                for i in k + 1..n {
-                    *lu.at(i, j) -= lu.get(i, k) * u;
-                }
-            }
-        }
-        true
+            true
+        })
     }
 
     /// Solves A·X = B in place (B has n rows).
@@ -393,32 +510,35 @@ impl Lu {
     }
 
     /// [`solve_in_place`](Self::solve_in_place) with the caller's scratch vector.
+    ///
+    /// The forward substitution runs by columns of L (see `lower_solve_column`), the backward
+    /// one by rows of U, subtracting in increasing k as the row-by-row loops do.
     pub(crate) fn solve_in_place_with(&self, b: &mut Dense, tmp: &mut Vec<f64>) {
         let n = self.lu.rows();
         tmp.clear();
         tmp.resize(n, 0.0);
-        for c in 0..b.cols() {
-            for i in 0..n {
-                tmp[i] = b.get(self.perm[i], c);
-            }
-            for i in 0..n {
-                let mut s = tmp[i];
-                for k in 0..i {
-                    s -= self.lu.get(i, k) * tmp[k];
-                }
-                tmp[i] = s;
-            }
-            for i in (0..n).rev() {
-                let mut s = tmp[i];
-                for k in i + 1..n {
-                    s -= self.lu.get(i, k) * tmp[k];
-                }
-                tmp[i] = s / self.lu.get(i, i);
-            }
-            for i in 0..n {
-                b.set(i, c, tmp[i]);
-            }
+        if n == 0 {
+            return;
         }
+        debug_assert_eq!(b.rows(), n);
+        let (lu, perm, b) = (&self.lu.data, &self.perm, &mut b.data);
+        with_size!(n, |n| {
+            for column in b.chunks_exact_mut(n) {
+                for (t, &p) in tmp.iter_mut().zip(perm) {
+                    *t = column[p];
+                }
+                lower_solve_column(n, lu, tmp, false);
+                for i in (0..n).rev() {
+                    let mut s = tmp[i];
+                    // Row i of U right of the diagonal: entries (i, k), k > i.
+                    for (k, t) in tmp.iter().enumerate().skip(i + 1) {
+                        s -= lu[i + k * n] * t;
+                    }
+                    tmp[i] = s / lu[i + i * n];
+                }
+                column.copy_from_slice(tmp);
+            }
+        });
     }
 
     /// The inverse A⁻¹.
@@ -511,32 +631,41 @@ impl Cholesky {
         self.l.scale(f);
     }
 
-    /// Solves L·X = B in place.
+    /// Solves L·X = B in place (by columns of L, see `lower_solve_column`).
     pub(crate) fn solve_lower_in_place(&self, b: &mut Dense) {
         let n = self.l.rows();
-        for c in 0..b.cols() {
-            for i in 0..n {
-                let mut s = b.get(i, c);
-                for k in 0..i {
-                    s -= self.l.get(i, k) * b.get(k, c);
-                }
-                b.set(i, c, s / self.l.get(i, i));
-            }
+        if n == 0 {
+            return;
         }
+        debug_assert_eq!(b.rows(), n);
+        let (l, b) = (&self.l.data, &mut b.data);
+        with_size!(n, |n| {
+            for column in b.chunks_exact_mut(n) {
+                lower_solve_column(n, l, column, true);
+            }
+        });
     }
 
-    /// Solves Lᵀ·X = B in place.
+    /// Solves Lᵀ·X = B in place (row i of Lᵀ is column i of L).
     pub(crate) fn solve_upper_in_place(&self, b: &mut Dense) {
         let n = self.l.rows();
-        for c in 0..b.cols() {
-            for i in (0..n).rev() {
-                let mut s = b.get(i, c);
-                for k in i + 1..n {
-                    s -= self.l.get(k, i) * b.get(k, c);
-                }
-                b.set(i, c, s / self.l.get(i, i));
-            }
+        if n == 0 {
+            return;
         }
+        debug_assert_eq!(b.rows(), n);
+        let (l, b) = (&self.l.data, &mut b.data);
+        with_size!(n, |n| {
+            for column in b.chunks_exact_mut(n) {
+                for i in (0..n).rev() {
+                    let l_column = &l[i * n..(i + 1) * n];
+                    let mut s = column[i];
+                    for (l, x) in l_column[i + 1..].iter().zip(&column[i + 1..]) {
+                        s -= l * x;
+                    }
+                    column[i] = s / l_column[i];
+                }
+            }
+        });
     }
 
     /// Solves A·X = B in place.

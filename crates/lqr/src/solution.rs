@@ -138,12 +138,30 @@ pub(crate) fn care_residual_with(
     p.mul_into(a, pa);
     g.mul_into(p, gp);
     p.mul_into(gp, pgp);
-    res.copy_from(ap);
-    res.add_scaled_in_place(1.0, pa);
-    res.add_scaled_in_place(1.0, q);
-    res.add_scaled_in_place(-1.0, pgp);
-    let denom = ap.norm_fro() + pa.norm_fro() + q.norm_fro() + pgp.norm_fro();
-    scale_free(res.norm_fro(), denom)
+    // One pass for the residual matrix and the sums of squares behind the five norms, in
+    // storage order as `Dense::norm_fro` sums them. ((AᵀP + PA) + Q) − PGP is what adding
+    // 1·PA, 1·Q and −1·PGP in turn computes: multiplying by ±1 is exact.
+    res.reshape_for_overwrite(ap.rows(), ap.cols());
+    let mut squares = [0.0_f64; 5];
+    let terms = ap
+        .data()
+        .iter()
+        .zip(pa.data())
+        .zip(q.data())
+        .zip(pgp.data());
+    for (r, (((&x, &y), &z), &w)) in res.data_mut().iter_mut().zip(terms) {
+        let value = x + y + z - w;
+        *r = value;
+        for (sum, v) in squares.iter_mut().zip([x, y, z, w, value]) {
+            *sum += v * v;
+        }
+    }
+    let [s_ap, s_pa, s_q, s_pgp, s_res] = squares;
+    let denom = ap.norm_fro_from_squares(s_ap)
+        + pa.norm_fro_from_squares(s_pa)
+        + q.norm_fro_from_squares(s_q)
+        + pgp.norm_fro_from_squares(s_pgp);
+    scale_free(res.norm_fro_from_squares(s_res), denom)
 }
 
 /// How much rounding P to working precision alone raises the relative residual of the
