@@ -8,7 +8,7 @@
 //! In the scaled coordinates A_b = E⁻¹AE, B_b = E⁻¹B, Q_b = EQE, G_b = E⁻¹GE⁻¹, and the
 //! solutions are related by P = E⁻¹P_bE⁻¹ (the same for the discrete equation).
 
-use crate::dense::Dense;
+use crate::dense::{Dense, with_size};
 use crate::validate::Validated;
 
 /// Most balancing sweeps; Parlett–Reinsch converges in a handful.
@@ -40,42 +40,22 @@ impl BalanceScratch {
     }
 }
 
-/// The exponents t_i of the symplectic balancing factors e_i = 2^{t_i}, into `t`.
-fn symplectic_balance_into(
-    a: &Dense,
-    g: &Dense,
-    q: &Dense,
-    scratch: &mut BalanceScratch,
-    t: &mut Vec<i32>,
-) {
-    let n = a.rows();
-    let size = 2 * n;
-    // |H| without its diagonal (the diagonal does not change under diagonal similarity).
-    let m = &mut scratch.m;
-    m.reset_zeros(size, size);
-    for j in 0..n {
-        for i in 0..n {
-            if i != j {
-                m.set(i, j, a.get(i, j).abs());
-                m.set(n + i, n + j, a.get(j, i).abs());
-            }
-            m.set(i, n + j, g.get(i, j).abs());
-            m.set(n + i, j, q.get(i, j).abs());
-        }
-    }
-    let log_d = &mut scratch.log_d;
-    log_d.clear();
-    log_d.resize(size, 0);
+/// Parlett–Reinsch balancing of the nonnegative column-major `size`×`size` matrix `m` (zero
+/// diagonal) by powers of two, in place, adding the exponents to `log_d`.
+///
+/// The row and column sums include the diagonal entry: it is +0 (never set, and 0/f = 0·f = 0),
+/// and adding +0 to a sum of nonnegative terms changes no bit, so the sums are those that skip
+/// it. Row i is divided by f and column i multiplied by f in two passes rather than entry by
+/// entry: they share only the diagonal entry, which stays +0 either way.
+#[inline(always)]
+fn balance_sweeps(size: usize, m: &mut [f64], log_d: &mut [i32]) {
     for _ in 0..MAX_SWEEPS {
         let mut changed = false;
         for i in 0..size {
-            let mut c = 0.0;
-            let mut r = 0.0;
+            let (mut c, mut r) = (0.0, 0.0);
             for j in 0..size {
-                if j != i {
-                    c += m.get(j, i);
-                    r += m.get(i, j);
-                }
+                c += m[j + i * size];
+                r += m[i + j * size];
             }
             if c == 0.0 || r == 0.0 {
                 continue;
@@ -102,14 +82,63 @@ fn symplectic_balance_into(
             log_d[i] += t;
             // D⁻¹MD: row i divided by f, column i multiplied by f.
             for j in 0..size {
-                *m.at(i, j) /= f;
-                *m.at(j, i) *= f;
+                m[i + j * size] /= f;
+            }
+            for j in 0..size {
+                m[j + i * size] *= f;
             }
         }
         if !changed {
             break;
         }
     }
+}
+
+/// The exponents t_i of the symplectic balancing factors e_i = 2^{t_i}, into `t`.
+fn symplectic_balance_into(
+    a: &Dense,
+    g: &Dense,
+    q: &Dense,
+    scratch: &mut BalanceScratch,
+    t: &mut Vec<i32>,
+) {
+    let n = a.rows();
+    t.clear();
+    if n == 0 {
+        return;
+    }
+    let size = 2 * n;
+    // |H| without its diagonal (the diagonal does not change under diagonal similarity).
+    let m = &mut scratch.m;
+    m.reshape_for_overwrite(size, size);
+    with_size!(n, |n| {
+        let (left, right) = m.data_mut().split_at_mut(n * size);
+        // Columns j < n: |A| without its diagonal over |Q|.
+        for (j, column) in left.chunks_exact_mut(size).enumerate() {
+            let (top, bottom) = column.split_at_mut(n);
+            for (i, (o, x)) in top.iter_mut().zip(a.col(j)).enumerate() {
+                *o = if i == j { 0.0 } else { x.abs() };
+            }
+            for (o, x) in bottom.iter_mut().zip(q.col(j)) {
+                *o = x.abs();
+            }
+        }
+        // Columns n + j: |G| over |Aᵀ| without its diagonal (row j of A: every n-th entry).
+        for (j, column) in right.chunks_exact_mut(size).enumerate() {
+            let (top, bottom) = column.split_at_mut(n);
+            for (o, x) in top.iter_mut().zip(g.col(j)) {
+                *o = x.abs();
+            }
+            let row = a.data()[j..].iter().step_by(n);
+            for (i, (o, x)) in bottom.iter_mut().zip(row).enumerate() {
+                *o = if i == j { 0.0 } else { x.abs() };
+            }
+        }
+    });
+    let log_d = &mut scratch.log_d;
+    log_d.clear();
+    log_d.resize(size, 0);
+    with_size!(size, |size| balance_sweeps(size, m.data_mut(), log_d));
     t.clear();
     t.extend((0..n).map(|i| {
         let half = f64::from(log_d[i] - log_d[n + i]) / 2.0;
@@ -128,30 +157,60 @@ fn scale_data_into(
     (ab, bb, qb, gb): (&mut Dense, &mut Dense, &mut Dense, &mut Dense),
 ) {
     let n = a.rows();
-    e.clear();
-    e.extend(t.iter().map(|&k| 2.0_f64.powi(k)));
-    ab.copy_from(a);
-    qb.copy_from(q);
-    gb.copy_from(g);
-    for j in 0..n {
-        for i in 0..n {
-            ab.set(i, j, a.get(i, j) / e[i] * e[j]);
-            qb.set(i, j, q.get(i, j) * e[i] * e[j]);
-            gb.set(i, j, g.get(i, j) / e[i] / e[j]);
-        }
+    if t.iter().all(|&k| k == 0) {
+        // Every e_i is 1, and dividing or multiplying by 1 is exact: the scaled data are copies.
+        ab.copy_from(a);
+        qb.copy_from(q);
+        gb.copy_from(g);
+        bb.copy_from(b);
+        return;
     }
-    bb.copy_from(b);
-    for j in 0..b.cols() {
-        for i in 0..n {
-            bb.set(i, j, b.get(i, j) / e[i]);
+    e.clear();
+    e.extend(t.iter().map(|&k| power_of_two(k)));
+    let e = &e[..];
+    ab.reshape_for_overwrite(n, n);
+    qb.reshape_for_overwrite(n, n);
+    gb.reshape_for_overwrite(n, n);
+    with_size!(n, |n| {
+        let columns = ab
+            .columns_mut(0..n)
+            .zip(qb.columns_mut(0..n))
+            .zip(gb.columns_mut(0..n));
+        for (j, ((ab, qb), gb)) in columns.enumerate() {
+            let (x, y, z) = (a.col(j), q.col(j), g.col(j));
+            for i in 0..n {
+                ab[i] = x[i] / e[i] * e[j];
+                qb[i] = y[i] * e[i] * e[j];
+                gb[i] = z[i] / e[i] / e[j];
+            }
+        }
+    });
+    bb.reshape_for_overwrite(n, b.cols());
+    for (j, out) in bb.columns_mut(0..b.cols()).enumerate() {
+        for (o, (x, e)) in out.iter_mut().zip(b.col(j).iter().zip(e)) {
+            *o = x / e;
         }
     }
 }
 
+/// 2^k, bit for bit what `2.0_f64.powi(k)` returns (its repeated squaring is exact in the
+/// normal range), but built directly: for k in [−1022, 1023] the power of two is its biased
+/// exponent k + 1023 in the exponent field; outside that range `powi` itself.
+pub(crate) fn power_of_two(k: i32) -> f64 {
+    match u64::try_from(k + 1023) {
+        Ok(biased) if (1..=2046).contains(&biased) => f64::from_bits(biased << 52),
+        _ => 2.0_f64.powi(k),
+    }
+}
+
 /// p_ij·2^{e_ij}, in two exact halves so that 2^{e} itself need not be representable.
+/// For e = 0 that is x·1·1 = x exactly, so the multiplications are skipped.
 fn times_power_of_two(x: f64, e: i32) -> f64 {
+    if e == 0 {
+        return x;
+    }
     let h = e / 2;
-    x * 2.0_f64.powi(h) * 2.0_f64.powi(e - h)
+    x * power_of_two(h) * power_of_two(e - h)
 }
 
 /// The data of a Riccati equation as the solver works on them: in balanced state coordinates
@@ -220,18 +279,21 @@ impl Scaled {
         } else {
             0
         };
-        let sigma = 2.0_f64.powi(2 * k);
-        qb.scale(sigma);
-        gb.scale(1.0 / sigma);
         r.copy_from(&v.r);
-        r.scale(sigma);
-        r_chol.set_scaled(&v.r_chol, 2.0_f64.powi(k));
+        r_chol.set_scaled(&v.r_chol, power_of_two(k));
+        // σ = 1 (k = 0) leaves the data as they are: scaling by 1 is exact.
+        if k != 0 {
+            let sigma = power_of_two(2 * k);
+            qb.scale(sigma);
+            gb.scale(1.0 / sigma);
+            r.scale(sigma);
+        }
         self.sigma_exponent = 2 * k;
     }
 
     /// σ.
     pub(crate) fn sigma(&self) -> f64 {
-        2.0_f64.powi(self.sigma_exponent)
+        power_of_two(self.sigma_exponent)
     }
 
     /// The gain in balanced coordinates, K_b = K·E (K is invariant under σ): A_b − B_bK_b is
@@ -245,9 +307,11 @@ impl Scaled {
     /// [`balanced_gain`](Self::balanced_gain) into `kb`.
     pub(crate) fn balanced_gain_into(&self, k: &Dense, kb: &mut Dense) {
         kb.copy_from(k);
-        for j in 0..k.cols() {
-            for i in 0..k.rows() {
-                kb.set(i, j, times_power_of_two(k.get(i, j), self.t[j]));
+        for (column, &t) in kb.columns_mut(0..k.cols()).zip(&self.t) {
+            if t != 0 {
+                for x in column {
+                    *x = times_power_of_two(*x, t);
+                }
             }
         }
     }
@@ -255,12 +319,41 @@ impl Scaled {
     /// P = E⁻¹·P_s·E⁻¹/σ in place (exact, barring underflow of the result).
     pub(crate) fn unscale_solution(&self, p: &mut Dense) {
         let n = p.rows();
-        for j in 0..n {
-            for i in 0..n {
-                let e = -self.t[i] - self.t[j] - self.sigma_exponent;
-                let x = p.get(i, j);
-                p.set(i, j, times_power_of_two(x, e));
+        for (column, &t_j) in p.columns_mut(0..n).zip(&self.t) {
+            for (x, &t_i) in column.iter_mut().zip(&self.t) {
+                *x = times_power_of_two(*x, -t_i - t_j - self.sigma_exponent);
             }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The exponent-field construction is `powi` bit for bit over the whole range it is used
+    /// in (|k| ≤ 760 for the two halves of `times_power_of_two`) and beyond, including the
+    /// ends where `powi` underflows to a subnormal or zero or overflows to infinity.
+    #[test]
+    fn power_of_two_is_powi_bit_for_bit() {
+        for k in -1200..=1200 {
+            assert_eq!(
+                power_of_two(k).to_bits(),
+                2.0_f64.powi(k).to_bits(),
+                "2^{k}"
+            );
+        }
+    }
+
+    /// Skipping the multiplications for e = 0 returns what they return: x·1·1 = x, signed
+    /// zeros included.
+    #[test]
+    fn times_power_of_two_by_zero_exponent_is_the_identity() {
+        for x in [0.0, -0.0, 1.5, -3.0e-300, 7.0e300, f64::MIN_POSITIVE / 8.0] {
+            assert_eq!(
+                times_power_of_two(x, 0).to_bits(),
+                (x * 2.0_f64.powi(0) * 2.0_f64.powi(0)).to_bits()
+            );
         }
     }
 }

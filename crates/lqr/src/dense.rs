@@ -22,6 +22,8 @@ macro_rules! with_size {
     };
 }
 
+pub(crate) use with_size;
+
 /// A dense column-major matrix of `f64` owned by the solver (not part of the public API).
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct Dense {
@@ -628,7 +630,10 @@ impl Cholesky {
     /// `self ←` the factor of f²·A, i.e. f·L (exact when f is a power of two), for `other` the factor of A (storage reused).
     pub(crate) fn set_scaled(&mut self, other: &Self, f: f64) {
         self.l.copy_from(&other.l);
-        self.l.scale(f);
+        // Multiplying by 1 is exact: f = 1 (σ = 1) leaves the copy as it is.
+        if f != 1.0 {
+            self.l.scale(f);
+        }
     }
 
     /// Solves L·X = B in place (by columns of L, see `lower_solve_column`).

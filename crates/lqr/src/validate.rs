@@ -65,23 +65,38 @@ pub(crate) fn check_finite(m: MatRef<'_, f64>, name: &'static str) -> Result<(),
     Ok(())
 }
 
-/// Checks symmetry with a tolerance relative to the largest entry, then symmetrizes, into `d`.
-fn symmetric_part_into(
-    d: &mut Dense,
-    m: MatRef<'_, f64>,
-    name: &'static str,
-) -> Result<(), LqrError> {
-    d.copy_from_faer(m);
+/// [`check_finite`] on a copy in the solver's storage: the same first non-finite entry in
+/// column-major order, the same error.
+fn check_finite_copy(d: &Dense, name: &'static str) -> Result<(), LqrError> {
+    match d.data().iter().position(|x| !x.is_finite()) {
+        Some(index) => Err(LqrError::NonFinite {
+            matrix: name,
+            row: index % d.rows(),
+            col: index / d.rows(),
+            value: d.data()[index],
+        }),
+        None => Ok(()),
+    }
+}
+
+/// Checks the symmetry of `d` with a tolerance relative to its largest entry and replaces it
+/// by its symmetric part, in one pass: each pair is compared and averaged as it is read (on
+/// refusal the averaged copy is simply dropped).
+fn symmetrize_checked(d: &mut Dense, name: &'static str) -> Result<(), LqrError> {
     let tolerance = INPUT_SYMMETRY * d.norm_max();
     let n = d.rows();
     let (mut worst, mut at) = (0.0_f64, (0, 0));
     for j in 0..n {
         for i in 0..j {
-            let diff = (d.get(i, j) - d.get(j, i)).abs();
+            let (x, y) = (d.get(i, j), d.get(j, i));
+            let diff = (x - y).abs();
             if diff > worst {
                 worst = diff;
                 at = (i, j);
             }
+            let m = 0.5 * (x + y);
+            d.set(i, j, m);
+            d.set(j, i, m);
         }
     }
     if worst > tolerance {
@@ -93,7 +108,6 @@ fn symmetric_part_into(
             tolerance,
         });
     }
-    d.symmetrize();
     Ok(())
 }
 
@@ -164,12 +178,17 @@ pub(crate) fn validate_into(
     check_shape(b, "b", n, m)?;
     check_shape(q, "q", n, n)?;
     check_shape(r, "r", m, m)?;
-    check_finite(a, "a")?;
-    check_finite(b, "b")?;
-    check_finite(q, "q")?;
-    check_finite(r, "r")?;
-    symmetric_part_into(&mut v.q, q, "q")?;
-    symmetric_part_into(&mut v.r, r, "r")?;
+    // Copied once, then checked on the copies in the order of the checks on the inputs.
+    v.a.copy_from_faer(a);
+    v.b.copy_from_faer(b);
+    v.q.copy_from_faer(q);
+    v.r.copy_from_faer(r);
+    check_finite_copy(&v.a, "a")?;
+    check_finite_copy(&v.b, "b")?;
+    check_finite_copy(&v.q, "q")?;
+    check_finite_copy(&v.r, "r")?;
+    symmetrize_checked(&mut v.q, "q")?;
+    symmetrize_checked(&mut v.r, "r")?;
     let q_tol = PSD_FACTOR * n as f64 * f64::EPSILON * v.q.norm_max();
     if !is_positive_semidefinite_with(&v.q, q_tol, &mut scratch.s, &mut scratch.done) {
         return Err(LqrError::NotPositiveSemidefinite {
@@ -184,7 +203,5 @@ pub(crate) fn validate_into(
             min_eigenvalue: min_eigenvalue(&v.r),
         });
     }
-    v.a.copy_from_faer(a);
-    v.b.copy_from_faer(b);
     Ok(())
 }
