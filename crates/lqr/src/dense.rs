@@ -8,8 +8,19 @@ use faer::{Mat, MatRef};
 
 /// `with_size!(n, |k| body)`: `body` with `k` = n, compiled twice, once with k the constant 4
 /// (the paper's size) so that its loops over k are unrolled there: the same source and the
-/// same operations either way.
+/// same operations either way. `with_size!(n, m, |k, l| body)` does the same for two sizes
+/// (both 4, or as given).
 macro_rules! with_size {
+    ($n:expr, $m:expr, |$k:ident, $l:ident| $body:expr) => {
+        if $n == 4 && $m == 4 {
+            let ($k, $l) = (4, 4);
+            $body
+        } else {
+            #[allow(clippy::redundant_locals)] // `|n, m|` for the caller's: the same values
+            let ($k, $l) = ($n, $m);
+            $body
+        }
+    };
     ($n:expr, |$k:ident| $body:expr) => {
         if $n == 4 {
             let $k = 4;
@@ -154,12 +165,6 @@ impl Dense {
         self.data[i + j * self.rows] = v;
     }
 
-    /// Mutable reference to entry (i, j).
-    #[inline(always)]
-    pub(crate) fn at(&mut self, i: usize, j: usize) -> &mut f64 {
-        &mut self.data[i + j * self.rows]
-    }
-
     /// Column `j` as a slice.
     #[inline(always)]
     pub(crate) fn col(&self, j: usize) -> &[f64] {
@@ -257,12 +262,15 @@ impl Dense {
         if rows == 0 || cols == 0 {
             return;
         }
-        // Column i of the transpose is row i of `self`: every `rows`-th entry from i.
-        for (i, out) in t.data.chunks_exact_mut(cols).enumerate() {
-            for (o, x) in out.iter_mut().zip(self.data[i..].iter().step_by(rows)) {
-                *o = *x;
+        let (data, out) = (&self.data, &mut t.data);
+        with_size!(rows, cols, |rows, cols| {
+            // Column i of the transpose is row i of `self`.
+            for (i, out) in out.chunks_exact_mut(cols).enumerate() {
+                for (j, o) in out.iter_mut().enumerate() {
+                    *o = data[i + j * rows];
+                }
             }
-        }
+        });
     }
 
     /// `self · other`.
@@ -289,8 +297,8 @@ impl Dense {
             return;
         }
         let out = &mut out.data;
-        with_size!(self.rows, |rows| {
-            mul_columns(rows, &self.data, &other.data, self.cols, out)
+        with_size!(self.rows, self.cols, |rows, inner| {
+            mul_columns(rows, &self.data, &other.data, inner, out)
         });
     }
 
@@ -317,8 +325,8 @@ impl Dense {
             return;
         }
         let out = &mut out.data;
-        with_size!(self.rows, |rows| {
-            tr_mul_columns(rows, &self.data, &other.data, out)
+        with_size!(self.rows, self.cols, |rows, out_rows| {
+            tr_mul_columns(rows, out_rows, &self.data, &other.data, out)
         });
     }
 
@@ -364,24 +372,32 @@ impl Dense {
         if scale == 0.0 {
             return 0.0;
         }
+        debug_assert_eq!(self.rows, self.cols);
+        let data = &self.data;
         let mut worst = 0.0_f64;
-        for j in 0..self.cols {
-            for i in 0..j {
-                worst = worst.max((self.get(i, j) - self.get(j, i)).abs());
+        with_size!(self.cols, |n| {
+            for j in 0..n {
+                for i in 0..j {
+                    worst = worst.max((data[i + j * n] - data[j + i * n]).abs());
+                }
             }
-        }
+        });
         worst / scale
     }
 
     /// Replaces the matrix by its symmetric part (A + Aᵀ)/2.
     pub(crate) fn symmetrize(&mut self) {
-        for j in 0..self.cols {
-            for i in 0..j {
-                let m = 0.5 * (self.get(i, j) + self.get(j, i));
-                self.set(i, j, m);
-                self.set(j, i, m);
+        debug_assert_eq!(self.rows, self.cols);
+        let data = &mut self.data;
+        with_size!(self.cols, |n| {
+            for j in 0..n {
+                for i in 0..j {
+                    let m = 0.5 * (data[i + j * n] + data[j + i * n]);
+                    data[i + j * n] = m;
+                    data[j + i * n] = m;
+                }
             }
-        }
+        });
     }
 }
 
@@ -419,11 +435,11 @@ fn mul_columns(rows: usize, left: &[f64], right: &[f64], inner: usize, out: &mut
     }
 }
 
-/// out = leftᵀ·right for column-major `left` and `right` with `rows` ≥ 1 rows each; see
+/// out = leftᵀ·right for column-major `left` (`rows` × `out_rows`) and `right` with `rows` ≥ 1
+/// rows each; see
 /// [`Dense::tr_mul_into`] for the order of the operations.
 #[inline(always)]
-fn tr_mul_columns(rows: usize, left: &[f64], right: &[f64], out: &mut [f64]) {
-    let out_rows = left.len() / rows;
+fn tr_mul_columns(rows: usize, out_rows: usize, left: &[f64], right: &[f64], out: &mut [f64]) {
     for (o, y) in out.chunks_exact_mut(out_rows).zip(right.chunks_exact(rows)) {
         for (o, x) in o.iter_mut().zip(left.chunks_exact(rows)) {
             *o = x.iter().zip(y).map(|(x, y)| x * y).sum();
@@ -695,39 +711,42 @@ pub(crate) fn is_positive_semidefinite_with(
     s.symmetrize();
     done.clear();
     done.resize(n, false);
-    for _ in 0..n {
-        // Largest remaining diagonal entry as pivot.
-        let mut p = usize::MAX;
-        let mut best = f64::NEG_INFINITY;
-        for i in 0..n {
-            if !done[i] && s.get(i, i) > best {
-                best = s.get(i, i);
-                p = i;
+    let data = &mut s.data;
+    with_size!(n, |n| {
+        for _ in 0..n {
+            // Largest remaining diagonal entry as pivot.
+            let mut p = usize::MAX;
+            let mut best = f64::NEG_INFINITY;
+            for i in 0..n {
+                if !done[i] && data[i + i * n] > best {
+                    best = data[i + i * n];
+                    p = i;
+                }
             }
-        }
-        if best <= tolerance {
-            // Remaining complement must vanish: in a PSD matrix |s_ij| ≤ √(s_ii s_jj) ≤ tol.
+            if best <= tolerance {
+                // Remaining complement must vanish: in a PSD matrix |s_ij| ≤ √(s_ii s_jj) ≤ tol.
+                for j in 0..n {
+                    for i in 0..n {
+                        if !done[i] && !done[j] && data[i + j * n].abs() > tolerance {
+                            return false;
+                        }
+                    }
+                }
+                return true;
+            }
+            done[p] = true;
             for j in 0..n {
+                if done[j] {
+                    continue;
+                }
+                let f = data[j + p * n] / best;
                 for i in 0..n {
-                    if !done[i] && !done[j] && s.get(i, j).abs() > tolerance {
-                        return false;
+                    if !done[i] {
+                        data[i + j * n] -= f * data[i + p * n];
                     }
                 }
             }
-            return true;
         }
-        done[p] = true;
-        for j in 0..n {
-            if done[j] {
-                continue;
-            }
-            let f = s.get(j, p) / best;
-            for i in 0..n {
-                if !done[i] {
-                    *s.at(i, j) -= f * s.get(i, p);
-                }
-            }
-        }
-    }
-    true
+        true
+    })
 }

@@ -71,9 +71,7 @@ pub(crate) fn copy_to_faer(d: &Dense, out: &mut Mat<f64>) {
         *out = Mat::zeros(d.rows(), d.cols());
     }
     for j in 0..d.cols() {
-        for i in 0..d.rows() {
-            out[(i, j)] = d.get(i, j);
-        }
+        out.col_as_slice_mut(j).copy_from_slice(d.col(j));
     }
 }
 

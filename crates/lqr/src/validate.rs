@@ -3,7 +3,7 @@
 use faer::{MatRef, Side};
 
 use crate::LqrError;
-use crate::dense::{Cholesky, Dense, is_positive_semidefinite_with};
+use crate::dense::{Cholesky, Dense, is_positive_semidefinite_with, with_size};
 use crate::tolerance::{INPUT_SYMMETRY, PD_FACTOR, PSD_FACTOR};
 
 /// The validated data of a Riccati equation, copied into the solver's own storage.
@@ -68,6 +68,11 @@ pub(crate) fn check_finite(m: MatRef<'_, f64>, name: &'static str) -> Result<(),
 /// [`check_finite`] on a copy in the solver's storage: the same first non-finite entry in
 /// column-major order, the same error.
 fn check_finite_copy(d: &Dense, name: &'static str) -> Result<(), LqrError> {
+    // x·0 is ±0 for finite x and NaN for ±∞ and NaN, so the sum is 0 exactly when every
+    // entry is finite: one multiply-add per entry, the search only on the error path.
+    if d.data().iter().fold(0.0, |s, x| s + x * 0.0) == 0.0 {
+        return Ok(());
+    }
     match d.data().iter().position(|x| !x.is_finite()) {
         Some(index) => Err(LqrError::NonFinite {
             matrix: name,
@@ -84,21 +89,23 @@ fn check_finite_copy(d: &Dense, name: &'static str) -> Result<(), LqrError> {
 /// refusal the averaged copy is simply dropped).
 fn symmetrize_checked(d: &mut Dense, name: &'static str) -> Result<(), LqrError> {
     let tolerance = INPUT_SYMMETRY * d.norm_max();
-    let n = d.rows();
     let (mut worst, mut at) = (0.0_f64, (0, 0));
-    for j in 0..n {
-        for i in 0..j {
-            let (x, y) = (d.get(i, j), d.get(j, i));
-            let diff = (x - y).abs();
-            if diff > worst {
-                worst = diff;
-                at = (i, j);
+    with_size!(d.rows(), |n| {
+        let data = d.data_mut();
+        for j in 0..n {
+            for i in 0..j {
+                let (x, y) = (data[i + j * n], data[j + i * n]);
+                let diff = (x - y).abs();
+                if diff > worst {
+                    worst = diff;
+                    at = (i, j);
+                }
+                let m = 0.5 * (x + y);
+                data[i + j * n] = m;
+                data[j + i * n] = m;
             }
-            let m = 0.5 * (x + y);
-            d.set(i, j, m);
-            d.set(j, i, m);
         }
-    }
+    });
     if worst > tolerance {
         return Err(LqrError::NotSymmetric {
             matrix: name,
