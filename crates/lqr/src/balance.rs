@@ -49,6 +49,7 @@ impl BalanceScratch {
 /// entry: they share only the diagonal entry, which stays +0 either way.
 #[inline(always)]
 fn balance_sweeps(size: usize, m: &mut [f64], log_d: &mut [i32]) {
+    let (m, log_d) = (&mut m[..size * size], &mut log_d[..size]);
     for _ in 0..MAX_SWEEPS {
         let mut changed = false;
         for i in 0..size {
@@ -112,7 +113,8 @@ fn symplectic_balance_into(
     let m = &mut scratch.m;
     m.reshape_for_overwrite(size, size);
     with_size!(n, |n| {
-        let (left, right) = m.data_mut().split_at_mut(n * size);
+        let (left, right) = m.data_mut()[..size * size].split_at_mut(n * size);
+        let a_data = &a.data()[..n * n];
         // Columns j < n: |A| without its diagonal over |Q|.
         for (j, column) in left.chunks_exact_mut(size).enumerate() {
             let (top, bottom) = column.split_at_mut(n);
@@ -123,15 +125,14 @@ fn symplectic_balance_into(
                 *o = x.abs();
             }
         }
-        // Columns n + j: |G| over |Aᵀ| without its diagonal (row j of A: every n-th entry).
+        // Columns n + j: |G| over |Aᵀ| without its diagonal (row j of A).
         for (j, column) in right.chunks_exact_mut(size).enumerate() {
             let (top, bottom) = column.split_at_mut(n);
             for (o, x) in top.iter_mut().zip(g.col(j)) {
                 *o = x.abs();
             }
-            let row = a.data()[j..].iter().step_by(n);
-            for (i, (o, x)) in bottom.iter_mut().zip(row).enumerate() {
-                *o = if i == j { 0.0 } else { x.abs() };
+            for (i, o) in bottom.iter_mut().enumerate() {
+                *o = if i == j { 0.0 } else { a_data[j + i * n].abs() };
             }
         }
     });

@@ -406,6 +406,7 @@ impl Dense {
 /// then its division by l_ii, the operations of the row-by-row loop in the same order.
 #[inline(always)]
 fn lower_solve_column(n: usize, l: &[f64], column: &mut [f64], divide: bool) {
+    let (l, column) = (&l[..n * n], &mut column[..n]);
     for (k, l_column) in l.chunks_exact(n).enumerate() {
         let (done, rest) = column.split_at_mut(k + 1);
         if divide {
@@ -422,6 +423,8 @@ fn lower_solve_column(n: usize, l: &[f64], column: &mut [f64], divide: bool) {
 /// `rows` and inner ≥ 1; see [`Dense::mul_into`] for the order of the operations.
 #[inline(always)]
 fn mul_columns(rows: usize, left: &[f64], right: &[f64], inner: usize, out: &mut [f64]) {
+    // Exact lengths: at rows = inner = 4 the compiler sees them all and unrolls.
+    let left = &left[..rows * inner];
     for (o, b_column) in out.chunks_exact_mut(rows).zip(right.chunks_exact(inner)) {
         o.fill(0.0);
         for (column, &b) in left.chunks_exact(rows).zip(b_column) {
@@ -440,6 +443,7 @@ fn mul_columns(rows: usize, left: &[f64], right: &[f64], inner: usize, out: &mut
 /// [`Dense::tr_mul_into`] for the order of the operations.
 #[inline(always)]
 fn tr_mul_columns(rows: usize, out_rows: usize, left: &[f64], right: &[f64], out: &mut [f64]) {
+    let left = &left[..rows * out_rows];
     for (o, y) in out.chunks_exact_mut(out_rows).zip(right.chunks_exact(rows)) {
         for (o, x) in o.iter_mut().zip(left.chunks_exact(rows)) {
             *o = x.iter().zip(y).map(|(x, y)| x * y).sum();
@@ -480,6 +484,7 @@ impl Lu {
         perm.extend(0..n);
         let data = &mut lu.data;
         with_size!(n, |n| {
+            let data = &mut data[..n * n];
             for k in 0..n {
                 let column = &data[k * n..(k + 1) * n];
                 let mut p = k;
@@ -541,6 +546,8 @@ impl Lu {
         debug_assert_eq!(b.rows(), n);
         let (lu, perm, b) = (&self.lu.data, &self.perm, &mut b.data);
         with_size!(n, |n| {
+            // Slices of length n: at n = 4 the compiler sees every length and unrolls.
+            let (tmp, lu, perm) = (&mut tmp[..n], &lu[..n * n], &perm[..n]);
             for column in b.chunks_exact_mut(n) {
                 for (t, &p) in tmp.iter_mut().zip(perm) {
                     *t = column[p];
@@ -661,6 +668,7 @@ impl Cholesky {
         debug_assert_eq!(b.rows(), n);
         let (l, b) = (&self.l.data, &mut b.data);
         with_size!(n, |n| {
+            let l = &l[..n * n];
             for column in b.chunks_exact_mut(n) {
                 lower_solve_column(n, l, column, true);
             }
@@ -676,6 +684,7 @@ impl Cholesky {
         debug_assert_eq!(b.rows(), n);
         let (l, b) = (&self.l.data, &mut b.data);
         with_size!(n, |n| {
+            let l = &l[..n * n];
             for column in b.chunks_exact_mut(n) {
                 for i in (0..n).rev() {
                     let l_column = &l[i * n..(i + 1) * n];
