@@ -196,7 +196,9 @@ fn scale_data_into(
 
 /// 2^k, bit for bit what `2.0_f64.powi(k)` returns (its repeated squaring is exact in the
 /// normal range), but built directly: for k in [−1022, 1023] the power of two is its biased
-/// exponent k + 1023 in the exponent field; outside that range `powi` itself.
+/// exponent k + 1023 in the exponent field; outside that range `powi` itself. (Written with
+/// `u64::try_from`: the compiler folds the equivalent `if` on k's range back into a call of
+/// `powi`, measured with callgrind.)
 pub(crate) fn power_of_two(k: i32) -> f64 {
     match u64::try_from(k + 1023) {
         Ok(biased) if (1..=2046).contains(&biased) => f64::from_bits(biased << 52),

@@ -3,6 +3,10 @@
 //! The Schur iteration touches every entry of a 2n×2n matrix many times; for the sizes this
 //! crate is built for (2n ≤ 40 or so) a plain `Vec<f64>` with explicit indexing is faster than
 //! going through a general-purpose matrix view, and keeps the hot loops free of allocation.
+//! The kernels iterate over column slices of exact length, and those that the solve at the
+//! paper's size (n = m = 4) runs are compiled a second time with the size a constant
+//! (`with_size!`), where the compiler unrolls them; both copies perform the same floating-point
+//! operations in the same order, so the results do not depend on which one ran.
 
 use faer::{Mat, MatRef};
 
@@ -419,6 +423,21 @@ fn lower_solve_column(n: usize, l: &[f64], column: &mut [f64], divide: bool) {
     }
 }
 
+/// Backward substitution Lᵀ·x = `column` in place for the column-major n×n lower triangular
+/// `l`: row i of Lᵀ is column i of L, read contiguously.
+#[inline(always)]
+fn upper_solve_column(n: usize, l: &[f64], column: &mut [f64]) {
+    let (l, column) = (&l[..n * n], &mut column[..n]);
+    for i in (0..n).rev() {
+        let l_column = &l[i * n..(i + 1) * n];
+        let mut s = column[i];
+        for (l, x) in l_column[i + 1..].iter().zip(&column[i + 1..]) {
+            s -= l * x;
+        }
+        column[i] = s / l_column[i];
+    }
+}
+
 /// out = left·right for column-major `left` (`rows` × inner) and `right` (inner × cols),
 /// `rows` and inner ≥ 1; see [`Dense::mul_into`] for the order of the operations.
 #[inline(always)]
@@ -627,27 +646,31 @@ impl Cholesky {
     /// `None`.
     pub(crate) fn factor(&mut self, a: &Dense, pivot_floor: f64) -> bool {
         let n = a.rows();
-        let l = &mut self.l;
-        l.reset_zeros(n, n);
-        for j in 0..n {
-            let mut d = a.get(j, j);
-            for k in 0..j {
-                d -= l.get(j, k) * l.get(j, k);
-            }
-            if !(d > pivot_floor) {
-                return false;
-            }
-            let d = d.sqrt();
-            l.set(j, j, d);
-            for i in j + 1..n {
-                let mut s = a.get(i, j);
+        debug_assert_eq!(n, a.cols());
+        self.l.reset_zeros(n, n);
+        let l = &mut self.l.data;
+        with_size!(n, |n| {
+            let (a, l) = (&a.data[..n * n], &mut l[..n * n]);
+            for j in 0..n {
+                let mut d = a[j + j * n];
                 for k in 0..j {
-                    s -= l.get(i, k) * l.get(j, k);
+                    d -= l[j + k * n] * l[j + k * n];
                 }
-                l.set(i, j, s / d);
+                if !(d > pivot_floor) {
+                    return false;
+                }
+                let d = d.sqrt();
+                l[j + j * n] = d;
+                for i in j + 1..n {
+                    let mut s = a[i + j * n];
+                    for k in 0..j {
+                        s -= l[i + k * n] * l[j + k * n];
+                    }
+                    l[i + j * n] = s / d;
+                }
             }
-        }
-        true
+            true
+        })
     }
 
     /// `self ←` the factor of f²·A, i.e. f·L (exact when f is a power of two), for `other` the factor of A (storage reused).
@@ -661,22 +684,17 @@ impl Cholesky {
 
     /// Solves L·X = B in place (by columns of L, see `lower_solve_column`).
     pub(crate) fn solve_lower_in_place(&self, b: &mut Dense) {
-        let n = self.l.rows();
-        if n == 0 {
-            return;
-        }
-        debug_assert_eq!(b.rows(), n);
-        let (l, b) = (&self.l.data, &mut b.data);
-        with_size!(n, |n| {
-            let l = &l[..n * n];
-            for column in b.chunks_exact_mut(n) {
-                lower_solve_column(n, l, column, true);
-            }
-        });
+        self.solve_columns_in_place(b, false);
     }
 
     /// Solves Lᵀ·X = B in place (row i of Lᵀ is column i of L).
     pub(crate) fn solve_upper_in_place(&self, b: &mut Dense) {
+        self.solve_columns_in_place(b, true);
+    }
+
+    /// Solves L·x = b (Lᵀ·x = b when `transposed`) for every column b of `b`, in place.
+    #[inline(always)]
+    fn solve_columns_in_place(&self, b: &mut Dense, transposed: bool) {
         let n = self.l.rows();
         if n == 0 {
             return;
@@ -686,13 +704,10 @@ impl Cholesky {
         with_size!(n, |n| {
             let l = &l[..n * n];
             for column in b.chunks_exact_mut(n) {
-                for i in (0..n).rev() {
-                    let l_column = &l[i * n..(i + 1) * n];
-                    let mut s = column[i];
-                    for (l, x) in l_column[i + 1..].iter().zip(&column[i + 1..]) {
-                        s -= l * x;
-                    }
-                    column[i] = s / l_column[i];
+                if transposed {
+                    upper_solve_column(n, l, column);
+                } else {
+                    lower_solve_column(n, l, column, true);
                 }
             }
         });
