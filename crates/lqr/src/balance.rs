@@ -139,7 +139,8 @@ fn symplectic_balance_into(
     let log_d = &mut scratch.log_d;
     log_d.clear();
     log_d.resize(size, 0);
-    with_size!(size, |size| balance_sweeps(size, m.data_mut(), log_d));
+    // At n = 4 the sweeps run on the 8×8 matrix with its size a constant.
+    with_size!(n, |n| balance_sweeps(2 * n, m.data_mut(), log_d));
     t.clear();
     t.extend((0..n).map(|i| {
         let half = f64::from(log_d[i] - log_d[n + i]) / 2.0;
