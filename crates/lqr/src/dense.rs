@@ -127,17 +127,20 @@ impl Dense {
         if rows == 0 {
             return;
         }
-        for (j, out) in self.data.chunks_exact_mut(rows).enumerate() {
-            match m.col(j).try_as_col_major() {
-                // Contiguous columns (every owned faer matrix): one slice copy each.
-                Some(column) => out.copy_from_slice(column.as_slice()),
-                None => {
-                    for (i, o) in out.iter_mut().enumerate() {
-                        *o = m[(i, j)];
+        let data = &mut self.data;
+        with_size!(rows, |rows| {
+            for (j, out) in data.chunks_exact_mut(rows).enumerate() {
+                match m.col(j).try_as_col_major() {
+                    // Contiguous columns (every owned faer matrix): one slice copy each.
+                    Some(column) => out.copy_from_slice(&column.as_slice()[..rows]),
+                    None => {
+                        for (i, o) in out.iter_mut().enumerate() {
+                            *o = m[(i, j)];
+                        }
                     }
                 }
             }
-        }
+        });
     }
 
     /// Converts to a faer matrix.
