@@ -777,3 +777,7 @@ pub(crate) fn is_positive_semidefinite_with(
         true
     })
 }
+
+#[cfg(test)]
+#[path = "tests_dense.rs"]
+mod tests;

@@ -306,3 +306,40 @@ pub fn dare_residual(
         },
     )
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    /// The one-pass residual is the former sequence of whole-matrix steps (copy AᵀP, add 1·PA,
+    /// 1·Q and −1·PGP, then five separate norms) bit for bit, on random data of every size
+    /// from 1 to 6 and magnitudes from 10⁻¹⁶⁰ to 10¹⁶⁰ (both branches of the norms).
+    #[test]
+    fn one_pass_residual_equals_the_stepwise_one_bit_for_bit() {
+        let mut rng = ChaCha8Rng::seed_from_u64(27);
+        let mut scratch = CareResidualScratch::new();
+        for case in 0..600 {
+            let n = 1 + case % 6;
+            let scale = 10f64.powi(rng.random_range(-160..160));
+            let mut draw = |s: f64| {
+                Dense::from_faer(
+                    Mat::<f64>::from_fn(n, n, |_, _| s * rng.random_range(-1.0..1.0)).as_ref(),
+                )
+            };
+            let (a, g, q, p) = (draw(1.0), draw(1.0 / scale), draw(scale), draw(scale));
+            let relative = care_residual_with(&a, &g, &q, &p, &mut scratch);
+
+            let (ap, pa, pgp) = (a.tr_mul(&p), p.mul(&a), p.mul(&g.mul(&p)));
+            let mut res = ap.clone();
+            res.add_scaled_in_place(1.0, &pa);
+            res.add_scaled_in_place(1.0, &q);
+            res.add_scaled_in_place(-1.0, &pgp);
+            let denom = ap.norm_fro() + pa.norm_fro() + q.norm_fro() + pgp.norm_fro();
+            let expected = scale_free(res.norm_fro(), denom);
+            assert_eq!(relative.to_bits(), expected.to_bits(), "case {case}");
+            assert_eq!(scratch.res, res, "case {case}");
+        }
+    }
+}

@@ -212,3 +212,43 @@ pub(crate) fn validate_into(
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use faer::Mat;
+
+    /// The check on the copy names the same first non-finite entry, with the same value, as
+    /// the check on the input (the fast sum of x·0 only decides whether to search).
+    #[test]
+    fn the_check_on_the_copy_finds_the_same_entry() {
+        let values = [
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            1.0,
+            -0.0,
+            f64::MAX,
+        ];
+        for n in 1..=5 {
+            for first in 0..n * n {
+                for (k, &bad) in values.iter().enumerate() {
+                    let m = Mat::<f64>::from_fn(n, n, |i, j| {
+                        let index = i + j * n;
+                        if index == first || (index > first && index % 3 == k % 3) {
+                            bad
+                        } else {
+                            0.5 + index as f64
+                        }
+                    });
+                    let mut d = Dense::zeros(0, 0);
+                    d.copy_from_faer(m.as_ref());
+                    let (on_input, on_copy) =
+                        (check_finite(m.as_ref(), "q"), check_finite_copy(&d, "q"));
+                    assert_eq!(format!("{on_input:?}"), format!("{on_copy:?}"));
+                    assert_eq!(on_copy.is_err(), !bad.is_finite());
+                }
+            }
+        }
+    }
+}
