@@ -323,11 +323,14 @@ impl Scaled {
     /// P = E⁻¹·P_s·E⁻¹/σ in place (exact, barring underflow of the result).
     pub(crate) fn unscale_solution(&self, p: &mut Dense) {
         let n = p.rows();
-        for (column, &t_j) in p.columns_mut(0..n).zip(&self.t) {
-            for (x, &t_i) in column.iter_mut().zip(&self.t) {
-                *x = times_power_of_two(*x, -t_i - t_j - self.sigma_exponent);
+        with_size!(n, |n| {
+            let t = &self.t[..n];
+            for (column, &t_j) in p.columns_mut(0..n).zip(t) {
+                for (x, &t_i) in column.iter_mut().zip(t) {
+                    *x = times_power_of_two(*x, -t_i - t_j - self.sigma_exponent);
+                }
             }
-        }
+        });
     }
 }
 
