@@ -76,9 +76,7 @@ pub(crate) fn copy_to_faer(d: &Dense, out: &mut Mat<f64>) {
         *out = Mat::zeros(d.rows(), d.cols());
     }
     for j in 0..d.cols() {
-        for i in 0..d.rows() {
-            out[(i, j)] = d.get(i, j);
-        }
+        out.col_as_slice_mut(j).copy_from_slice(d.col(j));
     }
 }
 
@@ -143,12 +141,30 @@ pub(crate) fn care_residual_with(
     p.mul_into(a, pa);
     g.mul_into(p, gp);
     p.mul_into(gp, pgp);
-    res.copy_from(ap);
-    res.add_scaled_in_place(1.0, pa);
-    res.add_scaled_in_place(1.0, q);
-    res.add_scaled_in_place(-1.0, pgp);
-    let denom = ap.norm_fro() + pa.norm_fro() + q.norm_fro() + pgp.norm_fro();
-    scale_free(res.norm_fro(), denom)
+    // One pass for the residual matrix and the sums of squares behind the five norms, in
+    // storage order as `Dense::norm_fro` sums them. ((AᵀP + PA) + Q) − PGP is what adding
+    // 1·PA, 1·Q and −1·PGP in turn computes: multiplying by ±1 is exact.
+    res.reshape_for_overwrite(ap.rows(), ap.cols());
+    let mut squares = [0.0_f64; 5];
+    let terms = ap
+        .data()
+        .iter()
+        .zip(pa.data())
+        .zip(q.data())
+        .zip(pgp.data());
+    for (r, (((&x, &y), &z), &w)) in res.data_mut().iter_mut().zip(terms) {
+        let value = x + y + z - w;
+        *r = value;
+        for (sum, v) in squares.iter_mut().zip([x, y, z, w, value]) {
+            *sum += v * v;
+        }
+    }
+    let [s_ap, s_pa, s_q, s_pgp, s_res] = squares;
+    let denom = ap.norm_fro_from_squares(s_ap)
+        + pa.norm_fro_from_squares(s_pa)
+        + q.norm_fro_from_squares(s_q)
+        + pgp.norm_fro_from_squares(s_pgp);
+    scale_free(res.norm_fro_from_squares(s_res), denom)
 }
 
 /// How much rounding P to working precision alone raises the relative residual of the
@@ -294,4 +310,41 @@ pub fn dare_residual(
             min_eigenvalue: f64::NAN,
         },
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    /// The one-pass residual is the former sequence of whole-matrix steps (copy AᵀP, add 1·PA,
+    /// 1·Q and −1·PGP, then five separate norms) bit for bit, on random data of every size
+    /// from 1 to 6 and magnitudes from 10⁻¹⁶⁰ to 10¹⁶⁰ (both branches of the norms).
+    #[test]
+    fn one_pass_residual_equals_the_stepwise_one_bit_for_bit() {
+        let mut rng = ChaCha8Rng::seed_from_u64(27);
+        let mut scratch = CareResidualScratch::new();
+        for case in 0..600 {
+            let n = 1 + case % 6;
+            let scale = 10f64.powi(rng.random_range(-160..160));
+            let mut draw = |s: f64| {
+                Dense::from_faer(
+                    Mat::<f64>::from_fn(n, n, |_, _| s * rng.random_range(-1.0..1.0)).as_ref(),
+                )
+            };
+            let (a, g, q, p) = (draw(1.0), draw(1.0 / scale), draw(scale), draw(scale));
+            let relative = care_residual_with(&a, &g, &q, &p, &mut scratch);
+
+            let (ap, pa, pgp) = (a.tr_mul(&p), p.mul(&a), p.mul(&g.mul(&p)));
+            let mut res = ap.clone();
+            res.add_scaled_in_place(1.0, &pa);
+            res.add_scaled_in_place(1.0, &q);
+            res.add_scaled_in_place(-1.0, &pgp);
+            let denom = ap.norm_fro() + pa.norm_fro() + q.norm_fro() + pgp.norm_fro();
+            let expected = scale_free(res.norm_fro(), denom);
+            assert_eq!(relative.to_bits(), expected.to_bits(), "case {case}");
+            assert_eq!(scratch.res, res, "case {case}");
+        }
+    }
 }

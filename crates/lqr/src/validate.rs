@@ -3,7 +3,7 @@
 use faer::{MatRef, Side};
 
 use crate::LqrError;
-use crate::dense::{Cholesky, Dense, is_positive_semidefinite_with};
+use crate::dense::{Cholesky, Dense, is_positive_semidefinite_with, with_size};
 use crate::tolerance::{INPUT_SYMMETRY, PD_FACTOR, PSD_FACTOR};
 
 /// The validated data of a Riccati equation, copied into the solver's own storage.
@@ -65,25 +65,47 @@ pub(crate) fn check_finite(m: MatRef<'_, f64>, name: &'static str) -> Result<(),
     Ok(())
 }
 
-/// Checks symmetry with a tolerance relative to the largest entry, then symmetrizes, into `d`.
-fn symmetric_part_into(
-    d: &mut Dense,
-    m: MatRef<'_, f64>,
-    name: &'static str,
-) -> Result<(), LqrError> {
-    d.copy_from_faer(m);
+/// [`check_finite`] on a copy in the solver's storage: the same first non-finite entry in
+/// column-major order, the same error.
+fn check_finite_copy(d: &Dense, name: &'static str) -> Result<(), LqrError> {
+    // x·0 is ±0 for finite x and NaN for ±∞ and NaN, so the sum is 0 exactly when every
+    // entry is finite: one multiply-add per entry, the search only on the error path.
+    if d.data().iter().fold(0.0, |s, x| s + x * 0.0) == 0.0 {
+        return Ok(());
+    }
+    match d.data().iter().position(|x| !x.is_finite()) {
+        Some(index) => Err(LqrError::NonFinite {
+            matrix: name,
+            row: index % d.rows(),
+            col: index / d.rows(),
+            value: d.data()[index],
+        }),
+        None => Ok(()),
+    }
+}
+
+/// Checks the symmetry of `d` with a tolerance relative to its largest entry and replaces it
+/// by its symmetric part, in one pass: each pair is compared and averaged as it is read (on
+/// refusal the averaged copy is simply dropped).
+fn symmetrize_checked(d: &mut Dense, name: &'static str) -> Result<(), LqrError> {
     let tolerance = INPUT_SYMMETRY * d.norm_max();
-    let n = d.rows();
     let (mut worst, mut at) = (0.0_f64, (0, 0));
-    for j in 0..n {
-        for i in 0..j {
-            let diff = (d.get(i, j) - d.get(j, i)).abs();
-            if diff > worst {
-                worst = diff;
-                at = (i, j);
+    with_size!(d.rows(), |n| {
+        let data = d.data_mut();
+        for j in 0..n {
+            for i in 0..j {
+                let (x, y) = (data[i + j * n], data[j + i * n]);
+                let diff = (x - y).abs();
+                if diff > worst {
+                    worst = diff;
+                    at = (i, j);
+                }
+                let m = 0.5 * (x + y);
+                data[i + j * n] = m;
+                data[j + i * n] = m;
             }
         }
-    }
+    });
     if worst > tolerance {
         return Err(LqrError::NotSymmetric {
             matrix: name,
@@ -93,7 +115,6 @@ fn symmetric_part_into(
             tolerance,
         });
     }
-    d.symmetrize();
     Ok(())
 }
 
@@ -164,12 +185,17 @@ pub(crate) fn validate_into(
     check_shape(b, "b", n, m)?;
     check_shape(q, "q", n, n)?;
     check_shape(r, "r", m, m)?;
-    check_finite(a, "a")?;
-    check_finite(b, "b")?;
-    check_finite(q, "q")?;
-    check_finite(r, "r")?;
-    symmetric_part_into(&mut v.q, q, "q")?;
-    symmetric_part_into(&mut v.r, r, "r")?;
+    // Copied once, then checked on the copies in the order of the checks on the inputs.
+    v.a.copy_from_faer(a);
+    v.b.copy_from_faer(b);
+    v.q.copy_from_faer(q);
+    v.r.copy_from_faer(r);
+    check_finite_copy(&v.a, "a")?;
+    check_finite_copy(&v.b, "b")?;
+    check_finite_copy(&v.q, "q")?;
+    check_finite_copy(&v.r, "r")?;
+    symmetrize_checked(&mut v.q, "q")?;
+    symmetrize_checked(&mut v.r, "r")?;
     let q_tol = PSD_FACTOR * n as f64 * f64::EPSILON * v.q.norm_max();
     if !is_positive_semidefinite_with(&v.q, q_tol, &mut scratch.s, &mut scratch.done) {
         return Err(LqrError::NotPositiveSemidefinite {
@@ -184,7 +210,45 @@ pub(crate) fn validate_into(
             min_eigenvalue: min_eigenvalue(&v.r),
         });
     }
-    v.a.copy_from_faer(a);
-    v.b.copy_from_faer(b);
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use faer::Mat;
+
+    /// The check on the copy names the same first non-finite entry, with the same value, as
+    /// the check on the input (the fast sum of x·0 only decides whether to search).
+    #[test]
+    fn the_check_on_the_copy_finds_the_same_entry() {
+        let values = [
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            1.0,
+            -0.0,
+            f64::MAX,
+        ];
+        for n in 1..=5 {
+            for first in 0..n * n {
+                for (k, &bad) in values.iter().enumerate() {
+                    let m = Mat::<f64>::from_fn(n, n, |i, j| {
+                        let index = i + j * n;
+                        if index == first || (index > first && index % 3 == k % 3) {
+                            bad
+                        } else {
+                            0.5 + index as f64
+                        }
+                    });
+                    let mut d = Dense::zeros(0, 0);
+                    d.copy_from_faer(m.as_ref());
+                    let (on_input, on_copy) =
+                        (check_finite(m.as_ref(), "q"), check_finite_copy(&d, "q"));
+                    assert_eq!(format!("{on_input:?}"), format!("{on_copy:?}"));
+                    assert_eq!(on_copy.is_err(), !bad.is_finite());
+                }
+            }
+        }
+    }
 }
