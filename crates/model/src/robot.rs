@@ -374,7 +374,7 @@ impl Robot {
     /// expressions R(θ) q̇, M_b⁻¹ (Jᵀ (τ − τ_f) − c) and R(θ)ᵀ ν̇ + θ̇ (−ẏ, ẋ, 0) as nalgebra
     /// evaluates them (zero entries of R included), so that the hot path is a few dozen
     /// scalar operations and the numbers do not move.
-    #[inline]
+    #[inline(always)]
     pub fn forward_dynamics_with_heading(
         &self,
         heading: (f64, f64),

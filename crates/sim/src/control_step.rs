@@ -210,7 +210,7 @@ impl ControlStep {
     /// e = q_d − q (θ wrapped), q̇_cmd = q̇_d + K_p e, φ̇_ref = J R(θ) q̇_cmd (desaturated by
     /// the wheel-speed limit, if one is set), τ = V φ̇_ref − K φ̇, plus, with the feed-forward, the design model's inverse dynamics
     /// for q̈_cmd = q̈_d + K_p (q̇_d − q̇). No allocation.
-    #[inline]
+    #[inline(always)]
     pub fn torques(
         &self,
         q: &Vector3<f64>,

@@ -240,7 +240,7 @@ fn simulate_rk4(
 /// chain of dependent stages: the processor evaluates both at once. Every value is computed
 /// by the same operations as `rk4_step` (`y + h·k` componentwise, the same combination), so
 /// the result is bit for bit the generic step's (tests/hot_path_bits.rs checks a lap).
-#[inline]
+#[inline(always)]
 fn plant_rk4_step(
     plant: &Robot,
     y: &PlantState,
