@@ -4,6 +4,8 @@
 use nalgebra::ComplexField;
 use nalgebra::Vector4;
 
+use crate::pair::Pair;
+
 /// sgn(x) regularized as tanh(x / width): smooth, odd, with slope 1/width at 0 and within 1 % of
 /// sgn(x) for |x| ≥ 2.65 width.
 #[inline]
@@ -11,20 +13,21 @@ pub(crate) fn regularized_sign(x: f64, width: f64) -> f64 {
     tanh(x / width)
 }
 
-/// [`regularized_sign`] of four wheel speeds. When all four are saturated (the common case for
-/// a moving robot) the answer is four sign copies, with no call at all; otherwise the
-/// out-of-line [`tanh4`], so that the register spills its library calls need stay off the hot
-/// path. Bit for bit `regularized_sign` of each.
+/// [`regularized_sign`] of four wheel speeds, given as the pairs (φ̇₁, φ̇₂) and (φ̇₃, φ̇₄) with
+/// the width in both lanes. When all four are saturated (the common case for a moving robot)
+/// the answer is four sign copies, with no call at all; otherwise the out-of-line [`tanh4`], so
+/// that the register spills its library calls need stay off the hot path. Bit for bit
+/// `regularized_sign` of each.
 #[inline(always)]
-pub(crate) fn regularized_signs(wheel_speeds: [f64; 4], width: f64) -> [f64; 4] {
-    let x = wheel_speeds.map(|w| w / width);
-    let saturated = x
-        .iter()
-        .fold(true, |all, x| all & (x.abs() >= TANH_SATURATION));
-    if saturated {
-        x.map(|x| 1.0_f64.copysign(x))
+pub(crate) fn regularized_signs(front: Pair, rear: Pair, width: Pair) -> (Pair, Pair) {
+    let (x_front, x_rear) = (front / width, rear / width);
+    let saturated = |x: Pair| (x.lo().abs() >= TANH_SATURATION) & (x.hi().abs() >= TANH_SATURATION);
+    if saturated(x_front) & saturated(x_rear) {
+        let sign = |x: f64| 1.0_f64.copysign(x);
+        (x_front.map(sign), x_rear.map(sign))
     } else {
-        tanh4(x)
+        let [a, b, c, d] = tanh4([x_front.lo(), x_front.hi(), x_rear.lo(), x_rear.hi()]);
+        (Pair::new(a, b), Pair::new(c, d))
     }
 }
 
@@ -91,7 +94,12 @@ mod tests {
         values.extend((0..2_000).map(|i| 1.1f64.powi(i - 1_000)));
         for pair in values.windows(2) {
             let w = [pair[0], -pair[1], pair[1], -pair[0]];
-            let signs = regularized_signs(w, 0.01);
+            let (front, rear) = regularized_signs(
+                Pair::new(w[0], w[1]),
+                Pair::new(w[2], w[3]),
+                Pair::splat(0.01),
+            );
+            let signs = [front.lo(), front.hi(), rear.lo(), rear.hi()];
             for (wheel, sign) in w.iter().zip(signs) {
                 let library = (wheel / 0.01).tanh();
                 assert!(sign.to_bits() == library.to_bits() || (sign.is_nan() && library.is_nan()));

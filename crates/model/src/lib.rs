@@ -49,11 +49,13 @@
 
 #![cfg_attr(not(feature = "std"), no_std)]
 
+mod body_dynamics;
 mod error;
 mod friction;
 mod inertia;
 mod kinematics;
 mod odometry;
+mod pair;
 mod params;
 mod robot;
 pub mod ros2;

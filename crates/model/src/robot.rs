@@ -5,10 +5,12 @@
 use nalgebra::ComplexField;
 use nalgebra::{Cholesky, Matrix3, Matrix3x4, Matrix4, Matrix4x3, Vector3, Vector4};
 
+use crate::body_dynamics::BodyDynamics;
 use crate::error::ModelError;
 use crate::friction;
 use crate::inertia::InertiaTerms;
 use crate::kinematics::{self, null_direction, rotation, rotation_from_sin_cos};
+use crate::pair::Pair;
 use crate::params::{ModelVariant, RobotParams};
 
 /// The smallest accepted ratio of the worst-case Schur complement of M(θ) to I. Below it M(θ)
@@ -34,8 +36,9 @@ pub struct Robot {
     jacobian_pinv: Matrix3x4<f64>,
     inertia: InertiaTerms,
     body_mass_matrix: Matrix3<f64>,
-    /// M_b⁻¹, so that the body-frame forward dynamics needs no factorization per call.
-    body_mass_inverse: Matrix3<f64>,
+    /// The constants of the body-frame forward dynamics (J, M_b⁻¹ precomputed so that it needs
+    /// no factorization per call, c(ν), friction) in the layout of its written-out evaluation.
+    body: BodyDynamics,
     normal_load: f64,
     friction_amplitude: f64,
 }
@@ -95,22 +98,24 @@ impl Robot {
     fn assemble(params: RobotParams, inertia: InertiaTerms) -> Self {
         let half_sum = params.half_length + params.half_width;
         let normal_load = (params.platform_mass + 4.0 * params.wheel_mass) * params.gravity / 4.0;
+        let jacobian = kinematics::jacobian(params.wheel_radius, half_sum);
+        let body_mass_inverse = body_mass_inverse(&inertia);
+        let friction_amplitude = params.wheel_radius * params.friction_coefficient * normal_load;
         Robot {
             params,
-            jacobian: kinematics::jacobian(params.wheel_radius, half_sum),
+            jacobian,
             jacobian_pinv: kinematics::jacobian_pinv(params.wheel_radius, half_sum),
             inertia,
             body_mass_matrix: inertia.body_mass_matrix(),
-            // M_b is M(0) of the nonholonomic or paper-lagrangian model, positive definite for
-            // every valid parameter set (m I > m_r² (h1² + h2²) since I > m_r (h1² + h2²) and
-            // m > m_r),
-            // so the inverse exists; the identity fallback is unreachable.
-            body_mass_inverse: inertia
-                .body_mass_matrix()
-                .cholesky()
-                .map_or_else(Matrix3::identity, |c| c.inverse()),
+            body: BodyDynamics::new(
+                &jacobian,
+                &inertia,
+                &body_mass_inverse,
+                friction_amplitude,
+                params.friction_smoothing,
+            ),
             normal_load,
-            friction_amplitude: params.wheel_radius * params.friction_coefficient * normal_load,
+            friction_amplitude,
         }
     }
 
@@ -157,7 +162,8 @@ impl Robot {
         heading: (f64, f64),
         global_velocity: &Vector3<f64>,
     ) -> Vector4<f64> {
-        Vector4::from(self.wheel_speeds_of_body(rotate_to_body(heading, global_velocity)))
+        self.body
+            .wheel_speed_vector(BodyDynamics::body_velocity(heading, global_velocity))
     }
 
     /// Forward kinematics in the body frame (equation 5): ν = J⁺ φ̇, the least-squares body
@@ -226,63 +232,12 @@ impl Robot {
         body_velocity: &Vector3<f64>,
         wheel_torques: &Vector4<f64>,
     ) -> Vector3<f64> {
-        Vector3::from(self.body_accelerations(
-            [body_velocity[0], body_velocity[1], body_velocity[2]],
-            wheel_torques,
-        ))
-    }
-
-    /// J ν, written out for the structure of J (rows (k, −k, −kL), (k, k, kL), (k, k, −kL),
-    /// (k, −k, kL) with k = 1/r, see [`kinematics::jacobian`]): the same products, summed in the
-    /// same order (left to right) as nalgebra's matrix-vector product, so bit for bit
-    /// `self.jacobian * ν`; the partial sums k v_x ∓ k v_y are shared between rows.
-    #[inline(always)]
-    fn wheel_speeds_of_body(&self, [v_x, v_y, omega]: [f64; 3]) -> [f64; 4] {
-        let k = self.jacobian[(0, 0)];
-        let kl = self.jacobian[(1, 2)];
-        let (kx, ky, kw) = (k * v_x, k * v_y, kl * omega);
-        let (difference, sum) = (kx - ky, kx + ky);
-        [difference - kw, sum + kw, sum - kw, difference + kw]
-    }
-
-    /// ν̇ = M_b⁻¹ (Jᵀ (τ − τ_f(J ν)) − c(ν)), written out: every product and sum of the
-    /// matrix expression (nalgebra evaluates a matrix-vector product column by column, i.e. each
-    /// row's dot product left to right), in the same order, so the result is bit for bit that of
-    /// the matrix expression; the tests in this module check it against the matrix form.
-    #[inline(always)]
-    fn body_accelerations(&self, nu: [f64; 3], wheel_torques: &Vector4<f64>) -> [f64; 3] {
-        let [v_x, v_y, omega] = nu;
-        let k = self.jacobian[(0, 0)];
-        let kl = self.jacobian[(1, 2)];
-        let w = self.wheel_speeds_of_body(nu);
-        let (amplitude, width) = (self.friction_amplitude, self.params.friction_smoothing);
-        let signs = friction::regularized_signs(w, width);
-        let n = [
-            wheel_torques[0] - amplitude * signs[0],
-            wheel_torques[1] - amplitude * signs[1],
-            wheel_torques[2] - amplitude * signs[2],
-            wheel_torques[3] - amplitude * signs[3],
-        ];
-        // Jᵀ n, the columns of J dotted with n (J_0j n_0 + J_1j n_1 + J_2j n_2 + J_3j n_3);
-        // (−a) b + c = c − a b exactly.
-        let f_x = ((k * n[0] + k * n[1]) + k * n[2]) + k * n[3];
-        let f_y = ((k * n[1] - k * n[0]) + k * n[2]) - k * n[3];
-        let f_w = ((kl * n[1] - kl * n[0]) - kl * n[2]) + kl * n[3];
-        // c(ν) (see `InertiaTerms::body_velocity_terms`), subtracted: F − (−ω p_y) = F + ω p_y.
-        let i = &self.inertia;
-        let p_x = i.momentum_mass * v_x - i.mr_h2 * omega;
-        let p_y = i.momentum_mass * v_y + i.mr_h1 * omega;
-        let d = [
-            f_x + omega * p_y,
-            f_y - omega * p_x,
-            f_w - (v_x * p_y - v_y * p_x),
-        ];
-        let m = &self.body_mass_inverse;
-        [
-            (m[(0, 0)] * d[0] + m[(0, 1)] * d[1]) + m[(0, 2)] * d[2],
-            (m[(1, 0)] * d[0] + m[(1, 1)] * d[1]) + m[(1, 2)] * d[2],
-            (m[(2, 0)] * d[0] + m[(2, 1)] * d[1]) + m[(2, 2)] * d[2],
-        ]
+        let nu = (
+            Pair::new(body_velocity[0], body_velocity[1]),
+            body_velocity[2],
+        );
+        let (linear, angular) = self.body.body_accelerations(nu, wheel_torques);
+        Vector3::new(linear.lo(), linear.hi(), angular)
     }
 
     /// M(q) of equations 12–16 for the chosen variant (it depends on θ only):
@@ -384,18 +339,9 @@ impl Robot {
         let variant = self.params.variant;
         let sin_cos = heading;
         match variant {
-            ModelVariant::Nonholonomic | ModelVariant::PaperLagrangian => {
-                let (s, c) = sin_cos;
-                let nu = rotate_to_body(sin_cos, q_dot);
-                let nu_dot = self.body_accelerations(nu, wheel_torques);
-                let omega = q_dot[2];
-                // Rᵀ = [[c, −s, 0], [s, c, 0], [0, 0, 1]]; (−ω) ẏ added as − ω ẏ.
-                Vector3::new(
-                    ((c * nu_dot[0] - s * nu_dot[1]) + 0.0 * nu_dot[2]) - omega * q_dot[1],
-                    ((s * nu_dot[0] + c * nu_dot[1]) + 0.0 * nu_dot[2]) + omega * q_dot[0],
-                    ((0.0 * nu_dot[0] + 0.0 * nu_dot[1]) + nu_dot[2]) + 0.0,
-                )
-            }
+            ModelVariant::Nonholonomic | ModelVariant::PaperLagrangian => self
+                .body
+                .global_accelerations(sin_cos, q_dot, wheel_torques),
             ModelVariant::AsPrinted => {
                 self.as_printed_forward_dynamics(sin_cos, q_dot, wheel_torques)
             }
@@ -507,17 +453,14 @@ impl Robot {
     }
 }
 
-/// ν = R(θ) q̇ given (sin θ, cos θ), written out with R = [[c, s, 0], [−s, c, 0], [0, 0, 1]]:
-/// the products and sums of nalgebra's `R * q̇` in its order, zero entries included (so that
-/// even non-finite input gives the same bits), (−s) ẋ + c ẏ as c ẏ − s ẋ.
-#[inline(always)]
-fn rotate_to_body((s, c): (f64, f64), q_dot: &Vector3<f64>) -> [f64; 3] {
-    let (x, y, w) = (q_dot[0], q_dot[1], q_dot[2]);
-    [
-        (c * x + s * y) + 0.0 * w,
-        (c * y - s * x) + 0.0 * w,
-        (0.0 * x + 0.0 * y) + w,
-    ]
+/// M_b⁻¹. M_b is M(0) of the nonholonomic or paper-lagrangian model, positive definite for
+/// every valid parameter set (m I > m_r² (h1² + h2²) since I > m_r (h1² + h2²) and m > m_r),
+/// so the inverse exists; the identity fallback is unreachable.
+fn body_mass_inverse(inertia: &InertiaTerms) -> Matrix3<f64> {
+    inertia
+        .body_mass_matrix()
+        .cholesky()
+        .map_or_else(Matrix3::identity, |c| c.inverse())
 }
 
 #[cfg(test)]
@@ -534,7 +477,7 @@ mod tests {
         let wheel_speeds = robot.jacobian * nu;
         let net_torques = tau - robot.friction_torques(&wheel_speeds);
         let body_force = robot.jacobian.transpose() * net_torques;
-        robot.body_mass_inverse * (body_force - robot.inertia.body_velocity_terms(nu))
+        body_mass_inverse(&robot.inertia) * (body_force - robot.inertia.body_velocity_terms(nu))
     }
 
     /// The matrix form of `forward_dynamics` for the body-frame models (the code it replaced).

@@ -1,0 +1,156 @@
+//! The body-frame forward dynamics of the nonholonomic and paper-lagrangian models, the
+//! simulator's hot path (four evaluations per RK4 step), written two components at a time.
+//!
+//! [`BodyDynamics`] holds the constants of J, M_b⁻¹, c(ν) and the friction, laid out in the
+//! [`Pair`]s the computation consumes, so that an evaluation is mostly packed multiplies and
+//! adds. Every product and sum of the matrix expressions R(θ) q̇, J ν,
+//! M_b⁻¹ (Jᵀ (τ − τ_f) − c(ν)) and R(θ)ᵀ ν̇ + θ̇ (−ẏ, ẋ, 0) is computed as nalgebra evaluates
+//! them (a matrix-vector product column by column, i.e. each row's dot product left to right,
+//! zero entries of R included), only two at a time: the results are bit for bit those of the
+//! matrix expressions (the tests of `robot.rs` check it against them, special values included).
+
+use nalgebra::{Matrix3, Matrix4x3, Vector3, Vector4};
+
+use crate::friction;
+use crate::inertia::InertiaTerms;
+use crate::pair::Pair;
+
+/// The constants of the body-frame dynamics, in the lanes they are used in.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct BodyDynamics {
+    /// (k, k) with k = J₀₀ = 1/r.
+    k: Pair,
+    /// J₁₂ = (a + b)/r.
+    kl: f64,
+    /// ε of the friction's tanh(φ̇/ε), in both lanes.
+    friction_width: Pair,
+    /// r μ N, the friction torque's amplitude, in both lanes.
+    friction_amplitude: Pair,
+    /// (m_p, m_p), the mass whose momentum turns with the body frame.
+    momentum_mass: Pair,
+    /// (−m_r h2, m_r h1): p = m_p (v_x, v_y) + ω (−m_r h2, m_r h1).
+    momentum_offset: Pair,
+    /// Rows 0 and 1 of M_b⁻¹ by columns: (m₀ⱼ, m₁ⱼ) for j = 0, 1, 2.
+    inverse_top: [Pair; 3],
+    /// Row 2 of M_b⁻¹.
+    inverse_bottom: [f64; 3],
+}
+
+impl BodyDynamics {
+    /// The constants of a robot with Jacobian `jacobian`, inertia scalars `inertia`, M_b⁻¹
+    /// `mass_inverse` and friction amplitude and width.
+    pub(crate) fn new(
+        jacobian: &Matrix4x3<f64>,
+        inertia: &InertiaTerms,
+        mass_inverse: &Matrix3<f64>,
+        friction_amplitude: f64,
+        friction_width: f64,
+    ) -> Self {
+        let m = mass_inverse;
+        BodyDynamics {
+            k: Pair::splat(jacobian[(0, 0)]),
+            kl: jacobian[(1, 2)],
+            friction_width: Pair::splat(friction_width),
+            friction_amplitude: Pair::splat(friction_amplitude),
+            momentum_mass: Pair::splat(inertia.momentum_mass),
+            momentum_offset: Pair::new(-inertia.mr_h2, inertia.mr_h1),
+            inverse_top: core::array::from_fn(|j| Pair::new(m[(0, j)], m[(1, j)])),
+            inverse_bottom: [m[(2, 0)], m[(2, 1)], m[(2, 2)]],
+        }
+    }
+
+    /// ν = R(θ) q̇ from (sin θ, cos θ) and q̇, as ((v_x, v_y), ω), with
+    /// R = [[c, s, 0], [−s, c, 0], [0, 0, 1]]: v_x = (c ẋ + s ẏ) + 0 θ̇,
+    /// v_y = (c ẏ + (−s) ẋ) + 0 θ̇ (= (c ẏ − s ẋ) + 0 θ̇ exactly), ω = (0 ẋ + 0 ẏ) + θ̇; the
+    /// zero entries are kept so that even non-finite input gives the matrix product's bits.
+    #[inline(always)]
+    pub(crate) fn body_velocity((s, c): (f64, f64), q_dot: &Vector3<f64>) -> (Pair, f64) {
+        let v = Pair::new(q_dot[0], q_dot[1]);
+        let w = q_dot[2];
+        let linear = (Pair::splat(c) * v + Pair::new(s, -s) * v.swap()) + Pair::splat(0.0 * w);
+        let omega = (0.0 * v.lo() + 0.0 * v.hi()) + w;
+        (linear, omega)
+    }
+
+    /// φ̇ = J ν as ((φ̇₁, φ̇₂), (φ̇₃, φ̇₄)), J's rows (k, −k, −kl), (k, k, kl), (k, k, −kl),
+    /// (k, −k, kl): with (kx, ky) = k (v_x, v_y) and kw = kl ω, the rows' sums left to right
+    /// are (kx − ky) − kw, (kx + ky) + kw, (kx + ky) − kw, (kx − ky) + kw (a − b as a + (−b)).
+    #[inline(always)]
+    pub(crate) fn wheel_speeds(&self, (linear, omega): (Pair, f64)) -> (Pair, Pair) {
+        let kv = self.k * linear;
+        let kw = self.kl * omega;
+        // (kx − ky, kx + ky)
+        let difference_sum = Pair::splat(kv.lo()) + Pair::new(-kv.hi(), kv.hi());
+        let turn = Pair::new(-kw, kw);
+        (difference_sum + turn, difference_sum.swap() + turn)
+    }
+
+    /// φ̇ = J ν as a vector.
+    #[inline(always)]
+    pub(crate) fn wheel_speed_vector(&self, nu: (Pair, f64)) -> Vector4<f64> {
+        let (front, rear) = self.wheel_speeds(nu);
+        Vector4::new(front.lo(), front.hi(), rear.lo(), rear.hi())
+    }
+
+    /// ν̇ = M_b⁻¹ (Jᵀ (τ − τ_f(J ν)) − c(ν)) as ((v̇_x, v̇_y), ω̇).
+    #[inline(always)]
+    pub(crate) fn body_accelerations(
+        &self,
+        nu: (Pair, f64),
+        wheel_torques: &Vector4<f64>,
+    ) -> (Pair, f64) {
+        let (linear, omega) = nu;
+        let (front, rear) = self.wheel_speeds(nu);
+        let (front_sign, rear_sign) = friction::regularized_signs(front, rear, self.friction_width);
+        let tau = |i: usize| Pair::new(wheel_torques[i], wheel_torques[i + 1]);
+        // n = τ − τ_f
+        let n_front = tau(0) - self.friction_amplitude * front_sign;
+        let n_rear = tau(2) - self.friction_amplitude * rear_sign;
+        // Jᵀ n, the columns of J dotted with n left to right:
+        // f_x = ((k n₀ + k n₁) + k n₂) + k n₃, f_y = ((k n₁ − k n₀) + k n₂) − k n₃ in one pair,
+        // f_w = ((kl n₁ − kl n₀) − kl n₂) + kl n₃.
+        let (kn_front, kn_rear) = (self.k * n_front, self.k * n_rear);
+        let (k0, k1, k2, k3) = (kn_front.lo(), kn_front.hi(), kn_rear.lo(), kn_rear.hi());
+        let force =
+            ((Pair::new(k0, k1) + Pair::new(k1, -k0)) + Pair::splat(k2)) + Pair::new(k3, -k3);
+        let kl = self.kl;
+        let torque =
+            ((kl * n_front.hi() - kl * n_front.lo()) - kl * n_rear.lo()) + kl * n_rear.hi();
+        // c(ν) subtracted, with p = (p_x, p_y) the momentum (see
+        // `InertiaTerms::body_velocity_terms`): F − (−ω p_y, ω p_x) = F + ω (p_y, −p_x), and
+        // τ_w − (v_x p_y − v_y p_x).
+        let p = self.momentum_mass * linear + self.momentum_offset * Pair::splat(omega);
+        let d = force + Pair::splat(omega) * Pair::new(p.hi(), -p.lo());
+        let cross = linear * p.swap();
+        let d_w = torque - (cross.lo() - cross.hi());
+        // M_b⁻¹ d, each row left to right.
+        let [c0, c1, c2] = self.inverse_top;
+        let top = (c0 * Pair::splat(d.lo()) + c1 * Pair::splat(d.hi())) + c2 * Pair::splat(d_w);
+        let [m0, m1, m2] = self.inverse_bottom;
+        let bottom = (m0 * d.lo() + m1 * d.hi()) + m2 * d_w;
+        (top, bottom)
+    }
+
+    /// q̈ = R(θ)ᵀ ν̇ + θ̇ (−ẏ, ẋ, 0) with ν = R(θ) q̇, from (sin θ, cos θ), q̇ and τ:
+    /// Rᵀ = [[c, −s, 0], [s, c, 0], [0, 0, 1]], rows left to right, zero entries included:
+    /// ẍ = ((c v̇_x + (−s) v̇_y) + 0 ω̇) + θ̇ (−ẏ), ÿ = ((c v̇_y + s v̇_x) + 0 ω̇) + θ̇ ẋ
+    /// (s v̇_x + c v̇_y in the matrix product: a sum of two is the same either way round),
+    /// θ̈ = ((0 v̇_x + 0 v̇_y) + ω̇) + 0.
+    #[inline(always)]
+    pub(crate) fn global_accelerations(
+        &self,
+        heading: (f64, f64),
+        q_dot: &Vector3<f64>,
+        wheel_torques: &Vector4<f64>,
+    ) -> Vector3<f64> {
+        let (s, c) = heading;
+        let nu = Self::body_velocity(heading, q_dot);
+        let (linear, angular) = self.body_accelerations(nu, wheel_torques);
+        let theta_dot = q_dot[2];
+        let planar = ((Pair::splat(c) * linear + Pair::new(-s, s) * linear.swap())
+            + Pair::splat(0.0 * angular))
+            + Pair::splat(theta_dot) * Pair::new(-q_dot[1], q_dot[0]);
+        let turning = ((0.0 * linear.lo() + 0.0 * linear.hi()) + angular) + 0.0;
+        Vector3::new(planar.lo(), planar.hi(), turning)
+    }
+}
