@@ -55,9 +55,17 @@ impl At {
 
 /// True when every value is finite: one branch-free pass (the checks run at every step; only
 /// a failing check looks for the first offending value, in the documented order).
+///
+/// 0·x is ±0 for every finite x and NaN for ±∞ and NaN, and a NaN survives every sum, so
+/// the sums of 0·x over the even and the odd positions are both zero exactly when all values
+/// are finite; two independent sums are two lanes of one packed multiply and add per pair.
 #[inline(always)]
 fn all_finite<const N: usize>(values: [f64; N]) -> bool {
-    values.iter().fold(true, |ok, v| ok & v.is_finite())
+    let mut sums = [0.0_f64; 2];
+    for (i, v) in values.iter().enumerate() {
+        sums[i % 2] += 0.0 * v;
+    }
+    (sums[0] == 0.0) & (sums[1] == 0.0)
 }
 
 /// Plant state: finite, and speeds within [`MAX_SPEED`].
@@ -129,12 +137,61 @@ pub(crate) fn check_torques(torques: &Vector4<f64>, at: At) -> Result<(), SimErr
 /// Position errors: within [`MAX_POSITION_ERROR`] (finite since state and reference are).
 #[inline]
 pub(crate) fn check_error(error: &Vector3<f64>, at: At) -> Result<(), SimError> {
-    for axis in 0..2 {
-        let value = error[axis];
-        // NaN fails `is_finite` (the state and reference checks make it unreachable anyway).
-        if !value.is_finite() || value.abs() > MAX_POSITION_ERROR {
-            return Err(at.diverged(ERROR_NAMES[axis], value));
+    // `|e| <= MAX_POSITION_ERROR` is false for NaN (which the state and reference checks make
+    // unreachable anyway) and for ±∞: one test per axis, no separate finiteness test.
+    let within = |value: f64| value.abs() <= MAX_POSITION_ERROR;
+    if within(error[0]) & within(error[1]) {
+        return Ok(());
+    }
+    let axis = usize::from(within(error[0]));
+    Err(at.diverged(ERROR_NAMES[axis], error[axis]))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn all_finite_finds_any_non_finite_value_at_any_position() {
+        let finite = [
+            0.0,
+            -0.0,
+            f64::MAX,
+            f64::MIN,
+            f64::MIN_POSITIVE,
+            5e-324,
+            -1.5,
+            1e300,
+            3.0,
+        ];
+        assert!(all_finite(finite));
+        for position in 0..finite.len() {
+            for bad in [f64::INFINITY, f64::NEG_INFINITY, f64::NAN, -f64::NAN] {
+                let mut values = finite;
+                values[position] = bad;
+                assert!(!all_finite(values), "{bad} at {position}");
+            }
         }
     }
-    Ok(())
+
+    #[test]
+    fn position_error_check_names_the_first_axis_out_of_bounds() {
+        let at = At { time: 0.5, step: 7 };
+        let named = |error: Vector3<f64>| match check_error(&error, at) {
+            Err(SimError::Diverged { quantity, .. }) => Some(quantity),
+            _ => None,
+        };
+        let far = 2.0 * MAX_POSITION_ERROR;
+        assert_eq!(
+            named(Vector3::new(MAX_POSITION_ERROR, -MAX_POSITION_ERROR, 9.0)),
+            None
+        );
+        assert_eq!(named(Vector3::new(far, 0.0, 0.0)), Some("e_x"));
+        assert_eq!(named(Vector3::new(0.0, -far, 0.0)), Some("e_y"));
+        assert_eq!(named(Vector3::new(f64::NAN, far, 0.0)), Some("e_x"));
+        assert_eq!(
+            named(Vector3::new(1.0, f64::NEG_INFINITY, 0.0)),
+            Some("e_y")
+        );
+    }
 }
