@@ -11,7 +11,7 @@
 
 use nalgebra::{Matrix3, Matrix4x3, Vector3, Vector4};
 
-use crate::friction;
+use crate::friction::PairedFriction;
 use crate::inertia::InertiaTerms;
 use crate::pair::Pair;
 
@@ -22,10 +22,8 @@ pub(crate) struct BodyDynamics {
     k: Pair,
     /// J₁₂ = (a + b)/r.
     kl: f64,
-    /// ε of the friction's tanh(φ̇/ε), in both lanes.
-    friction_width: Pair,
-    /// r μ N, the friction torque's amplitude, in both lanes.
-    friction_amplitude: Pair,
+    /// The friction torques r μ N tanh(φ̇/ε).
+    friction: PairedFriction,
     /// (m_p, m_p), the mass whose momentum turns with the body frame.
     momentum_mass: Pair,
     /// (−m_r h2, m_r h1): p = m_p (v_x, v_y) + ω (−m_r h2, m_r h1).
@@ -50,8 +48,7 @@ impl BodyDynamics {
         BodyDynamics {
             k: Pair::splat(jacobian[(0, 0)]),
             kl: jacobian[(1, 2)],
-            friction_width: Pair::splat(friction_width),
-            friction_amplitude: Pair::splat(friction_amplitude),
+            friction: PairedFriction::new(friction_amplitude, friction_width),
             momentum_mass: Pair::splat(inertia.momentum_mass),
             momentum_offset: Pair::new(-inertia.mr_h2, inertia.mr_h1),
             inverse_top: core::array::from_fn(|j| Pair::new(m[(0, j)], m[(1, j)])),
@@ -101,11 +98,11 @@ impl BodyDynamics {
     ) -> (Pair, f64) {
         let (linear, omega) = nu;
         let (front, rear) = self.wheel_speeds(nu);
-        let (front_sign, rear_sign) = friction::regularized_signs(front, rear, self.friction_width);
+        let (front_friction, rear_friction) = self.friction.torques(front, rear);
         let tau = |i: usize| Pair::new(wheel_torques[i], wheel_torques[i + 1]);
         // n = τ − τ_f
-        let n_front = tau(0) - self.friction_amplitude * front_sign;
-        let n_rear = tau(2) - self.friction_amplitude * rear_sign;
+        let n_front = tau(0) - front_friction;
+        let n_rear = tau(2) - rear_friction;
         // Jᵀ n, the columns of J dotted with n left to right:
         // f_x = ((k n₀ + k n₁) + k n₂) + k n₃, f_y = ((k n₁ − k n₀) + k n₂) − k n₃ in one pair,
         // f_w = ((kl n₁ − kl n₀) − kl n₂) + kl n₃.

@@ -13,25 +13,77 @@ pub(crate) fn regularized_sign(x: f64, width: f64) -> f64 {
     tanh(x / width)
 }
 
-/// [`regularized_sign`] of four wheel speeds, given as the pairs (φ̇₁, φ̇₂) and (φ̇₃, φ̇₄) with
-/// the width in both lanes. When all four are saturated (the common case for a moving robot)
-/// the answer is four sign copies, with no call at all; otherwise the out-of-line [`tanh4`], so
-/// that the register spills its library calls need stay off the hot path. Bit for bit
-/// `regularized_sign` of each.
-#[inline(always)]
-pub(crate) fn regularized_signs(front: Pair, rear: Pair, width: Pair) -> (Pair, Pair) {
-    let (x_front, x_rear) = (front / width, rear / width);
-    let saturated = |x: Pair| (x.lo().abs() >= TANH_SATURATION) & (x.hi().abs() >= TANH_SATURATION);
-    if saturated(x_front) & saturated(x_rear) {
-        let sign = |x: f64| 1.0_f64.copysign(x);
-        (x_front.map(sign), x_rear.map(sign))
-    } else {
-        let [a, b, c, d] = tanh4([x_front.lo(), x_front.hi(), x_rear.lo(), x_rear.hi()]);
-        (Pair::new(a, b), Pair::new(c, d))
+/// The friction torques of four wheels, amplitude · tanh(φ̇ᵢ / ε), evaluated two wheels at a
+/// time for the body-frame dynamics: bit for bit [`friction_torques`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct PairedFriction {
+    /// r μ N in both lanes.
+    amplitude: Pair,
+    /// ε in both lanes.
+    width: Pair,
+    /// [`saturation_speed`] of ε in both lanes.
+    saturation_speed: Pair,
+}
+
+impl PairedFriction {
+    /// The friction of amplitude r μ N and width ε (> 0, finite).
+    pub(crate) fn new(amplitude: f64, width: f64) -> Self {
+        PairedFriction {
+            amplitude: Pair::splat(amplitude),
+            width: Pair::splat(width),
+            saturation_speed: Pair::splat(saturation_speed(width)),
+        }
+    }
+
+    /// The torques of the wheel speeds (φ̇₁, φ̇₂) and (φ̇₃, φ̇₄). When all four are saturated
+    /// (|φ̇ᵢ / ε| ≥ 22, the common case for a moving robot: tanh is ±1 there) each torque is the
+    /// amplitude with the sign of φ̇ᵢ, with neither a division nor a library call; otherwise
+    /// the out-of-line [`tanh4`], so that the register spills its library calls need stay off
+    /// the hot path.
+    #[inline(always)]
+    pub(crate) fn torques(&self, front: Pair, rear: Pair) -> (Pair, Pair) {
+        let limit = self.saturation_speed;
+        let saturated = |w: Pair| (w.lo().abs() >= limit.lo()) & (w.hi().abs() >= limit.hi());
+        if saturated(front) & saturated(rear) {
+            // amplitude · (±1) is the amplitude with its sign flipped for a negative φ̇ (the sign
+            // of φ̇ / ε is φ̇'s, ε > 0): one sign-bit operation instead of tanh and a product.
+            let amplitude = self.amplitude.lo();
+            let signed = |w: f64| f64::from_bits(amplitude.to_bits() ^ (w.to_bits() & SIGN_BIT));
+            (front.map(signed), rear.map(signed))
+        } else {
+            let (x_front, x_rear) = (front / self.width, rear / self.width);
+            let [a, b, c, d] = tanh4([x_front.lo(), x_front.hi(), x_rear.lo(), x_rear.hi()]);
+            (
+                self.amplitude * Pair::new(a, b),
+                self.amplitude * Pair::new(c, d),
+            )
+        }
     }
 }
 
-/// [`tanh`] of four values, out of line (see [`regularized_signs`]).
+/// The sign bit of an `f64`.
+const SIGN_BIT: u64 = 1 << 63;
+
+/// The smallest φ̇ ≥ 0 with φ̇ / ε ≥ [`TANH_SATURATION`] (+∞ when no finite φ̇ has it), for
+/// ε > 0 finite: a correctly rounded division is monotone in φ̇, so |φ̇| ≥ this exactly when
+/// |φ̇ / ε| ≥ 22, and the hot path tests saturation without dividing. 22 ε rounded is within an
+/// ulp or two of it; the loops step to it.
+fn saturation_speed(width: f64) -> f64 {
+    let saturates = |speed: f64| speed / width >= TANH_SATURATION;
+    let mut speed = (TANH_SATURATION * width).min(f64::MAX);
+    while !saturates(speed) {
+        if speed == f64::MAX {
+            return f64::INFINITY;
+        }
+        speed = speed.next_up();
+    }
+    while speed > 0.0 && saturates(speed.next_down()) {
+        speed = speed.next_down();
+    }
+    speed
+}
+
+/// [`tanh`] of four values, out of line (see [`PairedFriction::torques`]).
 #[cold]
 #[inline(never)]
 fn tanh4(x: [f64; 4]) -> [f64; 4] {
@@ -71,6 +123,39 @@ mod tests {
     use super::*;
 
     #[test]
+    fn saturation_speed_is_the_exact_threshold_of_the_division() {
+        let widths = [
+            0.01,
+            1.0,
+            3e-7,
+            0.1 + 0.2,
+            1e-300,
+            1e-310,
+            5e-324,
+            1e300,
+            f64::MAX / 22.0,
+            f64::MAX / 21.0,
+            f64::MAX,
+        ];
+        for width in widths {
+            let speed = saturation_speed(width);
+            let saturates = |speed: f64| speed / width >= TANH_SATURATION;
+            if speed.is_finite() {
+                assert!(saturates(speed), "ε {width:e}: {speed:e} does not saturate");
+                assert!(
+                    !saturates(speed.next_down()),
+                    "ε {width:e}: below {speed:e} saturates"
+                );
+            } else {
+                assert!(
+                    !saturates(f64::MAX),
+                    "ε {width:e}: a finite speed saturates"
+                );
+            }
+        }
+    }
+
+    #[test]
     fn inline_saturation_is_the_library_tanh_bit_for_bit() {
         let mut values = vec![
             0.0,
@@ -92,17 +177,24 @@ mod tests {
         // A fine grid through the threshold and a coarse one beyond.
         values.extend((0..20_000).map(|i| 18.0 + i as f64 * 3e-4));
         values.extend((0..2_000).map(|i| 1.1f64.powi(i - 1_000)));
-        for pair in values.windows(2) {
-            let w = [pair[0], -pair[1], pair[1], -pair[0]];
-            let (front, rear) = regularized_signs(
-                Pair::new(w[0], w[1]),
-                Pair::new(w[2], w[3]),
-                Pair::splat(0.01),
-            );
-            let signs = [front.lo(), front.hi(), rear.lo(), rear.hi()];
-            for (wheel, sign) in w.iter().zip(signs) {
-                let library = (wheel / 0.01).tanh();
-                assert!(sign.to_bits() == library.to_bits() || (sign.is_nan() && library.is_nan()));
+        // The paired torques against the library's, through the saturation threshold too.
+        for width in [0.01, 0.37, 1e-300] {
+            for amplitude in [0.0, -0.0, 1.0, 3.7, f64::INFINITY] {
+                let friction = PairedFriction::new(amplitude, width);
+                for pair in values.windows(2) {
+                    let w = [pair[0], -pair[1], pair[1], -pair[0]].map(|v| v * width);
+                    let (front, rear) =
+                        friction.torques(Pair::new(w[0], w[1]), Pair::new(w[2], w[3]));
+                    let torques = [front.lo(), front.hi(), rear.lo(), rear.hi()];
+                    for (wheel, torque) in w.iter().zip(torques) {
+                        let library = amplitude * (wheel / width).tanh();
+                        assert!(
+                            torque.to_bits() == library.to_bits()
+                                || (torque.is_nan() && library.is_nan()),
+                            "ε {width:e}, amplitude {amplitude}, φ̇ {wheel:e}: {torque:e} vs {library:e}"
+                        );
+                    }
+                }
             }
         }
         for x in values {
