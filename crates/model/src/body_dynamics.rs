@@ -15,6 +15,28 @@ use crate::friction::PairedFriction;
 use crate::inertia::InertiaTerms;
 use crate::pair::Pair;
 
+/// One state's body velocity ν = R(θ) q̇ and wheel speeds φ̇ = J ν, computed once for a caller
+/// that needs both the wheel speeds and the forward dynamics at that state (the simulator
+/// measures the wheel speeds of every row and evaluates the first RK4 stage there):
+/// [`Robot::body_motion`](crate::Robot::body_motion), then
+/// [`Robot::forward_dynamics_of_motion`](crate::Robot::forward_dynamics_of_motion).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BodyMotion {
+    /// ((v_x, v_y), ω).
+    nu: (Pair, f64),
+    /// ((φ̇₁, φ̇₂), (φ̇₃, φ̇₄)).
+    wheels: (Pair, Pair),
+}
+
+impl BodyMotion {
+    /// The wheel speeds φ̇ = J R(θ) q̇, rad/s: bit for bit
+    /// [`Robot::wheel_speeds_from_global_with_heading`](crate::Robot::wheel_speeds_from_global_with_heading).
+    pub fn wheel_speeds(&self) -> Vector4<f64> {
+        let (front, rear) = self.wheels;
+        Vector4::new(front.lo(), front.hi(), rear.lo(), rear.hi())
+    }
+}
+
 /// The constants of the body-frame dynamics, in the lanes they are used in.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct BodyDynamics {
@@ -82,22 +104,30 @@ impl BodyDynamics {
         (difference_sum + turn, difference_sum.swap() + turn)
     }
 
-    /// φ̇ = J ν as a vector.
+    /// ν and φ̇ = J ν of the state with heading (sin θ, cos θ) and velocity q̇.
     #[inline(always)]
-    pub(crate) fn wheel_speed_vector(&self, nu: (Pair, f64)) -> Vector4<f64> {
-        let (front, rear) = self.wheel_speeds(nu);
-        Vector4::new(front.lo(), front.hi(), rear.lo(), rear.hi())
+    pub(crate) fn motion(&self, heading: (f64, f64), q_dot: &Vector3<f64>) -> BodyMotion {
+        self.motion_of_body_velocity(Self::body_velocity(heading, q_dot))
+    }
+
+    /// The motion of the body velocity ν = ((v_x, v_y), ω).
+    #[inline(always)]
+    pub(crate) fn motion_of_body_velocity(&self, nu: (Pair, f64)) -> BodyMotion {
+        BodyMotion {
+            nu,
+            wheels: self.wheel_speeds(nu),
+        }
     }
 
     /// ν̇ = M_b⁻¹ (Jᵀ (τ − τ_f(J ν)) − c(ν)) as ((v̇_x, v̇_y), ω̇).
     #[inline(always)]
     pub(crate) fn body_accelerations(
         &self,
-        nu: (Pair, f64),
+        motion: &BodyMotion,
         wheel_torques: &Vector4<f64>,
     ) -> (Pair, f64) {
-        let (linear, omega) = nu;
-        let (front, rear) = self.wheel_speeds(nu);
+        let (linear, omega) = motion.nu;
+        let (front, rear) = motion.wheels;
         let (front_friction, rear_friction) = self.friction.torques(front, rear);
         let tau = |i: usize| Pair::new(wheel_torques[i], wheel_torques[i + 1]);
         // n = τ − τ_f
@@ -128,21 +158,20 @@ impl BodyDynamics {
         (top, bottom)
     }
 
-    /// q̈ = R(θ)ᵀ ν̇ + θ̇ (−ẏ, ẋ, 0) with ν = R(θ) q̇, from (sin θ, cos θ), q̇ and τ:
-    /// Rᵀ = [[c, −s, 0], [s, c, 0], [0, 0, 1]], rows left to right, zero entries included:
+    /// q̈ = R(θ)ᵀ ν̇ + θ̇ (−ẏ, ẋ, 0) from (sin θ, cos θ), q̇, its [`motion`](Self::motion) and
+    /// τ: Rᵀ = [[c, −s, 0], [s, c, 0], [0, 0, 1]], rows left to right, zero entries included:
     /// ẍ = ((c v̇_x + (−s) v̇_y) + 0 ω̇) + θ̇ (−ẏ), ÿ = ((c v̇_y + s v̇_x) + 0 ω̇) + θ̇ ẋ
     /// (s v̇_x + c v̇_y in the matrix product: a sum of two is the same either way round),
     /// θ̈ = ((0 v̇_x + 0 v̇_y) + ω̇) + 0.
     #[inline(always)]
     pub(crate) fn global_accelerations(
         &self,
-        heading: (f64, f64),
+        (s, c): (f64, f64),
         q_dot: &Vector3<f64>,
+        motion: &BodyMotion,
         wheel_torques: &Vector4<f64>,
     ) -> Vector3<f64> {
-        let (s, c) = heading;
-        let nu = Self::body_velocity(heading, q_dot);
-        let (linear, angular) = self.body_accelerations(nu, wheel_torques);
+        let (linear, angular) = self.body_accelerations(motion, wheel_torques);
         let theta_dot = q_dot[2];
         let planar = ((Pair::splat(c) * linear + Pair::new(-s, s) * linear.swap())
             + Pair::splat(0.0 * angular))

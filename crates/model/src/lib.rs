@@ -60,6 +60,7 @@ mod params;
 mod robot;
 pub mod ros2;
 
+pub use body_dynamics::BodyMotion;
 pub use error::ModelError;
 pub use kinematics::{NULL_DIRECTION, null_direction, rotation};
 pub use odometry::{Odometry, se2_exp};

@@ -5,7 +5,7 @@
 use nalgebra::ComplexField;
 use nalgebra::{Cholesky, Matrix3, Matrix3x4, Matrix4, Matrix4x3, Vector3, Vector4};
 
-use crate::body_dynamics::BodyDynamics;
+use crate::body_dynamics::{BodyDynamics, BodyMotion};
 use crate::error::ModelError;
 use crate::friction;
 use crate::inertia::InertiaTerms;
@@ -162,8 +162,17 @@ impl Robot {
         heading: (f64, f64),
         global_velocity: &Vector3<f64>,
     ) -> Vector4<f64> {
-        self.body
-            .wheel_speed_vector(BodyDynamics::body_velocity(heading, global_velocity))
+        self.body_motion(heading, global_velocity).wheel_speeds()
+    }
+
+    /// The body velocity ν = R(θ) q̇ and wheel speeds φ̇ = J ν of the state with heading
+    /// `heading = θ.sin_cos()` and global velocity q̇, for a caller that needs the wheel speeds
+    /// ([`BodyMotion::wheel_speeds`]) and then the forward dynamics at the same state
+    /// ([`forward_dynamics_of_motion`](Self::forward_dynamics_of_motion)): they are computed
+    /// once for both.
+    #[inline(always)]
+    pub fn body_motion(&self, heading: (f64, f64), global_velocity: &Vector3<f64>) -> BodyMotion {
+        self.body.motion(heading, global_velocity)
     }
 
     /// Forward kinematics in the body frame (equation 5): ν = J⁺ φ̇, the least-squares body
@@ -232,11 +241,11 @@ impl Robot {
         body_velocity: &Vector3<f64>,
         wheel_torques: &Vector4<f64>,
     ) -> Vector3<f64> {
-        let nu = (
+        let motion = self.body.motion_of_body_velocity((
             Pair::new(body_velocity[0], body_velocity[1]),
             body_velocity[2],
-        );
-        let (linear, angular) = self.body.body_accelerations(nu, wheel_torques);
+        ));
+        let (linear, angular) = self.body.body_accelerations(&motion, wheel_torques);
         Vector3::new(linear.lo(), linear.hi(), angular)
     }
 
@@ -336,14 +345,32 @@ impl Robot {
         q_dot: &Vector3<f64>,
         wheel_torques: &Vector4<f64>,
     ) -> Vector3<f64> {
-        let variant = self.params.variant;
-        let sin_cos = heading;
-        match variant {
+        self.forward_dynamics_of_motion(
+            heading,
+            q_dot,
+            &self.body_motion(heading, q_dot),
+            wheel_torques,
+        )
+    }
+
+    /// [`forward_dynamics_with_heading`](Self::forward_dynamics_with_heading) given also the
+    /// state's [`body_motion`](Self::body_motion) (which must be `self.body_motion(heading,
+    /// q_dot)`), for a caller that has already computed it for the wheel speeds: bit for bit
+    /// the same result, without computing ν and φ̇ again. The as-printed model does not use it.
+    #[inline(always)]
+    pub fn forward_dynamics_of_motion(
+        &self,
+        heading: (f64, f64),
+        q_dot: &Vector3<f64>,
+        motion: &BodyMotion,
+        wheel_torques: &Vector4<f64>,
+    ) -> Vector3<f64> {
+        match self.params.variant {
             ModelVariant::Nonholonomic | ModelVariant::PaperLagrangian => self
                 .body
-                .global_accelerations(sin_cos, q_dot, wheel_torques),
+                .global_accelerations(heading, q_dot, motion, wheel_torques),
             ModelVariant::AsPrinted => {
-                self.as_printed_forward_dynamics(sin_cos, q_dot, wheel_torques)
+                self.as_printed_forward_dynamics(heading, q_dot, wheel_torques)
             }
         }
     }
@@ -543,6 +570,19 @@ mod tests {
             proptest::prop_assert!(same_bits(
                 &robot.wheel_speeds_from_global(theta, &q_dot),
                 &(robot.jacobian * (rotation(theta) * q_dot))));
+            // The motion computed once gives the same wheel speeds and dynamics, the
+            // as-printed model (which ignores it) included.
+            for variant in [variant, ModelVariant::AsPrinted] {
+                let robot = Robot::new(RobotParams { variant, ..*robot.params() }).unwrap();
+                let heading = theta.sin_cos();
+                let motion = robot.body_motion(heading, &q_dot);
+                proptest::prop_assert!(same_bits(
+                    &motion.wheel_speeds(),
+                    &robot.wheel_speeds_from_global(theta, &q_dot)));
+                proptest::prop_assert!(same_bits(
+                    &robot.forward_dynamics_of_motion(heading, &q_dot, &motion, &tau),
+                    &robot.forward_dynamics(&q, &q_dot, &tau)));
+            }
         }
     }
 

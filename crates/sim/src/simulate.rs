@@ -2,7 +2,7 @@
 //! zero-order hold — or integrated by adaptive Dormand–Prince with a continuous-time
 //! controller —, optional saturation, metrics on the fly, optional full log.
 
-use mecanum_model::Robot;
+use mecanum_model::{BodyMotion, Robot};
 use mecanum_trajectories::{Reference, Trajectory};
 use nalgebra::{Vector3, Vector4};
 
@@ -92,7 +92,7 @@ pub struct SimulationOutput {
 /// - with Dormand–Prince, [`SimError::TooManySteps`] and [`SimError::StepSizeTooSmall`].
 ///
 /// ```
-/// use mecanum_model::Robot;
+/// use mecanum_model::{BodyMotion, Robot};
 /// use mecanum_sim::{HybridLqr, HybridLqrSettings, PlantState, Recording, SimulationSettings, simulate};
 /// use mecanum_trajectories::{Circle, Trajectory};
 /// // The paper's circle, one lap from rest at the paper's initial pose (1, 0, π/2).
@@ -179,9 +179,11 @@ fn simulate_rk4(
             at,
         )?;
         // sin θ and cos θ of the row's state, evaluated once: for the measurement, the
-        // controller and the first RK4 stage.
+        // controller and the first RK4 stage; so are ν = R(θ) q̇ and φ̇ = J ν, for the
+        // measurement and the first stage.
         let heading = state.q.z.sin_cos();
-        let wheel_speeds = plant.wheel_speeds_from_global_with_heading(heading, &state.q_dot);
+        let motion = plant.body_motion(heading, &state.q_dot);
+        let wheel_speeds = motion.wheel_speeds();
         if until_sample == 0 {
             until_sample = steps_per_sample;
             let commanded =
@@ -209,7 +211,13 @@ fn simulate_rk4(
         if k == steps {
             break;
         }
-        state = plant_rk4_step(plant, &state, heading, &torques, t, grid.step_length(k));
+        state = plant_rk4_step(
+            plant,
+            &state,
+            (heading, &motion),
+            &torques,
+            grid.step_length(k),
+        );
         check_state(
             &state,
             At {
@@ -231,8 +239,9 @@ fn simulate_rk4(
 
 /// One RK4 step of the plant under held `torques`: [`rk4_step`] on
 /// ẏ = (q̇, forward_dynamics(q, q̇, τ)), written out so that sin and cos of each stage's heading
-/// are evaluated one stage ahead, with `heading = state.q.z.sin_cos()` for the first stage
-/// (the loop has already evaluated it).
+/// are evaluated one stage ahead, with `heading = state.q.z.sin_cos()` and
+/// `motion = plant.body_motion(heading, &state.q_dot)` for the first stage (the loop has
+/// already evaluated them).
 ///
 /// The heading of stage s + 1 depends only on the velocity of stage s (θ₂ = θ + h/2 θ̇,
 /// θ₃ = θ + h/2 θ̇₂, θ₄ = θ + h θ̇₃ with θ̇_s the stage's own velocity, known before its
@@ -244,9 +253,8 @@ fn simulate_rk4(
 fn plant_rk4_step(
     plant: &Robot,
     y: &PlantState,
-    heading: (f64, f64),
+    (heading, motion): ((f64, f64), &BodyMotion),
     torques: &Vector4<f64>,
-    _t: f64,
     h: f64,
 ) -> PlantState {
     let f = |heading, q_dot: &Vector3<f64>| {
@@ -257,7 +265,7 @@ fn plant_rk4_step(
     let k1_q = y.q_dot;
     let y2_q = y.q + k1_q * half;
     let heading2 = y2_q.z.sin_cos();
-    let k1_q_dot = f(heading, &y.q_dot);
+    let k1_q_dot = plant.forward_dynamics_of_motion(heading, &y.q_dot, motion, torques);
     // k₂ = (q̇₂, a₂) with q̇₂ = q̇ + h/2 a₁; y₃ = y + h/2 k₂.
     let k2_q = y.q_dot + k1_q_dot * half;
     let y3_q = y.q + k2_q * half;
@@ -318,9 +326,8 @@ impl ClosedLoop<'_> {
             at,
         )?;
         let heading = y.q.z.sin_cos();
-        let wheel_speeds = self
-            .plant
-            .wheel_speeds_from_global_with_heading(heading, &y.q_dot);
+        let motion = self.plant.body_motion(heading, &y.q_dot);
+        let wheel_speeds = motion.wheel_speeds();
         let commanded =
             self.controller
                 .torques_with_heading(t, y, heading, &wheel_speeds, &reference);
@@ -337,7 +344,7 @@ impl ClosedLoop<'_> {
             q: y.q_dot,
             q_dot: self
                 .plant
-                .forward_dynamics_with_heading(heading, &y.q_dot, &torques),
+                .forward_dynamics_of_motion(heading, &y.q_dot, &motion, &torques),
         })
     }
 }
