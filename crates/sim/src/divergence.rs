@@ -68,9 +68,10 @@ fn all_finite<const N: usize>(values: [f64; N]) -> bool {
     (sums[0] == 0.0) & (sums[1] == 0.0)
 }
 
-/// Plant state: finite, and speeds within [`MAX_SPEED`].
+/// Plant state: finite, and speeds within [`MAX_SPEED`]. `at` is called only for an error
+/// (the time of the next row costs a conversion and a product the passing check does not need).
 #[inline]
-pub(crate) fn check_state(state: &PlantState, at: At) -> Result<(), SimError> {
+pub(crate) fn check_state(state: &PlantState, at: impl FnOnce() -> At) -> Result<(), SimError> {
     let (q, v) = (&state.q, &state.q_dot);
     // Fast path: `|v| <= MAX_SPEED` is false for NaN, so with finite q this is the whole test.
     if all_finite([q[0], q[1], q[2]])
@@ -81,12 +82,12 @@ pub(crate) fn check_state(state: &PlantState, at: At) -> Result<(), SimError> {
         return Ok(());
     }
     if let Some((name, value)) = state.first_non_finite() {
-        return Err(at.diverged(name, value));
+        return Err(at().diverged(name, value));
     }
     for axis in 0..3 {
         let value = state.q_dot[axis];
         if value.abs() > MAX_SPEED {
-            return Err(at.diverged(STATE_NAMES[3 + axis], value));
+            return Err(at().diverged(STATE_NAMES[3 + axis], value));
         }
     }
     Ok(())

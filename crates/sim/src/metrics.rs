@@ -197,10 +197,13 @@ impl MetricsAccumulator {
         if self.rows > 0 {
             let dt = t - self.last_t;
             self.effort += dt * self.last_squared_torque;
-            for wheel in 0..4 {
-                if self.last_saturated[wheel] {
-                    self.saturated_steps[wheel] += 1;
-                    self.saturated_time[wheel] += dt;
+            // One test of the four flags (none is set without actuator limits) before the loop.
+            if self.last_saturated != [false; 4] {
+                for wheel in 0..4 {
+                    if self.last_saturated[wheel] {
+                        self.saturated_steps[wheel] += 1;
+                        self.saturated_time[wheel] += dt;
+                    }
                 }
             }
             if self.time_weighted {

@@ -218,13 +218,10 @@ fn simulate_rk4(
             &torques,
             grid.step_length(k),
         );
-        check_state(
-            &state,
-            At {
-                time: grid.time(k + 1),
-                step: k + 1,
-            },
-        )?;
+        check_state(&state, || At {
+            time: grid.time(k + 1),
+            step: k + 1,
+        })?;
     }
     Ok(SimulationOutput {
         metrics: metrics.finish(),
@@ -411,13 +408,10 @@ fn simulate_dormand_prince(
         closed.row = row;
         driver.advance(&mut |t, y: &PlantState| closed.rate(t, y))?;
         let (t, state) = (driver.t(), *driver.y());
-        check_state(
-            &state,
-            At {
-                time: t,
-                step: row + 1,
-            },
-        )?;
+        check_state(&state, || At {
+            time: t,
+            step: row + 1,
+        })?;
         // The last evaluation was f(t, state) (FSAL): `closed` holds its reference, wheel
         // speeds and torques.
         record(&closed, t, state, row + 1)?;
