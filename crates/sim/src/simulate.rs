@@ -157,6 +157,9 @@ fn simulate_rk4(
     let limit = settings.actuator;
 
     controller.reset();
+    // A controller that is its control step is evaluated inline, without a call through the
+    // trait: the same torques (a copy, taken after the wheel-speed limit was set).
+    let inline_step = controller.as_control_step().cloned();
     let mut metrics = MetricsAccumulator::new(settings.settling_time);
     let mut log = match recording {
         Recording::FullLog => Vec::with_capacity(steps + 1),
@@ -186,8 +189,22 @@ fn simulate_rk4(
         let wheel_speeds = motion.wheel_speeds();
         if until_sample == 0 {
             until_sample = steps_per_sample;
-            let commanded =
-                controller.torques_with_heading(t, &state, heading, &wheel_speeds, &reference);
+            let commanded = match &inline_step {
+                Some(step) => step.torques(
+                    &state.q,
+                    &state.q_dot,
+                    heading,
+                    &wheel_speeds,
+                    (
+                        &reference.pose,
+                        &reference.velocity,
+                        &reference.acceleration,
+                    ),
+                ),
+                None => {
+                    controller.torques_with_heading(t, &state, heading, &wheel_speeds, &reference)
+                }
+            };
             check_torques(&commanded, at)?;
             (torques, saturated) = match &limit {
                 Some(l) => l.apply_with_saturation(&commanded, &wheel_speeds),

@@ -3,7 +3,9 @@
 //! fast divergence checks) against the generic path it replaced, bit for bit over a lap of the
 //! paper's circle: the generic `rk4_step` on the matrix form of the forward dynamics
 //! (R(θ)ᵀ M_b⁻¹ (Jᵀ (τ − τ_f(J R(θ) q̇)) − c(R(θ) q̇)) + θ̇ (−ẏ, ẋ, 0), as nalgebra evaluates it),
-//! the controller asked through `Controller::torques`, with and without feed-forward.
+//! the controller asked through `Controller::torques`, with and without feed-forward; and the
+//! control step the simulator evaluates inline (`Controller::as_control_step`) against the
+//! same controller called through the trait.
 
 // Test helpers outside #[test] functions unwrap too: a panic there is a failed test.
 #![allow(clippy::unwrap_used)]
@@ -138,6 +140,63 @@ fn controller_with_heading_is_bit_for_bit_torques() {
             let a = controller.torques(t, &state, &w, &reference);
             let b = controller.torques_with_heading(t, &state, heading, &w, &reference);
             assert_eq!(bits(&a), bits(&b));
+        }
+    }
+}
+
+/// A controller that forwards the torques of a `HybridLqr` through the trait only (it does not
+/// forward `as_control_step`), so the simulator must call it.
+struct Forwarding(HybridLqr);
+
+impl Controller for Forwarding {
+    fn torques(
+        &mut self,
+        t: f64,
+        state: &PlantState,
+        wheel_speeds: &Vector4<f64>,
+        reference: &mecanum_trajectories::Reference,
+    ) -> Vector4<f64> {
+        self.0.torques(t, state, wheel_speeds, reference)
+    }
+}
+
+#[test]
+fn inline_control_step_is_bit_for_bit_the_call_through_the_trait() {
+    let robot = Robot::paper();
+    let circle = Circle::paper();
+    let settings = SimulationSettings::paper_circle();
+    let start = PlantState::at_rest(circle.reference(0.0).pose);
+    for feedforward in [false, true] {
+        let design = HybridLqrSettings {
+            feedforward,
+            ..HybridLqrSettings::paper()
+        };
+        let mut inline = HybridLqr::design(&robot, &design).unwrap();
+        assert!(inline.as_control_step().is_some());
+        let mut called = Forwarding(inline.clone());
+        assert!(called.as_control_step().is_none());
+        let run = |controller: &mut dyn Controller| {
+            simulate(
+                &robot,
+                controller,
+                &circle,
+                start,
+                &settings,
+                Recording::FullLog,
+            )
+            .unwrap()
+            .log
+        };
+        let (a, b) = (run(&mut inline), run(&mut called));
+        assert_eq!(a.len(), b.len());
+        for (k, (a, b)) in a.iter().zip(&b).enumerate() {
+            assert_eq!(bits(&a.state.q), bits(&b.state.q), "q at row {k}");
+            assert_eq!(
+                bits(&a.state.q_dot),
+                bits(&b.state.q_dot),
+                "q_dot at row {k}"
+            );
+            assert_eq!(bits(&a.torques), bits(&b.torques), "torques at row {k}");
         }
     }
 }

@@ -226,6 +226,11 @@ impl Controller for FixedGainLqr {
         self.sample_period
     }
 
+    /// Its torques are the step's.
+    fn as_control_step(&self) -> Option<&ControlStep> {
+        Some(&self.step)
+    }
+
     /// Sets the control step's wheel-speed limit ([`ControlStep::set_wheel_speed_limit`]).
     fn limit_wheel_speed_commands(&mut self, limit: Option<crate::WheelSpeedLimit>) {
         self.step.set_wheel_speed_limit(limit);

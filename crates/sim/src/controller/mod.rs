@@ -11,6 +11,7 @@ pub use open_loop::OpenLoop;
 use mecanum_trajectories::Reference;
 use nalgebra::Vector4;
 
+use crate::control_step::ControlStep;
 use crate::state::PlantState;
 
 /// A controller that the simulator — or a real robot's control loop — calls once per sample
@@ -70,6 +71,15 @@ pub trait Controller: Send {
     /// steps included, so times are not monotone: it should be a function of its inputs (as the
     /// controllers of this crate are).
     fn design_sample_period(&self) -> Option<f64> {
+        None
+    }
+
+    /// The control step this controller's torques are, when they are exactly
+    /// [`ControlStep::torques`] of it (no internal state, nothing added or changed), so that
+    /// the simulator can evaluate it inline rather than through this trait; `None` (the
+    /// default) otherwise. [`HybridLqr`] and [`FixedGainLqr`] return theirs; a wrapper that
+    /// changes the torques must not forward it.
+    fn as_control_step(&self) -> Option<&ControlStep> {
         None
     }
 }

@@ -198,6 +198,11 @@ impl Controller for HybridLqr {
         self.fixed.design_sample_period()
     }
 
+    /// Its torques are its [`FixedGainLqr`]'s, i.e. the step's.
+    fn as_control_step(&self) -> Option<&ControlStep> {
+        self.fixed.as_control_step()
+    }
+
     fn limit_wheel_speed_commands(&mut self, limit: Option<crate::WheelSpeedLimit>) {
         self.fixed.limit_wheel_speed_commands(limit);
     }
