@@ -140,9 +140,9 @@ impl BodyDynamics {
         let (k0, k1, k2, k3) = (kn_front.lo(), kn_front.hi(), kn_rear.lo(), kn_rear.hi());
         let force =
             ((Pair::new(k0, k1) + Pair::new(k1, -k0)) + Pair::splat(k2)) + Pair::new(k3, -k3);
-        let kl = self.kl;
-        let torque =
-            ((kl * n_front.hi() - kl * n_front.lo()) - kl * n_rear.lo()) + kl * n_rear.hi();
+        let kl = Pair::splat(self.kl);
+        let (kln_front, kln_rear) = (kl * n_front, kl * n_rear);
+        let torque = ((kln_front.hi() - kln_front.lo()) - kln_rear.lo()) + kln_rear.hi();
         // c(ν) subtracted, with p = (p_x, p_y) the momentum (see
         // `InertiaTerms::body_velocity_terms`): F − (−ω p_y, ω p_x) = F + ω (p_y, −p_x), and
         // τ_w − (v_x p_y − v_y p_x).

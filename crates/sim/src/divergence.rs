@@ -73,12 +73,16 @@ fn all_finite<const N: usize>(values: [f64; N]) -> bool {
 #[inline]
 pub(crate) fn check_state(state: &PlantState, at: impl FnOnce() -> At) -> Result<(), SimError> {
     let (q, v) = (&state.q, &state.q_dot);
-    // Fast path: `|v| <= MAX_SPEED` is false for NaN, so with finite q this is the whole test.
-    if all_finite([q[0], q[1], q[2]])
-        & (v[0].abs() <= MAX_SPEED)
-        & (v[1].abs() <= MAX_SPEED)
-        & (v[2].abs() <= MAX_SPEED)
-    {
+    // Fast path, branch-free: all six components finite, and the largest speed within the
+    // bound (a maximum of finite values, so no NaN to lose in it).
+    let largest_speed =
+        [v[0].abs(), v[1].abs(), v[2].abs()]
+            .into_iter()
+            .fold(
+                0.0,
+                |largest, speed| if speed > largest { speed } else { largest },
+            );
+    if all_finite([q[0], q[1], q[2], v[0], v[1], v[2]]) & (largest_speed <= MAX_SPEED) {
         return Ok(());
     }
     if let Some((name, value)) = state.first_non_finite() {

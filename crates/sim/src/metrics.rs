@@ -184,7 +184,7 @@ impl MetricsAccumulator {
     /// [`MetricsAccumulator::push`] for a row whose command was saturated on the wheels flagged
     /// in `saturated`: they count in [`Metrics::saturated_steps`] and
     /// [`Metrics::saturated_time`] over [t, t_next].
-    #[inline]
+    #[inline(always)]
     pub fn push_with_saturation(
         &mut self,
         t: f64,

@@ -171,7 +171,9 @@ fn simulate_rk4(
     // Rows until the next control instant (k % steps_per_sample == 0, without a division).
     let mut until_sample = 0usize;
 
-    for k in 0..=steps {
+    // `0..steps + 1` rather than `0..=steps`, whose iterator carries an extra exhaustion test
+    // (validated settings have at most 1e9 steps: no overflow).
+    for k in 0..steps + 1 {
         let t = grid.time(k);
         let at = At { time: t, step: k };
         let reference = trajectory.reference(t);
