@@ -9,7 +9,7 @@
 //! zero entries of R included), only two at a time: the results are bit for bit those of the
 //! matrix expressions (the tests of `robot.rs` check it against them, special values included).
 
-use nalgebra::{Matrix3, Matrix4x3, Vector3, Vector4};
+use nalgebra::{Matrix3, Matrix3x4, Matrix4x3, Vector3, Vector4};
 
 use crate::friction::PairedFriction;
 use crate::inertia::InertiaTerms;
@@ -29,6 +29,12 @@ pub struct BodyMotion {
 }
 
 impl BodyMotion {
+    /// The wheel speeds as ((φ̇₁, φ̇₂), (φ̇₃, φ̇₄)).
+    #[inline(always)]
+    pub(crate) fn wheel_pairs(&self) -> (Pair, Pair) {
+        self.wheels
+    }
+
     /// The wheel speeds φ̇ = J R(θ) q̇, rad/s: bit for bit
     /// [`Robot::wheel_speeds_from_global_with_heading`](crate::Robot::wheel_speeds_from_global_with_heading).
     pub fn wheel_speeds(&self) -> Vector4<f64> {
@@ -46,6 +52,9 @@ pub(crate) struct BodyDynamics {
     kl: f64,
     /// The friction torques r μ N tanh(φ̇/ε).
     friction: PairedFriction,
+    /// ((k', k'), w) of J⁺ = (r/4) [[1, 1, 1, 1], [−1, 1, 1, −1], [−1/L, 1/L, −1/L, 1/L]]:
+    /// k' = J⁺₀₀ = r/4, w = J⁺₂₁ = k'/L.
+    pinv: (Pair, f64),
     /// (m_p, m_p), the mass whose momentum turns with the body frame.
     momentum_mass: Pair,
     /// (−m_r h2, m_r h1): p = m_p (v_x, v_y) + ω (−m_r h2, m_r h1).
@@ -57,10 +66,11 @@ pub(crate) struct BodyDynamics {
 }
 
 impl BodyDynamics {
-    /// The constants of a robot with Jacobian `jacobian`, inertia scalars `inertia`, M_b⁻¹
-    /// `mass_inverse` and friction amplitude and width.
+    /// The constants of a robot with Jacobian `jacobian` and its pseudo-inverse, inertia
+    /// scalars `inertia`, M_b⁻¹ `mass_inverse` and friction amplitude and width.
     pub(crate) fn new(
         jacobian: &Matrix4x3<f64>,
+        jacobian_pinv: &Matrix3x4<f64>,
         inertia: &InertiaTerms,
         mass_inverse: &Matrix3<f64>,
         friction_amplitude: f64,
@@ -71,6 +81,7 @@ impl BodyDynamics {
             k: Pair::splat(jacobian[(0, 0)]),
             kl: jacobian[(1, 2)],
             friction: PairedFriction::new(friction_amplitude, friction_width),
+            pinv: (Pair::splat(jacobian_pinv[(0, 0)]), jacobian_pinv[(2, 1)]),
             momentum_mass: Pair::splat(inertia.momentum_mass),
             momentum_offset: Pair::new(-inertia.mr_h2, inertia.mr_h1),
             inverse_top: core::array::from_fn(|j| Pair::new(m[(0, j)], m[(1, j)])),
@@ -95,13 +106,37 @@ impl BodyDynamics {
     /// (k, −k, kl): with (kx, ky) = k (v_x, v_y) and kw = kl ω, the rows' sums left to right
     /// are (kx − ky) − kw, (kx + ky) + kw, (kx + ky) − kw, (kx − ky) + kw (a − b as a + (−b)).
     #[inline(always)]
-    pub(crate) fn wheel_speeds(&self, (linear, omega): (Pair, f64)) -> (Pair, Pair) {
-        let kv = self.k * linear;
-        let kw = self.kl * omega;
-        // (kx − ky, kx + ky)
-        let difference_sum = Pair::splat(kv.lo()) + Pair::new(-kv.hi(), kv.hi());
-        let turn = Pair::new(-kw, kw);
-        (difference_sum + turn, difference_sum.swap() + turn)
+    pub(crate) fn wheel_speeds(&self, nu: (Pair, f64)) -> (Pair, Pair) {
+        jacobian_shaped_product((self.k, self.kl), nu)
+    }
+
+    /// τ = J⁺ᵀ b as ((τ₁, τ₂), (τ₃, τ₄)) for b = ((b_x, b_y), b_w): the rows of J⁺ᵀ are
+    /// (k', −k', −w), (k', k', w), (k', k', −w), (k', −k', w) with k' = r/4 and w = k'/L (see
+    /// `kinematics::jacobian_pinv`), the pattern of J's rows, so the same written-out product.
+    #[inline(always)]
+    pub(crate) fn pinv_transpose_product(&self, b: (Pair, f64)) -> (Pair, Pair) {
+        jacobian_shaped_product(self.pinv, b)
+    }
+
+    /// The friction torques r μ N tanh(φ̇ᵢ/ε) of the wheel speeds ((φ̇₁, φ̇₂), (φ̇₃, φ̇₄)).
+    #[inline(always)]
+    pub(crate) fn friction_torques(&self, (front, rear): (Pair, Pair)) -> (Pair, Pair) {
+        self.friction.torques(front, rear)
+    }
+
+    /// Jᵀ n as ((f_x, f_y), f_w) for the wheel values n = ((n₁, n₂), (n₃, n₄)): the columns of
+    /// J dotted with n left to right, f_x = ((k n₁ + k n₂) + k n₃) + k n₄,
+    /// f_y = ((k n₂ − k n₁) + k n₃) − k n₄ in one pair, f_w = ((kl n₂ − kl n₁) − kl n₃) + kl n₄.
+    #[inline(always)]
+    pub(crate) fn jacobian_transpose_product(&self, (front, rear): (Pair, Pair)) -> (Pair, f64) {
+        let (kn_front, kn_rear) = (self.k * front, self.k * rear);
+        let (k0, k1, k2, k3) = (kn_front.lo(), kn_front.hi(), kn_rear.lo(), kn_rear.hi());
+        let force =
+            ((Pair::new(k0, k1) + Pair::new(k1, -k0)) + Pair::splat(k2)) + Pair::new(k3, -k3);
+        let kl = Pair::splat(self.kl);
+        let (kln_front, kln_rear) = (kl * front, kl * rear);
+        let torque = ((kln_front.hi() - kln_front.lo()) - kln_rear.lo()) + kln_rear.hi();
+        (force, torque)
     }
 
     /// ν and φ̇ = J ν of the state with heading (sin θ, cos θ) and velocity q̇.
@@ -133,16 +168,7 @@ impl BodyDynamics {
         // n = τ − τ_f
         let n_front = tau(0) - front_friction;
         let n_rear = tau(2) - rear_friction;
-        // Jᵀ n, the columns of J dotted with n left to right:
-        // f_x = ((k n₀ + k n₁) + k n₂) + k n₃, f_y = ((k n₁ − k n₀) + k n₂) − k n₃ in one pair,
-        // f_w = ((kl n₁ − kl n₀) − kl n₂) + kl n₃.
-        let (kn_front, kn_rear) = (self.k * n_front, self.k * n_rear);
-        let (k0, k1, k2, k3) = (kn_front.lo(), kn_front.hi(), kn_rear.lo(), kn_rear.hi());
-        let force =
-            ((Pair::new(k0, k1) + Pair::new(k1, -k0)) + Pair::splat(k2)) + Pair::new(k3, -k3);
-        let kl = Pair::splat(self.kl);
-        let (kln_front, kln_rear) = (kl * n_front, kl * n_rear);
-        let torque = ((kln_front.hi() - kln_front.lo()) - kln_rear.lo()) + kln_rear.hi();
+        let (force, torque) = self.jacobian_transpose_product((n_front, n_rear));
         // c(ν) subtracted, with p = (p_x, p_y) the momentum (see
         // `InertiaTerms::body_velocity_terms`): F − (−ω p_y, ω p_x) = F + ω (p_y, −p_x), and
         // τ_w − (v_x p_y − v_y p_x).
@@ -179,4 +205,18 @@ impl BodyDynamics {
         let turning = ((0.0 * linear.lo() + 0.0 * linear.hi()) + angular) + 0.0;
         Vector3::new(planar.lo(), planar.hi(), turning)
     }
+}
+
+/// The product of a matrix with J's sign pattern, rows (a, −a, −b), (a, a, b), (a, a, −b),
+/// (a, −a, b), and ((x, y), z), as ((r₁, r₂), (r₃, r₄)): with (ax, ay) = a (x, y) and bz = b z,
+/// the rows' sums left to right are (ax − ay) − bz, (ax + ay) + bz, (ax + ay) − bz,
+/// (ax − ay) + bz (a − b as a + (−b)).
+#[inline(always)]
+fn jacobian_shaped_product((a, b): (Pair, f64), (xy, z): (Pair, f64)) -> (Pair, Pair) {
+    let axy = a * xy;
+    let bz = b * z;
+    // (ax − ay, ax + ay)
+    let difference_sum = Pair::splat(axy.lo()) + Pair::new(-axy.hi(), axy.hi());
+    let turn = Pair::new(-bz, bz);
+    (difference_sum + turn, difference_sum.swap() + turn)
 }

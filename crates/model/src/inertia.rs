@@ -133,13 +133,7 @@ impl InertiaTerms {
         (s, c): (f64, f64),
         theta_dot: f64,
     ) -> Matrix3<f64> {
-        let (a, b) = (self.mr_h1, self.mr_h2);
-        let (c13, c23) = match variant {
-            ModelVariant::Nonholonomic | ModelVariant::PaperLagrangian => {
-                (-(a * c - b * s), -(a * s + b * c))
-            }
-            ModelVariant::AsPrinted => (a * c + b * s, a * s + b * c),
-        };
+        let (c13, c23) = self.coriolis_coupling(variant, (s, c));
         let gyroscopic = self.gyroscopic_coefficient() * theta_dot;
         let mut coriolis = Matrix3::zeros();
         coriolis[(0, 1)] = gyroscopic;
@@ -147,6 +141,22 @@ impl InertiaTerms {
         coriolis[(0, 2)] = theta_dot * c13;
         coriolis[(1, 2)] = theta_dot * c23;
         coriolis
+    }
+
+    /// C13 / θ̇ and C23 / θ̇ of the given variant (see
+    /// [`coriolis_matrix`](Self::coriolis_matrix)), given (sin θ, cos θ).
+    pub(crate) fn coriolis_coupling(
+        &self,
+        variant: ModelVariant,
+        (s, c): (f64, f64),
+    ) -> (f64, f64) {
+        let (a, b) = (self.mr_h1, self.mr_h2);
+        match variant {
+            ModelVariant::Nonholonomic | ModelVariant::PaperLagrangian => {
+                (-(a * c - b * s), -(a * s + b * c))
+            }
+            ModelVariant::AsPrinted => (a * c + b * s, a * s + b * c),
+        }
     }
 
     /// The largest value over θ of M13(θ)² + M23(θ)², kg² m².

@@ -53,6 +53,7 @@ mod body_dynamics;
 mod error;
 mod friction;
 mod inertia;
+mod inverse_dynamics;
 mod kinematics;
 mod odometry;
 mod pair;

@@ -9,6 +9,7 @@ use crate::body_dynamics::{BodyDynamics, BodyMotion};
 use crate::error::ModelError;
 use crate::friction;
 use crate::inertia::InertiaTerms;
+use crate::inverse_dynamics;
 use crate::kinematics::{self, null_direction, rotation, rotation_from_sin_cos};
 use crate::pair::Pair;
 use crate::params::{ModelVariant, RobotParams};
@@ -99,16 +100,18 @@ impl Robot {
         let half_sum = params.half_length + params.half_width;
         let normal_load = (params.platform_mass + 4.0 * params.wheel_mass) * params.gravity / 4.0;
         let jacobian = kinematics::jacobian(params.wheel_radius, half_sum);
+        let jacobian_pinv = kinematics::jacobian_pinv(params.wheel_radius, half_sum);
         let body_mass_inverse = body_mass_inverse(&inertia);
         let friction_amplitude = params.wheel_radius * params.friction_coefficient * normal_load;
         Robot {
             params,
             jacobian,
-            jacobian_pinv: kinematics::jacobian_pinv(params.wheel_radius, half_sum),
+            jacobian_pinv,
             inertia,
             body_mass_matrix: inertia.body_mass_matrix(),
             body: BodyDynamics::new(
                 &jacobian,
+                &jacobian_pinv,
                 &inertia,
                 &body_mass_inverse,
                 friction_amplitude,
@@ -420,14 +423,14 @@ impl Robot {
         q_dot: &Vector3<f64>,
         q_ddot: &Vector3<f64>,
     ) -> Vector4<f64> {
-        let variant = self.params.variant;
-        let sin_cos = heading;
-        let r = rotation_from_sin_cos(sin_cos);
-        let wanted_force = self.inertia.mass_matrix(variant, sin_cos) * q_ddot
-            + self.inertia.coriolis_matrix(variant, sin_cos, q_dot[2]) * q_dot;
-        let friction = self.friction_torques(&(self.jacobian * (r * q_dot)));
-        let body_force = r * wanted_force + self.jacobian.transpose() * friction;
-        self.jacobian_pinv.transpose() * body_force
+        inverse_dynamics::inverse_dynamics(
+            &self.body,
+            &self.inertia,
+            self.params.variant,
+            heading,
+            q_dot,
+            q_ddot,
+        )
     }
 
     /// Kinetic energy T = ½ q̇ᵀ M(θ) q̇, J: the platform's, the hubs' and the wheels' spin
@@ -521,6 +524,23 @@ mod tests {
         r.transpose() * nu_dot + Vector3::new(-omega * q_dot[1], omega * q_dot[0], 0.0)
     }
 
+    /// The matrix form of `inverse_dynamics` (the code it replaced).
+    fn inverse_dynamics_matrix(
+        robot: &Robot,
+        q: &Vector3<f64>,
+        q_dot: &Vector3<f64>,
+        q_ddot: &Vector3<f64>,
+    ) -> Vector4<f64> {
+        let variant = robot.params.variant;
+        let sin_cos = q[2].sin_cos();
+        let r = rotation_from_sin_cos(sin_cos);
+        let wanted_force = robot.inertia.mass_matrix(variant, sin_cos) * q_ddot
+            + robot.inertia.coriolis_matrix(variant, sin_cos, q_dot[2]) * q_dot;
+        let friction = robot.friction_torques(&(robot.jacobian * (r * q_dot)));
+        let body_force = r * wanted_force + robot.jacobian.transpose() * friction;
+        robot.jacobian_pinv.transpose() * body_force
+    }
+
     fn same_bits<const D: usize>(
         a: &nalgebra::SVector<f64, D>,
         b: &nalgebra::SVector<f64, D>,
@@ -571,9 +591,14 @@ mod tests {
                 &robot.wheel_speeds_from_global(theta, &q_dot),
                 &(robot.jacobian * (rotation(theta) * q_dot))));
             // The motion computed once gives the same wheel speeds and dynamics, the
-            // as-printed model (which ignores it) included.
+            // as-printed model (which ignores it) included; the written-out inverse dynamics
+            // (tau reused as the accelerations) is the matrix form for every variant.
             for variant in [variant, ModelVariant::AsPrinted] {
                 let robot = Robot::new(RobotParams { variant, ..*robot.params() }).unwrap();
+                let q_ddot = Vector3::new(t1, t2, t3 * t4);
+                proptest::prop_assert!(same_bits(
+                    &robot.inverse_dynamics(&q, &q_dot, &q_ddot),
+                    &inverse_dynamics_matrix(&robot, &q, &q_dot, &q_ddot)));
                 let heading = theta.sin_cos();
                 let motion = robot.body_motion(heading, &q_dot);
                 proptest::prop_assert!(same_bits(
@@ -619,6 +644,15 @@ mod tests {
                     ),
                     "{a} {b}"
                 );
+                for q_ddot in [Vector3::new(a, -0.0, b), Vector3::new(0.0, b, a)] {
+                    assert!(
+                        same_bits(
+                            &robot.inverse_dynamics(&q, &q_dot, &q_ddot),
+                            &inverse_dynamics_matrix(&robot, &q, &q_dot, &q_ddot)
+                        ),
+                        "inverse dynamics {a} {b}"
+                    );
+                }
             }
         }
     }
