@@ -8,6 +8,9 @@
 //!   [`rotation`] R(θ) (equation 4), inverse and forward kinematics in the body and global
 //!   frames (equations 2, 3, 5, 6). Dynamics: M(q), C(q, q̇), B(q), the regularized friction of
 //!   S f (equations 11–19), forward and inverse dynamics, kinetic energy.
+//! * [`BodyMotion`]: one state's body velocity ν and wheel speeds φ̇, computed once
+//!   ([`Robot::body_motion`]) for a caller that measures the wheel speeds and then needs the
+//!   forward dynamics there ([`Robot::forward_dynamics_of_motion`]), as the simulator does.
 //! * [`ModelVariant`]: `Nonholonomic` (the physically correct dynamics of the rolling
 //!   constraint, by Lagrange–d'Alembert; the default), `PaperLagrangian` (the paper's method,
 //!   the constraint substituted into the Lagrangian of equation 9, typos fixed) or `AsPrinted`
