@@ -207,13 +207,22 @@ pub fn solve_care_in<'w>(
     let s = &*scaled;
     let (ab, qb, gb) = (&s.v.a, &s.v.q, &s.g);
     let beta = off_diagonal_balance(gb.norm_fro(), qb.norm_fro());
-    h.reset_zeros(2 * n, 2 * n);
-    for j in 0..n {
-        for i in 0..n {
-            h.set(i, j, ab.get(i, j));
-            h.set(i, n + j, -beta * gb.get(i, j));
-            h.set(n + i, j, -qb.get(i, j) / beta);
-            h.set(n + i, n + j, -ab.get(j, i));
+    h.reshape_for_overwrite(2 * n, 2 * n);
+    // Column by column (the storage order): `[A; −Q/β]` for j < n, `[−βG; −Aᵀ]` after.
+    for (j, column) in h.data_mut().chunks_exact_mut(2 * n).enumerate() {
+        let (top, bottom) = column.split_at_mut(n);
+        if j < n {
+            top.copy_from_slice(ab.col(j));
+            for (x, &q) in bottom.iter_mut().zip(qb.col(j)) {
+                *x = -q / beta;
+            }
+        } else {
+            for (x, &g) in top.iter_mut().zip(gb.col(j - n)) {
+                *x = -beta * g;
+            }
+            for (i, x) in bottom.iter_mut().enumerate() {
+                *x = -ab.get(j - n, i);
+            }
         }
     }
     let subspace = match stable_subspace_with(h, n, Stability::LeftHalfPlane, subspace_scratch) {
