@@ -1,0 +1,88 @@
+//! The real-time promises, checked with a counting allocator: a controller's step allocates
+//! nothing (the `Controller` contract, for a robot's hard real-time loop), and a metrics-only
+//! simulation allocates the same whatever its length (nothing per step). Only built with the
+//! `count-allocations` feature, which replaces the global allocator:
+//! `cargo test -p mecanum-sim --features count-allocations --test allocations`.
+#![cfg(feature = "count-allocations")]
+// A panic in a test helper is a failed test.
+#![allow(clippy::unwrap_used)]
+
+use mecanum_model::Robot;
+use mecanum_sim::{
+    Controller, FixedGainLqr, Gains, HybridLqr, HybridLqrSettings, PlantState, Recording,
+    SimulationSettings, simulate,
+};
+use mecanum_trajectories::{Circle, Trajectory};
+use nalgebra::Vector4;
+
+/// `steps` calls of `controller.torques` along the paper's circle, slightly off the
+/// reference (so that the feedback acts), with the allocations they make; the last torques.
+fn step_along_circle(controller: &mut dyn Controller, steps: usize) -> (u64, Vector4<f64>) {
+    let circle = Circle::paper();
+    let references: Vec<_> = (0..steps)
+        .map(|k| circle.reference(k as f64 * 1e-3))
+        .collect();
+    let mut last = Vector4::zeros();
+    let info = allocation_counter::measure(|| {
+        for (k, reference) in references.iter().enumerate() {
+            let mut state = PlantState::at_rest(reference.pose);
+            state.q.x += 0.01;
+            state.q_dot = reference.velocity;
+            let wheel_speeds = Vector4::new(1.0, -1.0, 0.5, 0.25);
+            last = controller.torques(k as f64 * 1e-3, &state, &wheel_speeds, reference);
+        }
+    });
+    (info.count_total, last)
+}
+
+#[test]
+fn the_controllers_step_without_allocating() {
+    let robot = Robot::paper();
+    for feedforward in [false, true] {
+        let settings = HybridLqrSettings {
+            feedforward,
+            ..HybridLqrSettings::paper()
+        };
+        let mut hybrid = HybridLqr::design(&robot, &settings).unwrap();
+        let (count, tau) = step_along_circle(&mut hybrid, 1000);
+        assert_eq!(count, 0, "HybridLqr, feed-forward {feedforward}");
+        assert!(tau.norm() > 0.0, "the step did work: {tau:?}");
+        let mut fixed = FixedGainLqr::from_gains(&Gains::of(&robot, &hybrid)).unwrap();
+        let (count, fixed_tau) = step_along_circle(&mut fixed, 1000);
+        assert_eq!(count, 0, "FixedGainLqr, feed-forward {feedforward}");
+        assert_eq!(fixed_tau, tau);
+    }
+}
+
+#[test]
+fn a_metrics_only_simulation_allocates_nothing_per_step() {
+    let robot = Robot::paper();
+    let circle = Circle::paper();
+    let mut controller = HybridLqr::design(&robot, &HybridLqrSettings::paper()).unwrap();
+    let start = PlantState::at_rest(circle.reference(0.0).pose);
+    let mut run = |duration: f64| {
+        let settings = SimulationSettings {
+            duration,
+            ..SimulationSettings::paper_circle()
+        };
+        let mut steps = 0;
+        let info = allocation_counter::measure(|| {
+            let out = simulate(
+                &robot,
+                &mut controller,
+                &circle,
+                start,
+                &settings,
+                Recording::MetricsOnly,
+            )
+            .unwrap();
+            steps = out.stats.accepted_steps;
+        });
+        (info.count_total, steps)
+    };
+    // Both past the paper settings' 3 s settling time.
+    let (short, short_steps) = run(4.0);
+    let (long, long_steps) = run(15.0);
+    assert!(long_steps > 3 * short_steps, "{short_steps} {long_steps}");
+    assert_eq!(short, long, "allocations of a 4 s and a 15 s run");
+}
