@@ -144,13 +144,8 @@ pub(crate) fn accept_into(
     out: &mut RiccatiSolution,
 ) -> Result<(), LqrError> {
     let n = v.a.rows();
-    if !(certified_spectrum(
-        v,
-        spectrum,
-        (p, k),
-        scratch,
-        &mut out.closed_loop_eigenvalues,
-    )) {
+    let eigenvalues = &mut out.closed_loop_eigenvalues;
+    if !certified_spectrum(v, spectrum, (p, k), scratch, eigenvalues) {
         closed_loop_spectrum(balanced, region, k_balanced, diagnostics, scratch, out)?;
     }
     let bound = residual_bound_measured(n, diagnostics.amplification);
