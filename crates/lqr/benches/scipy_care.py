@@ -44,6 +44,20 @@ def relative_residual(a, b, q, r, p):
     return np.linalg.norm(residual) / sum(np.linalg.norm(t) for t in terms)
 
 
+def scipy_samples(runs):
+    """The times (us) of `runs` single scipy solves of the paper-like problem, after a
+    warm-up of 200."""
+    a, b, q, r = paper_like()
+    for _ in range(200):
+        solve_continuous_are(a, b, q, r)
+    samples = []
+    for _ in range(runs):
+        start = time.perf_counter_ns()
+        solve_continuous_are(a, b, q, r)
+        samples.append((time.perf_counter_ns() - start) / 1000.0)
+    return samples
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--runs", type=int, default=5000, help="timed solves (default 5000)")
@@ -58,13 +72,7 @@ def main():
     if not res < 1e5 * 4 * np.finfo(float).eps:
         print(f"scipy's answer has relative residual {res:e}: not timing it", file=sys.stderr)
         return 1
-    for _ in range(200):
-        solve_continuous_are(a, b, q, r)
-    samples = []
-    for _ in range(args.runs):
-        start = time.perf_counter_ns()
-        solve_continuous_are(a, b, q, r)
-        samples.append((time.perf_counter_ns() - start) / 1000.0)
+    samples = scipy_samples(args.runs)
     deciles = statistics.quantiles(samples, n=10)
     print(
         f"scipy {__import__('scipy').__version__} solve_continuous_are n=4 m=4 (paper-like): "
