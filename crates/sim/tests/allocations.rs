@@ -7,10 +7,11 @@
 // A panic in a test helper is a failed test.
 #![allow(clippy::unwrap_used)]
 
+mod common;
+
 use mecanum_model::Robot;
 use mecanum_sim::{
-    Controller, FixedGainLqr, Gains, HybridLqr, HybridLqrSettings, PlantState, Recording,
-    SimulationSettings, simulate,
+    Controller, FixedGainLqr, Gains, PlantState, Recording, SimulationSettings, simulate,
 };
 use mecanum_trajectories::{Circle, Trajectory};
 use nalgebra::Vector4;
@@ -39,11 +40,7 @@ fn step_along_circle(controller: &mut dyn Controller, steps: usize) -> (u64, Vec
 fn the_controllers_step_without_allocating() {
     let robot = Robot::paper();
     for feedforward in [false, true] {
-        let settings = HybridLqrSettings {
-            feedforward,
-            ..HybridLqrSettings::paper()
-        };
-        let mut hybrid = HybridLqr::design(&robot, &settings).unwrap();
+        let mut hybrid = common::paper_hybrid(&robot, feedforward);
         let (count, tau) = step_along_circle(&mut hybrid, 1000);
         assert_eq!(count, 0, "HybridLqr, feed-forward {feedforward}");
         assert!(tau.norm() > 0.0, "the step did work: {tau:?}");
@@ -58,7 +55,7 @@ fn the_controllers_step_without_allocating() {
 fn a_metrics_only_simulation_allocates_nothing_per_step() {
     let robot = Robot::paper();
     let circle = Circle::paper();
-    let mut controller = HybridLqr::design(&robot, &HybridLqrSettings::paper()).unwrap();
+    let mut controller = common::paper_hybrid(&robot, false);
     let start = PlantState::at_rest(circle.reference(0.0).pose);
     let mut run = |duration: f64| {
         let settings = SimulationSettings {

@@ -15,13 +15,6 @@ use mecanum_sim::{HybridLqrSettings, LqrDesign, SimulationSettings};
 use mecanum_trajectories::{Circle, Lissajous};
 use nalgebra::Vector3;
 
-fn paper(feedforward: bool) -> HybridLqrSettings {
-    HybridLqrSettings {
-        feedforward,
-        ..HybridLqrSettings::paper()
-    }
-}
-
 fn max_torque_after(out: &mecanum_sim::SimulationOutput, t0: f64) -> f64 {
     out.log
         .iter()
@@ -45,7 +38,7 @@ fn circle_with_feedforward_from_reference_speed_stays_at_round_off() {
     let circle = Circle::paper();
     let out = run_hybrid(
         &plant,
-        &paper(true),
+        &common::paper_settings(true),
         &circle,
         start(&circle, true),
         &SimulationSettings::paper_circle(),
@@ -78,7 +71,7 @@ fn circle_without_feedforward_settles_at_the_predicted_level() {
     let settings = SimulationSettings::paper_circle();
     let out = run_hybrid(
         &plant,
-        &paper(false),
+        &common::paper_settings(false),
         &circle,
         start(&circle, true),
         &settings,
@@ -90,7 +83,7 @@ fn circle_without_feedforward_settles_at_the_predicted_level() {
     );
 
     // Prediction from the last row's state.
-    let controller = mecanum_sim::HybridLqr::design(&plant, &paper(false)).unwrap();
+    let controller = common::paper_hybrid(&plant, false);
     let last = out.log.last().unwrap();
     let tau_ss = plant.inverse_dynamics(
         &last.reference.pose,
@@ -122,7 +115,7 @@ fn circle_from_rest_torques_are_bounded_and_errors_settle() {
     let circle = Circle::paper();
     let out = run_hybrid(
         &plant,
-        &paper(true),
+        &common::paper_settings(true),
         &circle,
         start(&circle, false),
         &SimulationSettings::paper_circle(),
@@ -152,7 +145,7 @@ fn circle_from_rest_without_feedforward_settles() {
     let circle = Circle::paper();
     let out = run_hybrid(
         &plant,
-        &paper(false),
+        &common::paper_settings(false),
         &circle,
         start(&circle, false),
         &SimulationSettings::paper_circle(),
@@ -186,7 +179,7 @@ fn figure_eight_settles() {
     };
     let out = run_hybrid(
         &plant,
-        &paper(true),
+        &common::paper_settings(true),
         &figure_eight,
         start(&figure_eight, false),
         &settings,
@@ -215,7 +208,7 @@ fn figure_eight_residual_error_is_first_order_in_the_step() {
         };
         let out = run_hybrid(
             &plant,
-            &paper(true),
+            &common::paper_settings(true),
             &figure_eight,
             start(&figure_eight, true),
             &settings,
@@ -238,7 +231,7 @@ fn discrete_design_with_sampled_controller_settles() {
     let circle = Circle::paper();
     let controller = HybridLqrSettings {
         design: LqrDesign::Discrete { period: 0.01 },
-        ..paper(true)
+        ..common::paper_settings(true)
     };
     let settings = SimulationSettings {
         control_period: Some(0.01),
@@ -266,7 +259,7 @@ fn as_printed_plant_is_tracked_too() {
     let circle = Circle::paper();
     let out = run_hybrid(
         &plant,
-        &paper(true),
+        &common::paper_settings(true),
         &circle,
         start(&circle, true),
         &SimulationSettings::paper_circle(),
@@ -294,7 +287,7 @@ fn mismatched_plant_is_still_tracked() {
     })
     .unwrap();
     let circle = Circle::paper();
-    let mut controller = mecanum_sim::HybridLqr::design(&design, &paper(true)).unwrap();
+    let mut controller = common::paper_hybrid(&design, true);
     let out = mecanum_sim::simulate(
         &plant,
         &mut controller,

@@ -10,10 +10,12 @@
 // Test helpers outside #[test] functions unwrap too: a panic there is a failed test.
 #![allow(clippy::unwrap_used)]
 
+mod common;
+
 use mecanum_model::{Robot, rotation};
 use mecanum_sim::{
-    Controller, HybridLqr, HybridLqrSettings, PlantState, Recording, SimulationSettings,
-    pose_error, rk4_step, simulate,
+    Controller, HybridLqr, PlantState, Recording, SimulationSettings, pose_error, rk4_step,
+    simulate,
 };
 use mecanum_trajectories::{Circle, Trajectory};
 use nalgebra::{Vector3, Vector4};
@@ -43,11 +45,7 @@ fn lap_matches_generic_path(feedforward: bool) {
     let robot = Robot::paper();
     let circle = Circle::paper();
     let settings = SimulationSettings::paper_circle();
-    let design = HybridLqrSettings {
-        feedforward,
-        ..HybridLqrSettings::paper()
-    };
-    let mut controller = HybridLqr::design(&robot, &design).unwrap();
+    let mut controller = common::paper_hybrid(&robot, feedforward);
     let start = PlantState::at_rest(circle.reference(0.0).pose);
     let out = simulate(
         &robot,
@@ -123,11 +121,7 @@ fn controller_with_heading_is_bit_for_bit_torques() {
     let robot = Robot::paper();
     let circle = Circle::paper();
     for feedforward in [false, true] {
-        let design = HybridLqrSettings {
-            feedforward,
-            ..HybridLqrSettings::paper()
-        };
-        let mut controller = HybridLqr::design(&robot, &design).unwrap();
+        let mut controller = common::paper_hybrid(&robot, feedforward);
         for i in 0..200 {
             let t = 0.37 * i as f64;
             let reference = circle.reference(t);
@@ -167,11 +161,7 @@ fn inline_control_step_is_bit_for_bit_the_call_through_the_trait() {
     let settings = SimulationSettings::paper_circle();
     let start = PlantState::at_rest(circle.reference(0.0).pose);
     for feedforward in [false, true] {
-        let design = HybridLqrSettings {
-            feedforward,
-            ..HybridLqrSettings::paper()
-        };
-        let mut inline = HybridLqr::design(&robot, &design).unwrap();
+        let mut inline = common::paper_hybrid(&robot, feedforward);
         assert!(inline.as_control_step().is_some());
         let mut called = Forwarding(inline.clone());
         assert!(called.as_control_step().is_none());

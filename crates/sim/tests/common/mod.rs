@@ -21,6 +21,19 @@ pub(crate) fn robot(variant: ModelVariant, friction_coefficient: f64) -> Robot {
     .unwrap()
 }
 
+/// The paper's controller settings, with or without our feed-forward.
+pub(crate) fn paper_settings(feedforward: bool) -> HybridLqrSettings {
+    HybridLqrSettings {
+        feedforward,
+        ..HybridLqrSettings::paper()
+    }
+}
+
+/// The paper's controller designed on `robot`, with or without our feed-forward.
+pub(crate) fn paper_hybrid(robot: &Robot, feedforward: bool) -> HybridLqr {
+    HybridLqr::design(robot, &paper_settings(feedforward)).unwrap()
+}
+
 /// Starts on the reference: desired pose, and the desired velocity or rest.
 pub(crate) fn start(trajectory: &dyn Trajectory, at_reference_speed: bool) -> PlantState {
     let r = trajectory.reference(0.0);
