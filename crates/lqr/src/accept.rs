@@ -3,6 +3,7 @@
 //! residual within its bound. Nothing leaves the solver unchecked.
 
 use crate::LqrError;
+use crate::balance::Scaled;
 use crate::certificate::{CertificateScratch, certifies_stability};
 use crate::dense::Dense;
 use crate::eigenvalues::{EigenScratch, eigenvalues_into, sort_eigenvalues};
@@ -81,8 +82,9 @@ impl Diagnostics {
 /// Checks the candidate (P, K) of the equation whose stable region is `region`
 /// ([`Stability::LeftHalfPlane`] for the CARE, [`Stability::UnitDisc`] for the DARE) and
 /// returns it as a [`RiccatiSolution`]. `v` is the caller's data (P, K and the residual
-/// refer to it), `balanced` the scaled copy the solver worked on, used to explain a failure
-/// (the stabilizability test is better posed in balanced coordinates).
+/// refer to it), `scaled` the balanced and scaled copy the solver worked on: the closed loop's
+/// eigenvalues, when they are computed, are those of its A_b − B_bK_b, and a failure is
+/// explained on it (the stabilizability test is better posed in balanced coordinates).
 ///
 /// # Errors
 /// [`LqrError::ClosedLoopUnstable`] (or the stabilizability explanation of it) when A − BK is
@@ -91,10 +93,10 @@ impl Diagnostics {
 /// exceeds [`residual_bound_measured`] (the former when U₂₁U₁₁⁻¹ was more asymmetric than the
 /// conditioning of U₁₁ explains, see [`solution_symmetry_tolerance`]).
 pub(crate) fn accept(
-    data: (&Validated, &Validated),
+    data: (&Validated, &Scaled),
     region: Stability,
     p: Dense,
-    (k, k_balanced): (Dense, &Dense),
+    k: Dense,
     residual: f64,
     diagnostics: Diagnostics,
 ) -> Result<RiccatiSolution, LqrError> {
@@ -102,7 +104,7 @@ pub(crate) fn accept(
     accept_into(
         data,
         (region, Spectrum::FromClosedLoop),
-        (&p, &k, k_balanced),
+        (&p, &k),
         residual,
         diagnostics,
         &mut AcceptScratch::new(),
@@ -111,10 +113,11 @@ pub(crate) fn accept(
     Ok(out)
 }
 
-/// Storage for [`accept_into`]: B_bK_b, the closed loop, its Schur form's scratch and the
-/// Lyapunov certificate's.
+/// Storage for [`accept_into`]: K_b, B_bK_b, the closed loop, its Schur form's scratch and
+/// the Lyapunov certificate's.
 #[derive(Debug)]
 pub(crate) struct AcceptScratch {
+    kb: Dense,
     bk: Dense,
     closed_loop: Dense,
     eigen: EigenScratch,
@@ -124,6 +127,7 @@ pub(crate) struct AcceptScratch {
 impl AcceptScratch {
     pub(crate) fn new() -> Self {
         Self {
+            kb: Dense::zeros(0, 0),
             bk: Dense::zeros(0, 0),
             closed_loop: Dense::zeros(0, 0),
             eigen: EigenScratch::new(),
@@ -135,9 +139,9 @@ impl AcceptScratch {
 /// [`accept`] into `out` (whose storage is reused), with the caller's scratch; `out` holds
 /// the answer only when this returns `Ok`.
 pub(crate) fn accept_into(
-    (v, balanced): (&Validated, &Validated),
+    (v, scaled): (&Validated, &Scaled),
     (region, spectrum): (Stability, Spectrum<'_>),
-    (p, k, k_balanced): (&Dense, &Dense, &Dense),
+    (p, k): (&Dense, &Dense),
     residual: f64,
     diagnostics: Diagnostics,
     scratch: &mut AcceptScratch,
@@ -146,11 +150,11 @@ pub(crate) fn accept_into(
     let n = v.a.rows();
     let eigenvalues = &mut out.closed_loop_eigenvalues;
     if !certified_spectrum(v, spectrum, (p, k), scratch, eigenvalues) {
-        closed_loop_spectrum(balanced, region, k_balanced, diagnostics, scratch, out)?;
+        closed_loop_spectrum(scaled, region, k, diagnostics, scratch, out)?;
     }
     let bound = residual_bound_measured(n, diagnostics.amplification);
     if !(residual <= bound) && !diagnostics.well_conditioned() {
-        return Err(explain(balanced, region, diagnostics.ill_conditioned()));
+        return Err(explain(&scaled.v, region, diagnostics.ill_conditioned()));
     }
     if !(residual <= bound) {
         let tolerance = solution_symmetry_tolerance(n, diagnostics.u11_reciprocal_condition);
@@ -210,16 +214,18 @@ fn certified_spectrum(
 /// [`LqrError::ClosedLoopUnstable`] (or [`LqrError::IllConditioned`] when U₁₁ explains it, or
 /// the stabilizability explanation of either) and [`LqrError::SchurDidNotConverge`].
 fn closed_loop_spectrum(
-    balanced: &Validated,
+    scaled: &Scaled,
     region: Stability,
-    k_balanced: &Dense,
+    k: &Dense,
     diagnostics: Diagnostics,
     scratch: &mut AcceptScratch,
     out: &mut RiccatiSolution,
 ) -> Result<(), LqrError> {
     // The eigenvalues of A − BK are computed in balanced coordinates, E⁻¹(A − BK)E: the same
     // spectrum, but a QR iteration on the caller's matrix fails when its entries span 10^±300.
-    balanced.b.mul_into(k_balanced, &mut scratch.bk);
+    let balanced = &scaled.v;
+    scaled.balanced_gain_into(k, &mut scratch.kb);
+    balanced.b.mul_into(&scratch.kb, &mut scratch.bk);
     let closed_loop = &mut scratch.closed_loop;
     closed_loop.copy_from(&balanced.a);
     closed_loop.add_scaled_in_place(-1.0, &scratch.bk);

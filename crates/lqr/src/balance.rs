@@ -300,15 +300,8 @@ impl Scaled {
         power_of_two(self.sigma_exponent)
     }
 
-    /// The gain in balanced coordinates, K_b = K·E (K is invariant under σ): A_b − B_bK_b is
-    /// E⁻¹(A − BK)E, with the same eigenvalues, and balanced.
-    pub(crate) fn balanced_gain(&self, k: &Dense) -> Dense {
-        let mut kb = Dense::zeros(0, 0);
-        self.balanced_gain_into(k, &mut kb);
-        kb
-    }
-
-    /// [`balanced_gain`](Self::balanced_gain) into `kb`.
+    /// The gain in balanced coordinates, K_b = K·E (K is invariant under σ), into `kb`:
+    /// A_b − B_bK_b is E⁻¹(A − BK)E, with the same eigenvalues, and balanced.
     pub(crate) fn balanced_gain_into(&self, k: &Dense, kb: &mut Dense) {
         kb.copy_from(k);
         for (column, &t) in kb.columns_mut(0..k.cols()).zip(&self.t) {

@@ -52,7 +52,6 @@ pub struct CareWorkspace {
     subspace: SubspaceScratch,
     residual: CareResidualScratch,
     k: Dense,
-    kb: Dense,
     accept: AcceptScratch,
     solution: RiccatiSolution,
     /// Whether `solution` holds the answer of the last solve.
@@ -75,7 +74,6 @@ impl CareWorkspace {
             subspace: SubspaceScratch::new(),
             residual: CareResidualScratch::new(),
             k: Dense::zeros(m, n),
-            kb: Dense::zeros(m, n),
             accept: AcceptScratch::new(),
             solution: RiccatiSolution::empty(),
             solved: false,
@@ -188,7 +186,6 @@ pub fn solve_care_in<'w>(
         subspace: subspace_scratch,
         residual: residual_scratch,
         k,
-        kb,
         accept: accept_scratch,
         solution,
         solved,
@@ -256,7 +253,6 @@ pub fn solve_care_in<'w>(
     v.b.tr_mul_into(&p, k);
     v.r_chol.solve_in_place(k);
 
-    s.balanced_gain_into(k, kb);
     // Before any Newton step, the Hamiltonian's stable eigenvalues are those of A − BK: they
     // are reported if a Lyapunov certificate proves A − BK stable (no second eigenvalue
     // computation). After one, the closed loop's own eigenvalues are computed.
@@ -266,9 +262,9 @@ pub fn solve_care_in<'w>(
         Spectrum::FromClosedLoop
     };
     let accepted = accept_into(
-        (v, &s.v),
+        (v, s),
         (Stability::LeftHalfPlane, spectrum),
-        (&p, k, kb),
+        (&p, k),
         residual,
         diagnostics,
         accept_scratch,

@@ -242,13 +242,5 @@ fn finish(
     let mut k = bt_p.mul(&v.a);
     s_chol.solve_in_place(&mut k);
 
-    let kb = s.balanced_gain(&k);
-    accept(
-        (v, &s.v),
-        Stability::UnitDisc,
-        p,
-        (k, &kb),
-        residual,
-        diagnostics,
-    )
+    accept((v, s), Stability::UnitDisc, p, k, residual, diagnostics)
 }
