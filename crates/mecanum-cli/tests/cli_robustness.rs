@@ -261,3 +261,112 @@ fn bad_input_exits_2_naming_the_key_and_writes_nothing() {
     assert_eq!(missing.status.code(), Some(2));
     assert!(stderr(&missing).contains("none.toml: cannot read the study file"));
 }
+
+/// `mecanum robustness` with one unperturbed configuration, one run and no `[simulation]`
+/// overrides runs the same closed loop as `mecanum simulate` on the same scenario, with every
+/// `[actuator]` key set (a binding wheel-speed limit among them): the same objective, errors
+/// and peak torque, bit for bit. The line at (2, 1) m/s needs 60 rad/s on two wheels of the
+/// paper's robot; the limit is 26 rad/s, so the outer loop's desaturation decides the run.
+#[test]
+fn robustness_and_simulate_run_the_same_nominal_closed_loop() {
+    const LIMITED_LINE: &str = "\
+name = \"limited-line\"
+[robot]
+preset = \"paper\"
+[trajectory]
+kind = \"line\"
+start = [0.0, 0.0]
+velocity = [2.0, 1.0]
+heading = 0.0
+[actuator]
+max_torque = 8.0
+stall_torque = 9.0
+free_speed = 40.0
+desaturate = \"scale\"
+max_wheel_speed = 26.0
+[simulation]
+duration = 1.0
+settling_time = 0.5
+";
+    const ONE_NOMINAL_RUN: &str = "\
+seed = 3
+runs = 1
+envelope_interval = 0.1
+[[configuration]]
+name = \"nominal\"
+";
+    let dir = tempfile::tempdir().expect("temporary directory");
+    let scenario = write(dir.path(), "limited-line.toml", LIMITED_LINE);
+    let study = write(dir.path(), "study.toml", ONE_NOMINAL_RUN);
+    let (robust_out, simulate_out) = (dir.path().join("robust"), dir.path().join("simulate"));
+    let robust = robustness(
+        &[
+            scenario.as_os_str(),
+            "--study".as_ref(),
+            study.as_os_str(),
+            "--out".as_ref(),
+            robust_out.as_os_str(),
+        ],
+        "1",
+    );
+    assert!(
+        robust.status.success(),
+        "{}",
+        String::from_utf8_lossy(&robust.stderr)
+    );
+    let simulated = Command::new(env!("CARGO_BIN_EXE_mecanum"))
+        .arg("simulate")
+        .arg(&scenario)
+        .arg("--out")
+        .arg(&simulate_out)
+        .output()
+        .expect("the binary runs");
+    assert!(
+        simulated.status.success(),
+        "{}",
+        String::from_utf8_lossy(&simulated.stderr)
+    );
+    let json = |path: PathBuf| -> serde_json::Value {
+        serde_json::from_str(&fs::read_to_string(path).expect("read")).expect("JSON")
+    };
+    let summary = json(simulate_out.join("summary.json"));
+    let study = json(robust_out.join("robustness.json"));
+    let nominal = &study["configurations"][0];
+    assert_eq!(nominal["runs"], 1);
+    assert_eq!(nominal["diverged"], 0);
+    // With one run every percentile is that run's value.
+    let of = |v: &serde_json::Value| v["median"].as_f64().expect("a median");
+    assert_eq!(
+        of(&nominal["objective"]),
+        summary["objective"].as_f64().unwrap()
+    );
+    for axis in ["x", "y", "theta"] {
+        assert_eq!(
+            of(&nominal["max_abs_error"][axis]),
+            summary["max_abs_error"][axis].as_f64().unwrap(),
+            "max |e_{axis}|"
+        );
+        assert_eq!(
+            of(&nominal["settled_max_abs_error"][axis]),
+            summary["settled_max_abs_error"][axis].as_f64().unwrap(),
+            "settled max |e_{axis}|"
+        );
+    }
+    let peak = summary["torque"]["max"]
+        .as_f64()
+        .unwrap()
+        .abs()
+        .max(summary["torque"]["min"].as_f64().unwrap().abs());
+    assert_eq!(of(&nominal["peak_torque"]), peak);
+    // The limit binds: the fastest wheel is held near 26 rad/s, far below the line's 60.
+    let fastest = ["min", "max"]
+        .map(|k| {
+            summary["wheel_speed"][k]
+                .as_f64()
+                .expect("wheel_speed")
+                .abs()
+        })
+        .into_iter()
+        .fold(0.0, f64::max);
+    assert!(fastest > 20.0 && fastest < 26.0 * 1.01, "{fastest} rad/s");
+}

@@ -11,7 +11,7 @@ use std::process::{Command, Output};
 use mecanum::scenario::report::LOG_HEADER;
 
 const HEADER: &str = "t,x,y,theta,x_dot,y_dot,theta_dot,x_d,y_d,theta_d,e_x,e_y,e_theta,\
-phi_dot_1,phi_dot_2,phi_dot_3,phi_dot_4,tau_1,tau_2,tau_3,tau_4";
+phi_dot_1,phi_dot_2,phi_dot_3,phi_dot_4,tau_1,tau_2,tau_3,tau_4,phi_1,phi_2,phi_3,phi_4";
 
 fn fixture(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -79,7 +79,7 @@ fn simulate_writes_the_log_and_summary_of_the_contract() {
     let mut lines = log.lines();
     assert_eq!(lines.next(), Some(HEADER));
     let rows: Vec<Vec<f64>> = lines.map(parse_row).collect();
-    assert!(rows.iter().all(|r| r.len() == 21));
+    assert!(rows.iter().all(|r| r.len() == 25));
 
     let summary: serde_json::Value =
         serde_json::from_str(&fs::read_to_string(out.join("summary.json")).expect("summary"))

@@ -1,4 +1,4 @@
-//! The robustness study and the sampled-data comparison (issue 7) on the paper's circle: the
+//! The robustness study and the sampled-data comparison on the paper's circle: the
 //! built-in Monte Carlo study of `mecanum::robustness` (`fixtures/robustness/default.toml`) and
 //! the continuous-versus-discrete design comparison at the study's default periods. The files
 //! are rendered by the library (`study_files`, `sampled_data_files`, the same as

@@ -217,10 +217,7 @@ impl Ablation {
     /// Puts the initial state on the reference at t = 0, at the reference velocity.
     fn start_on_speed(s: &Scenario) -> Result<Scenario, ScenarioError> {
         let start = s.trajectory().trajectory().reference(0.0);
-        s.with_initial(PlantState {
-            q: start.pose,
-            q_dot: start.velocity,
-        })
+        s.with_initial(PlantState::new(start.pose, start.velocity))
     }
 
     /// Edits the hybrid controller's settings (the paper's scenarios all use it).
@@ -283,10 +280,10 @@ impl Ablation {
                 }
                 _ => Ok(base.clone()),
             },
-            Ablation::StartAtOriginHeadingZero => base.with_initial(PlantState {
-                q: nalgebra::Vector3::zeros(),
-                q_dot: nalgebra::Vector3::zeros(),
-            }),
+            Ablation::StartAtOriginHeadingZero => base.with_initial(PlantState::new(
+                nalgebra::Vector3::zeros(),
+                nalgebra::Vector3::zeros(),
+            )),
             Ablation::Saturated => base.with_simulation(SimulationSettings {
                 actuator: Some(mecanum_sim::ActuatorLimits::clamp(PAPER_TORQUE_BOUND)),
                 ..sim

@@ -1,7 +1,7 @@
 //! One full lap of the paper's circle (2π/0.4 s ≈ 15.7 s, 15 708 RK4 steps of 1 ms) under the
 //! paper's hybrid LQR controller (the paper's method, without feed-forward; `feedforward` adds
 //! the model-based feed-forward), starting from rest: the cost of one evaluation of the tuning
-//! objective. Target (issue 16): ≤ 200 ns per step including the controller, i.e. a lap in
+//! objective. Target: ≤ 200 ns per step including the controller, i.e. a lap in
 //! about 3.1 ms.
 //!
 //! The same lap with the adaptive Dormand–Prince integrator and continuous-time control, at
@@ -121,10 +121,7 @@ fn circle_lap(c: &mut Criterion) {
 
     // The pieces of one step, for profiling.
     let mut pieces = c.benchmark_group("step_pieces");
-    let state = PlantState {
-        q: circle.reference(1.0).pose,
-        q_dot: circle.reference(1.0).velocity,
-    };
+    let state = PlantState::new(circle.reference(1.0).pose, circle.reference(1.0).velocity);
     let tau = Vector4::new(0.3, -0.2, 0.1, 0.25);
     pieces.bench_function("forward_dynamics", |b| {
         b.iter(|| robot.forward_dynamics(black_box(&state.q), black_box(&state.q_dot), &tau))
@@ -132,9 +129,8 @@ fn circle_lap(c: &mut Criterion) {
     pieces.bench_function("rk4_step", |b| {
         b.iter(|| {
             rk4_step(
-                |_t, y: &PlantState| PlantState {
-                    q: y.q_dot,
-                    q_dot: robot.forward_dynamics(&y.q, &y.q_dot, &tau),
+                |_t, y: &PlantState| {
+                    PlantState::new(y.q_dot, robot.forward_dynamics(&y.q, &y.q_dot, &tau))
                 },
                 0.0,
                 black_box(&state),

@@ -47,9 +47,8 @@ fn main() -> Result<(), Box<dyn Error>> {
         let h = sample_period / substeps as f64;
         for i in 0..substeps {
             state = rk4_step(
-                |_t, y: &PlantState| PlantState {
-                    q: y.q_dot,
-                    q_dot: robot.forward_dynamics(&y.q, &y.q_dot, &tau),
+                |_t, y: &PlantState| {
+                    PlantState::new(y.q_dot, robot.forward_dynamics(&y.q, &y.q_dot, &tau))
                 },
                 t + i as f64 * h,
                 &state,

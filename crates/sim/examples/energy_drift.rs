@@ -22,10 +22,7 @@ const STEPS: [f64; 2] = [1e-3, 1e-2];
 
 /// 0.58 m/s and 2 rad/s: every term of M(θ) and C(θ, θ̇) is exercised.
 fn initial() -> PlantState {
-    PlantState {
-        q: Vector3::new(0.0, 0.0, 0.3),
-        q_dot: Vector3::new(0.5, -0.3, 2.0),
-    }
+    PlantState::new(Vector3::new(0.0, 0.0, 0.3), Vector3::new(0.5, -0.3, 2.0))
 }
 
 /// (max over the run, value at the end) of |T(t) − T(0)| / T(0).

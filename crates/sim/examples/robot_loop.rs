@@ -48,10 +48,7 @@ fn main() -> Result<(), SimError> {
         let velocity = controller
             .model()
             .global_velocity_from_wheels(pose.z, &wheel_speeds);
-        let state = PlantState {
-            q: pose,
-            q_dot: velocity,
-        };
+        let state = PlantState::new(pose, velocity);
         // 3. The torques (paper order; reorder with mecanum_model::ros2 for a ROS 2 driver).
         let reference = circle.reference(t);
         let torques = controller.torques(t, &state, &wheel_speeds, &reference);

@@ -4,8 +4,8 @@
 //!
 //! The wheel-speed limit acts in two places, as on a robot whose motor drivers cap the speed
 //! setpoint: the kinematic loop's wheel-speed command is desaturated to it
-//! ([`WheelSpeedLimit`], which the simulator hands to the controller,
-//! [`crate::Controller::limit_wheel_speed_commands`]), and the motor gives no torque that would
+//! ([`WheelSpeedLimit`], which the simulator hands to the controller in the run's
+//! [`crate::RunContext`], [`crate::Controller::reset`]), and the motor gives no torque that would
 //! drive its wheel further past it (a speed wall, wheel by wheel: a motor's driver knows only
 //! its own wheel). The wall cannot hold a wheel exactly at the limit: torque is held over a
 //! sample period, and the other wheels' torques still accelerate it through the platform.

@@ -47,6 +47,9 @@ impl<const D: usize> OdeVector for SVector<f64, D> {
     }
 }
 
+/// The error norm sees the six components (q, q̇) of the dynamics only: the wheel angles are a
+/// quadrature of the wheel speeds (nothing depends on them), so the step sizes are those of
+/// the dynamics and q, q̇ are the same with or without them.
 impl OdeVector for PlantState {
     const DIM: usize = 6;
     #[inline]

@@ -35,7 +35,7 @@
 //! let mut controller = HybridLqr::design(&robot, &HybridLqrSettings::paper())?;
 //! let circle = Circle::paper();
 //! let start = circle.reference(0.0);
-//! let initial = PlantState { q: start.pose, q_dot: start.velocity };
+//! let initial = PlantState::new(start.pose, start.velocity);
 //! let settings = SimulationSettings { duration: 2.0, settling_time: 1.0, ..SimulationSettings::paper_circle() };
 //! let out = simulate(&robot, &mut controller, &circle, initial, &settings, Recording::FullLog)?;
 //! assert_eq!(out.log.len(), 2001);
@@ -81,7 +81,7 @@ pub use angle::{pose_error, wrap_angle};
 pub use control_step::{ControlStep, FeedbackStep};
 #[cfg(feature = "std")]
 pub use controller::{
-    Controller, FixedGainLqr, Gains, HybridLqr, HybridLqrSettings, LqrDesign, OpenLoop,
+    Controller, FixedGainLqr, Gains, HybridLqr, HybridLqrSettings, LqrDesign, OpenLoop, RunContext,
     wheel_space_design_model,
 };
 pub use desaturate::{Desaturate, WheelSpeedLimit};

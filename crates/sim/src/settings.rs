@@ -250,6 +250,20 @@ impl SimulationSettings {
         Ok(())
     }
 
+    /// What a run under these settings tells its controller ([`crate::Controller::reset`]):
+    /// the actuators' wheel-speed limit, and the control period (the zero-order hold's:
+    /// `control_period`, or `step` when the controller is sampled at every step; `None` under
+    /// [`Integrator::DormandPrince`], whose control is continuous-time).
+    pub fn run_context(&self) -> crate::RunContext {
+        crate::RunContext {
+            wheel_speed_limit: self.actuator.and_then(|a| a.wheel_speed_limit()),
+            control_period: match self.integrator {
+                Integrator::Rk4 => Some(self.control_period.unwrap_or(self.step)),
+                Integrator::DormandPrince(_) => None,
+            },
+        }
+    }
+
     /// Number of integration steps per controller sample (1 when `control_period` is `None`).
     /// Only meaningful on validated settings.
     pub(crate) fn steps_per_sample(&self) -> usize {

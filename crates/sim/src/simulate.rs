@@ -70,10 +70,10 @@ pub struct SimulationOutput {
 /// the plant are "measured"; at control instants (every `control_period / step` rows, starting at
 /// row 0) the controller is asked for torques, which are saturated and then held (zero-order
 /// hold); the row enters the metrics (and the log); one RK4 step with the held torques advances
-/// the plant to t_{k+1}. The controller is [`Controller::reset`] first, so repeated runs are
-/// identical, and given the actuators' wheel-speed limit
-/// ([`Controller::limit_wheel_speed_commands`] with [`crate::ActuatorLimits::wheel_speed_limit`]:
-/// `None` without `max_wheel_speed`).
+/// the plant to t_{k+1}. The wheel angles φ are integrated by the same RK4 stages from
+/// φ̇ = J R(θ) q̇. The controller is [`Controller::reset`] first with the run's
+/// [`crate::RunContext`] ([`SimulationSettings::run_context`]: the actuators' wheel-speed limit,
+/// `None` without `max_wheel_speed`, and the control period), so repeated runs are identical.
 ///
 /// With [`Integrator::DormandPrince`] the plant is integrated adaptively and the controller is
 /// continuous-time: at every stage (t, y) of every step the reference at t and the wheel speeds
@@ -118,9 +118,9 @@ pub fn simulate(
 ) -> Result<SimulationOutput, SimError> {
     settings.validate()?;
     validate_initial(&initial)?;
-    // The motors' largest speed bounds the outer loop's wheel-speed command (None clears a
-    // limit an earlier run set, so that runs do not depend on each other).
-    controller.limit_wheel_speed_commands(settings.actuator.and_then(|a| a.wheel_speed_limit()));
+    // The run's limits and period reach the controller through its one required preparation
+    // call (a limit an earlier run set is replaced, so that runs do not depend on each other).
+    controller.reset(&settings.run_context());
     match settings.integrator {
         Integrator::Rk4 => {
             simulate_rk4(plant, controller, trajectory, initial, settings, recording)
@@ -156,7 +156,6 @@ fn simulate_rk4(
     let steps_per_sample = settings.steps_per_sample();
     let limit = settings.actuator;
 
-    controller.reset();
     // A controller that is its control step is evaluated inline, without a call through the
     // trait: the same torques (a copy, taken after the wheel-speed limit was set).
     let inline_step = controller.as_control_step().cloned();
@@ -273,33 +272,41 @@ fn plant_rk4_step(
     torques: &Vector4<f64>,
     h: f64,
 ) -> PlantState {
+    // Each stage's ν and φ̇ = J ν, then its dynamics: `forward_dynamics_with_heading` is
+    // exactly these two calls, and φ̇ is the wheel angles' rate.
     let f = |heading, q_dot: &Vector3<f64>| {
-        plant.forward_dynamics_with_heading(heading, q_dot, torques)
+        let motion = plant.body_motion(heading, q_dot);
+        (
+            plant.forward_dynamics_of_motion(heading, q_dot, &motion, torques),
+            motion.wheel_speeds(),
+        )
     };
     let half = 0.5 * h;
-    // k₁ = (q̇, a₁); y₂ = y + h/2 k₁, so θ₂ = θ + h/2 θ̇.
+    // k₁ = (q̇, a₁, φ̇₁); y₂ = y + h/2 k₁, so θ₂ = θ + h/2 θ̇.
     let k1_q = y.q_dot;
+    let k1_phi = motion.wheel_speeds();
     let y2_q = y.q + k1_q * half;
     let heading2 = y2_q.z.sin_cos();
     let k1_q_dot = plant.forward_dynamics_of_motion(heading, &y.q_dot, motion, torques);
-    // k₂ = (q̇₂, a₂) with q̇₂ = q̇ + h/2 a₁; y₃ = y + h/2 k₂.
+    // k₂ = (q̇₂, a₂, φ̇₂) with q̇₂ = q̇ + h/2 a₁; y₃ = y + h/2 k₂.
     let k2_q = y.q_dot + k1_q_dot * half;
     let y3_q = y.q + k2_q * half;
     let heading3 = y3_q.z.sin_cos();
-    let k2_q_dot = f(heading2, &k2_q);
-    // k₃ = (q̇₃, a₃) with q̇₃ = q̇ + h/2 a₂; y₄ = y + h k₃.
+    let (k2_q_dot, k2_phi) = f(heading2, &k2_q);
+    // k₃ = (q̇₃, a₃, φ̇₃) with q̇₃ = q̇ + h/2 a₂; y₄ = y + h k₃.
     let k3_q = y.q_dot + k2_q_dot * half;
     let y4_q = y.q + k3_q * h;
     let heading4 = y4_q.z.sin_cos();
-    let k3_q_dot = f(heading3, &k3_q);
-    // k₄ = (q̇₄, a₄) with q̇₄ = q̇ + h a₃.
+    let (k3_q_dot, k3_phi) = f(heading3, &k3_q);
+    // k₄ = (q̇₄, a₄, φ̇₄) with q̇₄ = q̇ + h a₃.
     let k4_q = y.q_dot + k3_q_dot * h;
-    let k4_q_dot = f(heading4, &k4_q);
+    let (k4_q_dot, k4_phi) = f(heading4, &k4_q);
     let sixth = h / 6.0;
     let third = h / 3.0;
     PlantState {
         q: y.q + k1_q * sixth + k2_q * third + k3_q * third + k4_q * sixth,
         q_dot: y.q_dot + k1_q_dot * sixth + k2_q_dot * third + k3_q_dot * third + k4_q_dot * sixth,
+        phi: y.phi + k1_phi * sixth + k2_phi * third + k3_phi * third + k4_phi * sixth,
     }
 }
 
@@ -328,6 +335,7 @@ impl ClosedLoop<'_> {
             return Ok(PlantState {
                 q: Vector3::repeat(f64::NAN),
                 q_dot: Vector3::repeat(f64::NAN),
+                phi: Vector4::repeat(f64::NAN),
             });
         }
         let at = At {
@@ -361,6 +369,7 @@ impl ClosedLoop<'_> {
             q_dot: self
                 .plant
                 .forward_dynamics_of_motion(heading, &y.q_dot, &motion, &torques),
+            phi: wheel_speeds,
         })
     }
 }
@@ -376,7 +385,6 @@ fn simulate_dormand_prince(
     dp: &DormandPrinceSettings,
     recording: Recording,
 ) -> Result<SimulationOutput, SimError> {
-    controller.reset();
     let mut metrics = MetricsAccumulator::time_weighted(settings.settling_time);
     let mut log = Vec::new();
     let mut closed = ClosedLoop {
@@ -444,15 +452,23 @@ fn simulate_dormand_prince(
 
 /// The initial state must be finite (a setting, not a divergence).
 fn validate_initial(initial: &PlantState) -> Result<(), SimError> {
-    const NAMES: [&str; 6] = [
+    const NAMES: [&str; 10] = [
         "initial.x",
         "initial.y",
         "initial.theta",
         "initial.x_dot",
         "initial.y_dot",
         "initial.theta_dot",
+        "initial.phi_1",
+        "initial.phi_2",
+        "initial.phi_3",
+        "initial.phi_4",
     ];
-    let values = initial.q.iter().chain(initial.q_dot.iter());
+    let values = initial
+        .q
+        .iter()
+        .chain(initial.q_dot.iter())
+        .chain(initial.phi.iter());
     match NAMES.iter().zip(values).find(|(_, v)| !v.is_finite()) {
         Some((name, value)) => Err(SimError::InvalidSetting {
             name,

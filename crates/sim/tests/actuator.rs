@@ -36,6 +36,13 @@ impl Controller for Recorded {
             None => tau,
         }
     }
+    fn reset(&mut self, run: &mecanum_sim::RunContext) {
+        self.inner.reset(run);
+    }
+
+    fn design_sample_period(&self) -> Option<f64> {
+        self.inner.design_sample_period()
+    }
 }
 
 fn recorded(clamp: Option<f64>) -> Recorded {

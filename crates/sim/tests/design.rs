@@ -190,10 +190,10 @@ fn torques_follow_the_control_law() {
     };
     let mut controller = HybridLqr::design(&robot, &settings).unwrap();
     let reference = Circle::paper().reference(1.3);
-    let state = PlantState {
-        q: reference.pose + Vector3::new(0.02, -0.01, 0.05 + std::f64::consts::TAU),
-        q_dot: reference.velocity + Vector3::new(0.01, 0.03, -0.1),
-    };
+    let state = PlantState::new(
+        reference.pose + Vector3::new(0.02, -0.01, 0.05 + std::f64::consts::TAU),
+        reference.velocity + Vector3::new(0.01, 0.03, -0.1),
+    );
     let measured = robot.wheel_speeds_from_global(state.q.z, &state.q_dot);
     let tau = controller.torques(1.3, &state, &measured, &reference);
     // A full extra turn in θ does not count as error (θ error wrapped).
@@ -219,7 +219,7 @@ fn torques_follow_the_control_law() {
     let ff = robot.inverse_dynamics(&state.q, &state.q_dot, &q_ddot_cmd);
     assert!((tau - tau_lqr - ff).norm() < 1e-12);
     // No internal state: the same inputs give the same torques, before and after reset.
-    without.reset();
+    without.reset(&mecanum_sim::RunContext::default());
     assert_eq!(without.torques(1.3, &state, &measured, &reference), tau_lqr);
     let _: Vector4<f64> = tau_lqr;
 }

@@ -95,9 +95,11 @@ fn lap_matches_generic_path(feedforward: bool) {
             h
         };
         state = rk4_step(
-            |_t, y: &PlantState| PlantState {
-                q: y.q_dot,
-                q_dot: forward_dynamics_matrix(&robot, &y.q, &y.q_dot, &torques),
+            |_t, y: &PlantState| {
+                PlantState::new(
+                    y.q_dot,
+                    forward_dynamics_matrix(&robot, &y.q, &y.q_dot, &torques),
+                )
             },
             t,
             &state,
@@ -125,10 +127,10 @@ fn controller_with_heading_is_bit_for_bit_torques() {
         for i in 0..200 {
             let t = 0.37 * i as f64;
             let reference = circle.reference(t);
-            let state = PlantState {
-                q: reference.pose + Vector3::new(0.01, -0.02, 0.3 * (i as f64).sin()),
-                q_dot: reference.velocity * 0.9,
-            };
+            let state = PlantState::new(
+                reference.pose + Vector3::new(0.01, -0.02, 0.3 * (i as f64).sin()),
+                reference.velocity * 0.9,
+            );
             let heading = state.q.z.sin_cos();
             let w = robot.wheel_speeds_from_global(state.q.z, &state.q_dot);
             let a = controller.torques(t, &state, &w, &reference);
@@ -151,6 +153,13 @@ impl Controller for Forwarding {
         reference: &mecanum_trajectories::Reference,
     ) -> Vector4<f64> {
         self.0.torques(t, state, wheel_speeds, reference)
+    }
+    fn reset(&mut self, run: &mecanum_sim::RunContext) {
+        self.0.reset(run);
+    }
+
+    fn design_sample_period(&self) -> Option<f64> {
+        self.0.design_sample_period()
     }
 }
 

@@ -14,10 +14,7 @@ use nalgebra::{Vector3, Vector4};
 /// A spinning, moving initial state: 0.58 m/s and 2 rad/s, so that every term of M(θ) and
 /// C(θ, θ̇) is exercised (θ sweeps about 20 rad, three turns, in 10 s).
 fn spinning() -> PlantState {
-    PlantState {
-        q: Vector3::new(0.0, 0.0, 0.3),
-        q_dot: Vector3::new(0.5, -0.3, 2.0),
-    }
+    PlantState::new(Vector3::new(0.0, 0.0, 0.3), Vector3::new(0.5, -0.3, 2.0))
 }
 
 /// max over the run of |T(t) − T(0)| / T(0) with zero torque.
@@ -43,7 +40,7 @@ fn max_relative_energy_drift(plant: &Robot, duration: f64, step: f64) -> f64 {
 /// The nonholonomic model conserves T = ½ q̇ᵀ M q̇ exactly when τ = 0 and μ = 0 (Ṁ − 2C is
 /// skew-symmetric and the gyroscopic term is workless), so any drift is the integrator's.
 /// Measured: 3.8e-10 at h = 10 ms and 1.6e-14 at 1 ms over 10 s (accumulated round-off over
-/// 10 000 steps). The bound 1e-11 is the 1e-9 tightened, far above the measurement.
+/// 10 000 steps). The bound 1e-11 is a required 1e-9 tightened, far above the measurement.
 #[test]
 fn nonholonomic_model_conserves_energy() {
     let plant = robot(ModelVariant::Nonholonomic, 0.0);
@@ -121,10 +118,10 @@ fn power_balance_with_constant_torques_and_friction() {
         let wheel_speeds = plant.wheel_speeds_from_global(y.plant.q.z, &y.plant.q_dot);
         let power = (tau - plant.friction_torques(&wheel_speeds)).dot(&wheel_speeds);
         WithWork {
-            plant: PlantState {
-                q: y.plant.q_dot,
-                q_dot: plant.forward_dynamics(&y.plant.q, &y.plant.q_dot, &tau),
-            },
+            plant: PlantState::new(
+                y.plant.q_dot,
+                plant.forward_dynamics(&y.plant.q, &y.plant.q_dot, &tau),
+            ),
             work: power,
         }
     };

@@ -130,6 +130,13 @@ impl Controller for Counting {
         self.times.push(t);
         self.inner.torques(t, state, w, r)
     }
+    fn reset(&mut self, run: &mecanum_sim::RunContext) {
+        self.inner.reset(run);
+    }
+
+    fn design_sample_period(&self) -> Option<f64> {
+        self.inner.design_sample_period()
+    }
 }
 
 #[test]
@@ -299,6 +306,11 @@ impl Controller for Broken {
         } else {
             Vector4::zeros()
         }
+    }
+    fn reset(&mut self, _run: &mecanum_sim::RunContext) {}
+
+    fn design_sample_period(&self) -> Option<f64> {
+        None
     }
 }
 
@@ -474,7 +486,7 @@ proptest::proptest! {
         step in 1e-4f64..5e-2,
     ) {
         let plant = Robot::paper();
-        let initial = PlantState { q: Vector3::zeros(), q_dot: Vector3::from(v) };
+        let initial = PlantState::new(Vector3::zeros(), Vector3::from(v));
         let s = settings(0.5, step);
         let out = simulate(&plant, &mut OpenLoop { torques: Vector4::from(tau) }, &standstill(), initial, &s, Recording::MetricsOnly);
         match out {
@@ -488,6 +500,54 @@ proptest::proptest! {
                 proptest::prop_assert!(k >= 1);
             }
             Err(other) => proptest::prop_assert!(false, "unexpected error {}", other),
+        }
+    }
+}
+
+/// The wheel angles of free motions with a closed form. Without friction or torques a pure
+/// translation keeps its velocity whatever the mass-centre offset (every velocity-dependent
+/// term of the body-frame dynamics carries θ̇ = 0), and a spin about the mass centre keeps its
+/// rate, so φ̇ = J R(θ) q̇ is constant and φ(t) = φ̇ t: RK4 integrates a constant exactly, up
+/// to the rounding of t/h additions.
+#[test]
+fn wheel_angles_of_free_motions_are_the_wheel_speeds_times_t() {
+    for variant in [ModelVariant::Nonholonomic, ModelVariant::PaperLagrangian] {
+        let translating = robot(variant, 0.0);
+        let spinning = Robot::new(mecanum_model::RobotParams {
+            variant,
+            friction_coefficient: 0.0,
+            mass_center_offset: [0.0, 0.0],
+            ..mecanum_model::RobotParams::paper()
+        })
+        .unwrap();
+        for (plant, q_dot) in [
+            (&translating, Vector3::new(0.3, -0.2, 0.0)),
+            (&spinning, Vector3::new(0.0, 0.0, 1.3)),
+        ] {
+            let initial = PlantState::new(Vector3::new(0.1, -0.4, 0.7), q_dot);
+            let out = simulate(
+                plant,
+                &mut OpenLoop::zero(),
+                &standstill(),
+                initial,
+                &settings(2.0, 1e-3),
+                Recording::FullLog,
+            )
+            .unwrap();
+            let phi_dot = plant.wheel_speeds_from_global(0.7, &q_dot);
+            assert!(phi_dot.amax() > 1.0, "the wheels turn: {phi_dot:?}");
+            for (k, row) in out.log.iter().enumerate() {
+                let expected = phi_dot * row.t;
+                // k additions of h·φ̇ (and t = k·h), each rounded: k ulps of |φ| at most.
+                let tolerance = 4.0 * (k as f64 + 1.0) * f64::EPSILON * expected.amax().max(1.0);
+                assert!(
+                    (row.state.phi - expected).amax() <= tolerance,
+                    "{variant:?} at t = {}: {:?} against {:?}",
+                    row.t,
+                    row.state.phi,
+                    expected
+                );
+            }
         }
     }
 }

@@ -1,4 +1,4 @@
-//! `max_wheel_speed` in the closed loop (issue 14's acceptance test): a line at (2, 1) m/s with
+//! `max_wheel_speed` in the closed loop: a line at (2, 1) m/s with
 //! a fixed heading needs 60 rad/s on two wheels of the paper's robot; with a 26 rad/s limit
 //! and `desaturate = "scale"` the wheels stay within it and the robot keeps the direction of
 //! travel, with `clamp` the direction bends.
@@ -97,4 +97,64 @@ fn clamp_bends_the_direction_of_travel() {
     // pushes them a little past it: 26.13 rad/s measured (0.5 %); asserted within 1 %.
     let fastest = fastest_wheel(&out);
     assert!(fastest <= MAX_WHEEL_SPEED * 1.01, "{fastest} rad/s");
+}
+
+/// The controllers of this crate take the run's wheel-speed limit from `reset` (the one call a
+/// run makes before its first step), and a later run without a limit clears it: the designed
+/// controller and the same step from stored gains see the same limit.
+#[test]
+fn each_run_gives_the_controllers_its_own_limit() {
+    use mecanum_sim::{Controller, FixedGainLqr, Gains};
+    let plant = Robot::paper();
+    let settings = HybridLqrSettings::paper();
+    let mut designed = HybridLqr::design(&plant, &settings).unwrap();
+    let mut stored = FixedGainLqr::from_gains(&Gains::of(&plant, &designed)).unwrap();
+    let line = Line::new([0.0, 0.0], [2.0, 1.0], Heading::Fixed(0.0)).unwrap();
+    let limited = SimulationSettings {
+        duration: 0.01,
+        settling_time: 0.0,
+        actuator: Some(ActuatorLimits {
+            max_torque: 1e3,
+            torque_speed: None,
+            desaturate: Desaturate::Scale,
+            max_wheel_speed: Some(MAX_WHEEL_SPEED),
+        }),
+        ..SimulationSettings::paper_circle()
+    };
+    let unlimited = SimulationSettings {
+        actuator: None,
+        ..limited
+    };
+    let start = PlantState::at_rest(line.reference(0.0).pose);
+    let limit_of = |c: &dyn Controller| c.as_control_step().unwrap().wheel_speed_limit();
+    for controller in [&mut designed as &mut dyn Controller, &mut stored] {
+        assert_eq!(limit_of(controller), None);
+        simulate(
+            &plant,
+            controller,
+            &line,
+            start,
+            &limited,
+            Recording::MetricsOnly,
+        )
+        .unwrap();
+        assert_eq!(
+            limit_of(controller),
+            limited.run_context().wheel_speed_limit
+        );
+        assert_eq!(
+            limit_of(controller).map(|l| (l.max_speed, l.desaturate)),
+            Some((MAX_WHEEL_SPEED, Desaturate::Scale))
+        );
+        simulate(
+            &plant,
+            controller,
+            &line,
+            start,
+            &unlimited,
+            Recording::MetricsOnly,
+        )
+        .unwrap();
+        assert_eq!(limit_of(controller), None);
+    }
 }

@@ -47,10 +47,7 @@ fn round_trip_bit_for_bit(robot: &Robot, settings: &HybridLqrSettings, seed: u64
     let mut fixed = FixedGainLqr::from_gains(&back).unwrap();
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     for i in 0..1000 {
-        let state = PlantState {
-            q: vector3(&mut rng, 5.0),
-            q_dot: vector3(&mut rng, 1.0),
-        };
+        let state = PlantState::new(vector3(&mut rng, 5.0), vector3(&mut rng, 1.0));
         let reference = Reference {
             pose: vector3(&mut rng, 5.0),
             velocity: vector3(&mut rng, 1.0),

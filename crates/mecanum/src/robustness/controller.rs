@@ -2,7 +2,7 @@
 //! seeded Gaussian noise to what the inner controller measures and delays what it commands.
 
 use mecanum_model::Robot;
-use mecanum_sim::{Controller, PlantState};
+use mecanum_sim::{Controller, PlantState, RunContext};
 use mecanum_trajectories::Reference;
 use nalgebra::{Vector3, Vector4};
 use rand_chacha::ChaCha8Rng;
@@ -131,12 +131,13 @@ impl<C: Controller> Controller for PerturbedController<C> {
         applied
     }
 
-    fn limit_wheel_speed_commands(&mut self, limit: Option<mecanum_sim::WheelSpeedLimit>) {
-        self.inner.limit_wheel_speed_commands(limit);
+    /// The inner controller's design period (the perturbations change no design).
+    fn design_sample_period(&self) -> Option<f64> {
+        self.inner.design_sample_period()
     }
 
-    fn reset(&mut self) {
-        self.inner.reset();
+    fn reset(&mut self, run: &RunContext) {
+        self.inner.reset(run);
         self.noise = self.seed_state.clone();
         self.delay_line = [Vector4::zeros(); MAX_DELAY];
         self.next = 0;
@@ -171,9 +172,13 @@ mod tests {
             Vector4::new(self.calls as f64, 0.0, t, state.q.x)
         }
 
-        fn reset(&mut self) {
+        fn reset(&mut self, _run: &RunContext) {
             self.calls = 0;
             self.seen.clear();
+        }
+
+        fn design_sample_period(&self) -> Option<f64> {
+            None
         }
     }
 
@@ -185,10 +190,10 @@ mod tests {
     }
 
     fn sample_state(k: usize) -> (PlantState, Vector4<f64>, Reference) {
-        let state = PlantState {
-            q: Vector3::new(0.1 * k as f64, -0.2, 0.3 + 0.01 * k as f64),
-            q_dot: Vector3::new(0.5, -0.1, 0.05 * k as f64),
-        };
+        let state = PlantState::new(
+            Vector3::new(0.1 * k as f64, -0.2, 0.3 + 0.01 * k as f64),
+            Vector3::new(0.5, -0.1, 0.05 * k as f64),
+        );
         let speeds = Vector4::new(1.0, -2.0, 3.0, 0.25 * k as f64);
         let reference = Reference {
             pose: Vector3::new(1.0, 0.0, 0.0),
@@ -229,7 +234,7 @@ mod tests {
                 }
             }
             // After a reset the delay line starts empty again.
-            wrapped.reset();
+            wrapped.reset(&RunContext::default());
             let (s, w, r) = sample_state(0);
             let first = wrapped.torques(0.0, &s, &w, &r);
             assert_eq!(first == Vector4::zeros(), delay > 0);
@@ -304,7 +309,7 @@ mod tests {
             assert!((measured.q_dot - expected).norm() < 1e-12);
         }
         // Same stream after reset.
-        wrapped.reset();
+        wrapped.reset(&RunContext::default());
         wrapped.torques(0.0, &s, &w, &r);
         assert_eq!(wrapped.inner().seen[0], seen[0]);
     }

@@ -1,7 +1,7 @@
 //! The error envelope's sampler: a [`Controller`] wrapper that records the true position
 //! error |(e_x, e_y)| on a coarse time grid, so that envelopes over time need no full log.
 
-use mecanum_sim::{Controller, PlantState, pose_error};
+use mecanum_sim::{Controller, PlantState, RunContext, pose_error};
 use mecanum_trajectories::Reference;
 use nalgebra::Vector4;
 
@@ -27,6 +27,11 @@ impl<C: Controller> EnvelopeProbe<C> {
             calls: 0,
             samples: Vec::with_capacity(capacity),
         }
+    }
+
+    /// The wrapped controller.
+    pub fn inner(&self) -> &C {
+        &self.inner
     }
 
     /// The samples recorded since the last reset, in time order.
@@ -56,10 +61,15 @@ impl<C: Controller> Controller for EnvelopeProbe<C> {
         self.inner.torques(t, state, wheel_speeds, reference)
     }
 
-    fn reset(&mut self) {
+    fn reset(&mut self, run: &RunContext) {
         self.calls = 0;
         self.samples.clear();
-        self.inner.reset();
+        self.inner.reset(run);
+    }
+
+    /// The inner controller's design period (recording changes no design).
+    fn design_sample_period(&self) -> Option<f64> {
+        self.inner.design_sample_period()
     }
 }
 
@@ -90,7 +100,7 @@ mod tests {
         }
         // Calls 0, 3, 6, 9 fit the capacity of 4; the error is |(3, 4)| = 5 m.
         assert_eq!(probe.samples(), &[5.0; 4]);
-        probe.reset();
+        probe.reset(&RunContext::default());
         assert!(probe.samples().is_empty());
     }
 }

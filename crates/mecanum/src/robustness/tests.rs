@@ -377,3 +377,92 @@ fn full_loop_with_feedforward_breaks_down_before_the_inner_loop_does() {
     );
     assert!(rows[1].discrete.diverged_at.is_none());
 }
+
+/// Records the [`mecanum_sim::RunContext`] that reached it and applies zero torques.
+#[derive(Debug, Default)]
+struct ContextSpy {
+    seen: Vec<mecanum_sim::RunContext>,
+}
+
+impl mecanum_sim::Controller for ContextSpy {
+    fn torques(
+        &mut self,
+        _t: f64,
+        _state: &mecanum_sim::PlantState,
+        _wheel_speeds: &nalgebra::Vector4<f64>,
+        _reference: &mecanum_trajectories::Reference,
+    ) -> nalgebra::Vector4<f64> {
+        nalgebra::Vector4::zeros()
+    }
+
+    fn reset(&mut self, run: &mecanum_sim::RunContext) {
+        self.seen.push(*run);
+    }
+
+    fn design_sample_period(&self) -> Option<f64> {
+        Some(0.01)
+    }
+}
+
+/// Every wrapper the studies put around a controller (noise and delay, the envelope probe, and
+/// both stacked as a Monte Carlo run stacks them) hands the simulator's run context, the
+/// actuators' wheel-speed limit and the control period, to the controller inside, and reports
+/// the inner design period: the limits that `mecanum simulate` applies reach the controller of
+/// a robustness run too.
+#[test]
+fn every_wrapper_passes_the_run_context_and_design_period_on() {
+    use mecanum_sim::{ActuatorLimits, Controller, Desaturate, PlantState, SimulationSettings};
+    let robot = mecanum_model::Robot::paper();
+    let settings = SimulationSettings {
+        duration: 0.05,
+        control_period: Some(0.01),
+        actuator: Some(ActuatorLimits {
+            max_torque: 2.0,
+            torque_speed: None,
+            desaturate: Desaturate::Scale,
+            max_wheel_speed: Some(12.5),
+        }),
+        settling_time: 0.0,
+        ..SimulationSettings::paper_circle()
+    };
+    let expected = settings.run_context();
+    assert_eq!(
+        expected.wheel_speed_limit.map(|l| l.max_speed),
+        Some(12.5),
+        "the test's limit is set"
+    );
+    assert_eq!(expected.control_period, Some(0.01));
+    let trajectory = mecanum_trajectories::Circle::paper();
+    let initial =
+        PlantState::at_rest(mecanum_trajectories::Trajectory::reference(&trajectory, 0.0).pose);
+    let perturbed = |inner| {
+        PerturbedController::new(inner, &robot, [0.0; 3], 0.0, 1, run_stream(7, 0, 0))
+            .expect("delay within bounds")
+    };
+    let run = |controller: &mut dyn Controller| {
+        mecanum_sim::simulate(
+            &robot,
+            controller,
+            &trajectory,
+            initial,
+            &settings,
+            Recording::MetricsOnly,
+        )
+        .expect("a short run");
+    };
+
+    let mut noisy = perturbed(ContextSpy::default());
+    assert_eq!(noisy.design_sample_period(), Some(0.01));
+    run(&mut noisy);
+    assert_eq!(noisy.inner().seen, [expected]);
+
+    let mut probe = EnvelopeProbe::new(ContextSpy::default(), 1, 8);
+    assert_eq!(probe.design_sample_period(), Some(0.01));
+    run(&mut probe);
+    let mut stacked = EnvelopeProbe::new(perturbed(ContextSpy::default()), 1, 8);
+    assert_eq!(stacked.design_sample_period(), Some(0.01));
+    run(&mut stacked);
+    for spy in [probe.inner(), stacked.inner().inner()] {
+        assert_eq!(spy.seen, [expected]);
+    }
+}

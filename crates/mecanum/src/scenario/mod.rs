@@ -157,10 +157,7 @@ impl Scenario {
             [0.0; 3],
             Range::Finite,
         )?;
-        let initial = PlantState {
-            q: Vector3::from(pose),
-            q_dot: Vector3::from(velocity),
-        };
+        let initial = PlantState::new(Vector3::from(pose), Vector3::from(velocity));
         consistency::check_initial_state(check, &initial, &desired.pose)?;
         // The controller needs the sample period (for a discrete design); `[actuator]` gives the
         // torque limits to the simulation settings: check the simulation table without them

@@ -144,10 +144,10 @@ fn a_discrete_design_follows_the_sample_period_and_refuses_dormand_prince() {
 #[test]
 fn state_trajectory_and_robot_modifiers_validate_like_a_file() {
     let s = short();
-    let far = PlantState {
-        q: nalgebra::Vector3::new(1e9, 0.0, 0.0),
-        q_dot: nalgebra::Vector3::zeros(),
-    };
+    let far = PlantState::new(
+        nalgebra::Vector3::new(1e9, 0.0, 0.0),
+        nalgebra::Vector3::zeros(),
+    );
     let error = s.with_initial(far).expect_err("far from the reference");
     assert!(
         error
@@ -164,10 +164,7 @@ fn state_trajectory_and_robot_modifiers_validate_like_a_file() {
         error.to_string().contains("key `initial.velocity` = [nan"),
         "{error}"
     );
-    let origin = PlantState {
-        q: nalgebra::Vector3::zeros(),
-        q_dot: nalgebra::Vector3::zeros(),
-    };
+    let origin = PlantState::new(nalgebra::Vector3::zeros(), nalgebra::Vector3::zeros());
     assert_eq!(s.with_initial(origin).expect("1 m off").initial(), &origin);
     let error = s
         .with_robot(RobotParams {

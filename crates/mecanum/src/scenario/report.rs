@@ -10,11 +10,11 @@ use super::{ControllerSpec, Scenario};
 
 /// The header row of `log.csv` (the column order of every row).
 pub const LOG_HEADER: &str = "t,x,y,theta,x_dot,y_dot,theta_dot,x_d,y_d,theta_d,e_x,e_y,e_theta,\
-phi_dot_1,phi_dot_2,phi_dot_3,phi_dot_4,tau_1,tau_2,tau_3,tau_4";
+phi_dot_1,phi_dot_2,phi_dot_3,phi_dot_4,tau_1,tau_2,tau_3,tau_4,phi_1,phi_2,phi_3,phi_4";
 
-/// Characters reserved per row: 21 numbers of at most ~24 characters each, with separators.
+/// Characters reserved per row: 25 numbers of at most ~24 characters each, with separators.
 /// Over-reserving a little avoids regrowing a multi-megabyte string.
-const ROW_CAPACITY: usize = 21 * 24;
+const ROW_CAPACITY: usize = 25 * 24;
 
 /// The log as CSV text: [`LOG_HEADER`], then one row per [`LogRow`] (t = 0 first), each number
 /// in Rust's shortest round-trip form (`{:?}`: `0.001`, `1.0`, `3.2e-17`), so that parsing
@@ -79,7 +79,8 @@ fn push_row(csv: &mut String, row: &LogRow) {
         .chain(row.reference.pose.iter().copied())
         .chain(row.error.iter().copied())
         .chain(row.wheel_speeds.iter().copied())
-        .chain(row.torques.iter().copied());
+        .chain(row.torques.iter().copied())
+        .chain(row.state.phi.iter().copied());
     for (i, value) in columns.enumerate() {
         if i > 0 {
             csv.push(',');

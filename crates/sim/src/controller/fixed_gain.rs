@@ -14,7 +14,7 @@ use mecanum_trajectories::Reference;
 use nalgebra::{Matrix4, Vector4};
 
 use crate::control_step::ControlStep;
-use crate::controller::Controller;
+use crate::controller::{Controller, RunContext};
 use crate::error::SimError;
 use crate::state::PlantState;
 
@@ -121,7 +121,7 @@ impl Gains {
 /// let mut designed = HybridLqr::design(&robot, &settings)?;
 /// let mut fixed = FixedGainLqr::from_gains(&Gains::of(&robot, &designed))?;
 /// let reference = Circle::paper().reference(0.3);
-/// let state = PlantState { q: Vector3::new(1.0, 0.1, 1.6), q_dot: Vector3::new(0.0, 0.3, 0.4) };
+/// let state = PlantState::new(Vector3::new(1.0, 0.1, 1.6), Vector3::new(0.0, 0.3, 0.4));
 /// let phi_dot = Vector4::new(1.0, 2.0, 3.0, 4.0);
 /// assert_eq!(
 ///     fixed.torques(0.3, &state, &phi_dot, &reference),
@@ -231,9 +231,10 @@ impl Controller for FixedGainLqr {
         Some(&self.step)
     }
 
-    /// Sets the control step's wheel-speed limit ([`ControlStep::set_wheel_speed_limit`]).
-    fn limit_wheel_speed_commands(&mut self, limit: Option<crate::WheelSpeedLimit>) {
-        self.step.set_wheel_speed_limit(limit);
+    /// No internal state to clear; sets the control step's wheel-speed limit
+    /// ([`ControlStep::set_wheel_speed_limit`]) to the run's.
+    fn reset(&mut self, run: &RunContext) {
+        self.step.set_wheel_speed_limit(run.wheel_speed_limit);
     }
 }
 
@@ -273,10 +274,7 @@ mod tests {
         );
         let mut rng = Uniform(7);
         for i in 0..1000 {
-            let state = PlantState {
-                q: rng.vector3(3.0),
-                q_dot: rng.vector3(1.0),
-            };
+            let state = PlantState::new(rng.vector3(3.0), rng.vector3(1.0));
             let reference = Reference {
                 pose: rng.vector3(3.0),
                 velocity: rng.vector3(1.0),
@@ -333,10 +331,7 @@ mod tests {
             feedforward: false,
             ..with_ff
         };
-        let state = PlantState {
-            q: Vector3::new(0.1, 0.2, 0.3),
-            q_dot: Vector3::new(0.3, 0.1, 0.2),
-        };
+        let state = PlantState::new(Vector3::new(0.1, 0.2, 0.3), Vector3::new(0.3, 0.1, 0.2));
         let reference = Reference {
             pose: Vector3::zeros(),
             velocity: Vector3::new(0.2, 0.0, 0.1),

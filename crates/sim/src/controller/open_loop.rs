@@ -3,7 +3,7 @@
 use mecanum_trajectories::Reference;
 use nalgebra::Vector4;
 
-use crate::controller::Controller;
+use crate::controller::{Controller, RunContext};
 use crate::state::PlantState;
 
 /// Applies the same four wheel torques (N m) whatever the state: no feedback. Used to test the
@@ -33,5 +33,13 @@ impl Controller for OpenLoop {
         _reference: &Reference,
     ) -> Vector4<f64> {
         self.torques
+    }
+
+    /// Constant torques: no state, no wheel-speed command to limit.
+    fn reset(&mut self, _run: &RunContext) {}
+
+    /// Continuous time (its torques do not depend on sampling).
+    fn design_sample_period(&self) -> Option<f64> {
+        None
     }
 }

@@ -38,10 +38,7 @@ pub(crate) fn paper_hybrid(robot: &Robot, feedforward: bool) -> HybridLqr {
 pub(crate) fn start(trajectory: &dyn Trajectory, at_reference_speed: bool) -> PlantState {
     let r = trajectory.reference(0.0);
     if at_reference_speed {
-        PlantState {
-            q: r.pose,
-            q_dot: r.velocity,
-        }
+        PlantState::new(r.pose, r.velocity)
     } else {
         PlantState::at_rest(r.pose)
     }

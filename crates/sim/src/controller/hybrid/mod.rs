@@ -13,7 +13,7 @@ use mecanum_trajectories::Reference;
 use nalgebra::{Matrix4, Vector4};
 
 use crate::control_step::ControlStep;
-use crate::controller::{Controller, FixedGainLqr, Gains};
+use crate::controller::{Controller, FixedGainLqr, Gains, RunContext};
 use crate::error::SimError;
 use crate::state::PlantState;
 
@@ -41,7 +41,7 @@ use crate::state::PlantState;
 /// let mut controller = HybridLqr::design(&robot, &settings)?;
 /// // On the reference, at the reference speed, only the feed-forward acts.
 /// let reference = Circle::paper().reference(0.0);
-/// let state = PlantState { q: reference.pose, q_dot: reference.velocity };
+/// let state = PlantState::new(reference.pose, reference.velocity);
 /// let wheel_speeds = robot.wheel_speeds_from_global(state.q.z, &state.q_dot);
 /// let tau = controller.torques(0.0, &state, &wheel_speeds, &reference);
 /// let ff = robot.inverse_dynamics(&state.q, &state.q_dot, &reference.acceleration);
@@ -203,7 +203,7 @@ impl Controller for HybridLqr {
         self.fixed.as_control_step()
     }
 
-    fn limit_wheel_speed_commands(&mut self, limit: Option<crate::WheelSpeedLimit>) {
-        self.fixed.limit_wheel_speed_commands(limit);
+    fn reset(&mut self, run: &RunContext) {
+        self.fixed.reset(run);
     }
 }
