@@ -150,11 +150,15 @@ pub(crate) fn accept_into(
     let n = v.a.rows();
     let eigenvalues = &mut out.closed_loop_eigenvalues;
     if !certified_spectrum(v, spectrum, (p, k), scratch, eigenvalues) {
-        closed_loop_spectrum(scaled, region, k, diagnostics, scratch, out)?;
+        closed_loop_spectrum((v, scaled), region, k, diagnostics, scratch, out)?;
     }
     let bound = residual_bound_measured(n, diagnostics.amplification);
     if !(residual <= bound) && !diagnostics.well_conditioned() {
-        return Err(explain(&scaled.v, region, diagnostics.ill_conditioned()));
+        return Err(explain(
+            (v, &scaled.v),
+            region,
+            diagnostics.ill_conditioned(),
+        ));
     }
     if !(residual <= bound) {
         let tolerance = solution_symmetry_tolerance(n, diagnostics.u11_reciprocal_condition);
@@ -214,7 +218,7 @@ fn certified_spectrum(
 /// [`LqrError::ClosedLoopUnstable`] (or [`LqrError::IllConditioned`] when U₁₁ explains it, or
 /// the stabilizability explanation of either) and [`LqrError::SchurDidNotConverge`].
 fn closed_loop_spectrum(
-    scaled: &Scaled,
+    (v, scaled): (&Validated, &Scaled),
     region: Stability,
     k: &Dense,
     diagnostics: Diagnostics,
@@ -231,7 +235,7 @@ fn closed_loop_spectrum(
     closed_loop.add_scaled_in_place(-1.0, &scratch.bk);
     let eigenvalues = &mut out.closed_loop_eigenvalues;
     eigenvalues_into(closed_loop, &mut scratch.eigen, eigenvalues)
-        .map_err(|e| explain(balanced, region, e))?;
+        .map_err(|e| explain((v, balanced), region, e))?;
     // The largest real part (continuous) or modulus (discrete); the comparisons are written
     // `!(x < bound)` so that NaN is refused too.
     let (worst, stable) = match region {
@@ -253,7 +257,7 @@ fn closed_loop_spectrum(
         } else {
             diagnostics.ill_conditioned()
         };
-        return Err(explain(balanced, region, error));
+        return Err(explain((v, balanced), region, error));
     }
     Ok(())
 }

@@ -48,7 +48,7 @@ impl BalanceScratch {
 /// it. Row i is divided by f and column i multiplied by f in two passes rather than entry by
 /// entry: they share only the diagonal entry, which stays +0 either way.
 #[inline(always)]
-fn balance_sweeps(size: usize, m: &mut [f64], log_d: &mut [i32]) {
+pub(crate) fn balance_sweeps(size: usize, m: &mut [f64], log_d: &mut [i32]) {
     let (m, log_d) = (&mut m[..size * size], &mut log_d[..size]);
     for _ in 0..MAX_SWEEPS {
         let mut changed = false;
@@ -209,7 +209,7 @@ pub(crate) fn power_of_two(k: i32) -> f64 {
 
 /// p_ij·2^{e_ij}, in two exact halves so that 2^{e} itself need not be representable.
 /// For e = 0 that is x·1·1 = x exactly, so the multiplications are skipped.
-fn times_power_of_two(x: f64, e: i32) -> f64 {
+pub(crate) fn times_power_of_two(x: f64, e: i32) -> f64 {
     if e == 0 {
         return x;
     }
@@ -242,6 +242,16 @@ impl Scaled {
     pub(crate) fn new(v: &Validated, g: &Dense) -> Self {
         let mut s = Self::empty();
         s.fill(v, g, &mut BalanceScratch::new());
+        s
+    }
+
+    /// The data as they are (no state balancing, σ = 1), for a route that does its own
+    /// scaling: only A and B are kept (the closed loop and the stabilizability test read them).
+    pub(crate) fn identity(v: &Validated) -> Self {
+        let mut s = Self::empty();
+        s.v.a.copy_from(&v.a);
+        s.v.b.copy_from(&v.b);
+        s.t = vec![0; v.a.rows()];
         s
     }
 

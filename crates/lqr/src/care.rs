@@ -5,6 +5,7 @@ use faer::MatRef;
 
 use crate::LqrError;
 use crate::accept::{AcceptScratch, Diagnostics, Spectrum, accept_into};
+use crate::accurate_residual::{NEEDS_ACCURATE_RESIDUAL, care_residual_accurate};
 use crate::balance::{BalanceScratch, Scaled};
 use crate::control_weight::gain_matrix_into;
 use crate::dense::Dense;
@@ -14,7 +15,7 @@ use crate::solution::{
 };
 use crate::stabilizable::explain;
 use crate::subspace::{Stability, SubspaceScratch, off_diagonal_balance, stable_subspace_with};
-use crate::validate::{ValidateScratch, Validated, validate_into};
+use crate::validate::{Validated, validate_into};
 
 /// Reusable storage for [`solve_care_in`]: every matrix and vector the continuous-time solve
 /// works with, and the answer itself.
@@ -43,7 +44,6 @@ use crate::validate::{ValidateScratch, Validated, validate_into};
 #[derive(Debug)]
 pub struct CareWorkspace {
     v: Validated,
-    validate: ValidateScratch,
     w: Dense,
     g: Dense,
     scaled: Scaled,
@@ -65,7 +65,6 @@ impl CareWorkspace {
         let size = 2 * n;
         Self {
             v: Validated::empty(),
-            validate: ValidateScratch::new(),
             w: Dense::zeros(m, n),
             g: Dense::zeros(n, n),
             scaled: Scaled::empty(),
@@ -119,13 +118,14 @@ impl CareWorkspace {
 /// below the size of the Hamiltonian (Q tiny against A and BR⁻¹Bᵀ) accurate to relative
 /// precision, not merely to ε·‖H‖. The answer is then checked on the caller's data.
 ///
-/// Shapes: A is n×n, B n×m, Q n×n symmetric positive semidefinite, R m×m symmetric positive
-/// definite, with n, m ≥ 1.
+/// Shapes: A is n×n, B n×m, Q n×n symmetric, R m×m symmetric positive definite (relative to
+/// its diagonal, see [`crate::tolerance::PD_FACTOR`]), with n, m ≥ 1. Q may be indefinite,
+/// as MATLAB's `icare` allows: the stabilizing solution is returned when it exists (it need
+/// not be positive semidefinite then), and the same checks decide.
 ///
 /// # Errors
 /// Invalid input ([`LqrError::ShapeMismatch`], [`LqrError::Empty`], [`LqrError::NonFinite`],
-/// [`LqrError::NotSymmetric`], [`LqrError::NotPositiveSemidefinite`],
-/// [`LqrError::NotPositiveDefinite`]); no stabilizing solution
+/// [`LqrError::NotSymmetric`], [`LqrError::NotPositiveDefinite`]); no stabilizing solution
 /// ([`LqrError::NotStabilizable`], [`LqrError::EigenvaluesNearImaginaryAxis`],
 /// [`LqrError::WrongStableCount`]); or an answer that could not be trusted
 /// ([`LqrError::IllConditioned`], [`LqrError::SchurDidNotConverge`],
@@ -177,7 +177,6 @@ pub fn solve_care_in<'w>(
 ) -> Result<&'w RiccatiSolution, LqrError> {
     let CareWorkspace {
         v,
-        validate,
         w,
         g,
         scaled,
@@ -191,7 +190,7 @@ pub fn solve_care_in<'w>(
         solved,
     } = workspace;
     *solved = false;
-    validate_into(v, validate, a, b, q, r)?;
+    validate_into(v, a, b, q, r)?;
     let v = &*v;
     let n = v.a.rows();
     gain_matrix_into(v, w, g);
@@ -224,7 +223,7 @@ pub fn solve_care_in<'w>(
     }
     let subspace = match stable_subspace_with(h, n, Stability::LeftHalfPlane, subspace_scratch) {
         Ok(sub) => sub,
-        Err(e) => return Err(explain(&s.v, Stability::LeftHalfPlane, e)),
+        Err(e) => return Err(explain((v, &s.v), Stability::LeftHalfPlane, e)),
     };
     let mut diagnostics = Diagnostics::of(&subspace, beta / s.sigma());
     let mut p = subspace.p;
@@ -248,6 +247,11 @@ pub fn solve_care_in<'w>(
         diagnostics.amplification = care_rounding_amplification(&v.a, g, &v.q, &p);
     }
     diagnostics.newton_steps = steps;
+    // With an ill-conditioned R the residual through G can understate that of the caller's
+    // equation: the one checked and reported is then formed without G, in double-double.
+    if v.r_chol.relative_pivot_ratio(&v.r) < NEEDS_ACCURATE_RESIDUAL {
+        residual = care_residual_accurate(&v.a, &v.b, &v.q, &v.r, &p).unwrap_or(f64::INFINITY);
+    }
 
     // K = R⁻¹BᵀP (equation 26).
     v.b.tr_mul_into(&p, k);

@@ -676,6 +676,54 @@ impl Cholesky {
         })
     }
 
+    /// [`factor`](Self::factor) with the pivot floor relative to the diagonal: pivot j must
+    /// exceed `relative · a_jj` (and a_jj must be positive), the test on the matrix scaled
+    /// to a unit diagonal.
+    pub(crate) fn factor_relative(&mut self, a: &Dense, relative: f64) -> bool {
+        let n = a.rows();
+        debug_assert_eq!(n, a.cols());
+        self.l.reset_zeros(n, n);
+        let l = &mut self.l.data;
+        with_size!(n, |n| {
+            let (a, l) = (&a.data[..n * n], &mut l[..n * n]);
+            for j in 0..n {
+                let diagonal = a[j + j * n];
+                let mut d = diagonal;
+                for k in 0..j {
+                    d -= l[j + k * n] * l[j + k * n];
+                }
+                if !(d > relative * diagonal && diagonal > 0.0) {
+                    return false;
+                }
+                let d = d.sqrt();
+                l[j + j * n] = d;
+                for i in j + 1..n {
+                    let mut s = a[i + j * n];
+                    for k in 0..j {
+                        s -= l[i + k * n] * l[j + k * n];
+                    }
+                    l[i + j * n] = s / d;
+                }
+            }
+            true
+        })
+    }
+
+    /// min_j (l_jj² / a_jj) over max_j (l_jj² / a_jj) for the factor L of `a`: the spread of
+    /// the pivots of the matrix scaled to a unit diagonal, a cheap lower estimate of
+    /// 1/cond(D⁻¹AD⁻¹) (1 for a diagonal matrix).
+    pub(crate) fn relative_pivot_ratio(&self, a: &Dense) -> f64 {
+        let n = a.rows();
+        let (mut smallest, mut largest) = (f64::INFINITY, 0.0_f64);
+        for j in 0..n {
+            let l = self.l.get(j, j);
+            let pivot = l * l / a.get(j, j);
+            smallest = smallest.min(pivot);
+            largest = largest.max(pivot);
+        }
+        smallest / largest
+    }
+
     /// `self ←` the factor of f²·A, i.e. f·L (exact when f is a power of two), for `other` the factor of A (storage reused).
     pub(crate) fn set_scaled(&mut self, other: &Self, f: f64) {
         self.l.copy_from(&other.l);
@@ -721,61 +769,6 @@ impl Cholesky {
         self.solve_lower_in_place(b);
         self.solve_upper_in_place(b);
     }
-}
-
-/// Whether a symmetric matrix is positive semidefinite up to `tolerance` (absolute), by a
-/// Cholesky factorization with diagonal pivoting that stops when the remaining Schur complement
-/// is negligible. Only the lower triangle is read.
-/// `s` and `done` are the caller's storage for the working copy and the flags.
-pub(crate) fn is_positive_semidefinite_with(
-    a: &Dense,
-    tolerance: f64,
-    s: &mut Dense,
-    done: &mut Vec<bool>,
-) -> bool {
-    let n = a.rows();
-    s.copy_from(a);
-    s.symmetrize();
-    done.clear();
-    done.resize(n, false);
-    let data = &mut s.data;
-    with_size!(n, |n| {
-        for _ in 0..n {
-            // Largest remaining diagonal entry as pivot.
-            let mut p = usize::MAX;
-            let mut best = f64::NEG_INFINITY;
-            for i in 0..n {
-                if !done[i] && data[i + i * n] > best {
-                    best = data[i + i * n];
-                    p = i;
-                }
-            }
-            if best <= tolerance {
-                // Remaining complement must vanish: in a PSD matrix |s_ij| ≤ √(s_ii s_jj) ≤ tol.
-                for j in 0..n {
-                    for i in 0..n {
-                        if !done[i] && !done[j] && data[i + j * n].abs() > tolerance {
-                            return false;
-                        }
-                    }
-                }
-                return true;
-            }
-            done[p] = true;
-            for j in 0..n {
-                if done[j] {
-                    continue;
-                }
-                let f = data[j + p * n] / best;
-                for i in 0..n {
-                    if !done[i] {
-                        data[i + j * n] -= f * data[i + p * n];
-                    }
-                }
-            }
-        }
-        true
-    })
 }
 
 #[cfg(test)]

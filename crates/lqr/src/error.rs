@@ -54,31 +54,30 @@ pub enum LqrError {
         /// Largest accepted difference (a multiple of ε times the largest |entry|).
         tolerance: f64,
     },
-    /// A matrix that must be positive semidefinite (the state weight Q) has a negative
-    /// eigenvalue beyond round-off.
+    /// A matrix that must be positive definite (the input weight R of the continuous equation)
+    /// is not, relative to its diagonal.
     #[error(
-        "matrix `{matrix}` is not positive semidefinite: smallest eigenvalue {min_eigenvalue:e}"
+        "matrix `{matrix}` is not positive definite: the smallest eigenvalue of `{matrix}` scaled \
+         to a unit diagonal (D⁻¹{matrix}D⁻¹, D² = its diagonal) is {min_eigenvalue:e}, not above \
+         the tolerance {tolerance:e}"
     )]
-    NotPositiveSemidefinite {
-        /// Name of the matrix.
-        matrix: &'static str,
-        /// Its smallest eigenvalue.
-        min_eigenvalue: f64,
-    },
-    /// A matrix that must be positive definite (the input weight R, or R + BᵀPB) is not.
-    #[error("matrix `{matrix}` is not positive definite: smallest eigenvalue {min_eigenvalue:e}")]
     NotPositiveDefinite {
         /// Name of the matrix.
         matrix: &'static str,
-        /// Its smallest eigenvalue.
+        /// The smallest eigenvalue of D⁻¹MD⁻¹, D = diag(√|m_ii|) (1 where m_ii = 0): its sign
+        /// is that of M's smallest eigenvalue (Sylvester's law of inertia), its size does not
+        /// depend on the units. Accurate to a few m·ε.
         min_eigenvalue: f64,
+        /// The smallest accepted pivot of D⁻¹MD⁻¹ ([`crate::tolerance::PD_FACTOR`]·m·ε);
+        /// a refused matrix has an eigenvalue at most this.
+        tolerance: f64,
     },
     /// The Hamiltonian has eigenvalues on or too close to the imaginary axis: no stabilizing
     /// solution exists (typically (Q, A) has an unobservable mode on the axis), or it cannot be
     /// computed reliably.
     #[error(
-        "no stabilizing solution: the Hamiltonian has an eigenvalue at relative distance \
-         {distance:e} from the imaginary axis (tolerance {tolerance:e})"
+        "no stabilizing solution can be computed reliably: the Hamiltonian has an eigenvalue at \
+         relative distance {distance:e} from the imaginary axis, below the tolerance {tolerance:e}"
     )]
     EigenvaluesNearImaginaryAxis {
         /// min |Re λ(H)| / ‖H‖_F.
@@ -86,11 +85,14 @@ pub enum LqrError {
         /// Smallest accepted distance.
         tolerance: f64,
     },
-    /// The symplectic matrix of the discrete equation has eigenvalues on or too close to the
-    /// unit circle.
+    /// The symplectic pencil of the discrete equation has eigenvalues on or too close to the
+    /// unit circle. The distance is that of an eigenvalue computed by a backward-stable method
+    /// (the QZ iteration of the extended pencil when the refusal comes from it), so it is true
+    /// up to the eigenvalue's own sensitivity to perturbations of order ε in the pencil.
     #[error(
-        "no stabilizing solution: the symplectic matrix has an eigenvalue at distance \
-         {distance:e} from the unit circle (tolerance {tolerance:e})"
+        "no stabilizing solution can be computed reliably: the symplectic pencil has an \
+         eigenvalue at distance {distance:e} from the unit circle, below the tolerance \
+         {tolerance:e}"
     )]
     EigenvaluesNearUnitCircle {
         /// min ||λ| − 1|.
@@ -99,9 +101,24 @@ pub enum LqrError {
         tolerance: f64,
     },
     /// (A, B) is not stabilizable: a mode of A with Re λ ≥ 0 (continuous) or |λ| ≥ 1
-    /// (discrete) cannot be moved by the input (Popov–Belevitch–Hautus test).
-    #[error("no stabilizing solution: (A, B) is not stabilizable")]
-    NotStabilizable,
+    /// (discrete) cannot be moved by the input (Popov–Belevitch–Hautus test on the data in
+    /// balanced coordinates, with the columns of B scaled to unit norm: neither the units of
+    /// the state nor those of the inputs decide it).
+    #[error(
+        "no stabilizing solution: (A, B) is not stabilizable: the mode λ = {re} {im:+}i of A has \
+         σ_min([A − λI, B]) = {sigma:e} relative to ‖[A, B]‖_F (B's columns scaled to unit \
+         norm), below the tolerance {tolerance:e}"
+    )]
+    NotStabilizable {
+        /// Real part of the uncontrollable mode λ.
+        re: f64,
+        /// Imaginary part of λ.
+        im: f64,
+        /// σ_min([A − λI, B]) / ‖[A, B]‖_F, B with unit columns (A balanced).
+        sigma: f64,
+        /// [`crate::tolerance::STABILIZABILITY`].
+        tolerance: f64,
+    },
     /// A matrix that must be inverted is singular or too ill-conditioned for the answer to be
     /// trusted (U₁₁ of the Schur method, A for the discrete equation, C(A − BK)⁻¹B for V).
     #[error(

@@ -44,6 +44,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 mod accept;
+mod accurate_residual;
 mod balance;
 mod care;
 mod certificate;
@@ -52,7 +53,9 @@ mod dare;
 mod dense;
 mod eigenvalues;
 mod error;
+mod extended_pencil;
 mod gain;
+mod qz;
 mod refine;
 mod reorder;
 mod schur;

@@ -3,14 +3,14 @@
 use faer::{Mat, MatRef};
 use num_complex::Complex64;
 
-use crate::dense::{Cholesky, Dense};
+use crate::dense::{Cholesky, Dense, Lu};
 
 /// A stabilizing solution of the continuous (equation 27) or discrete algebraic Riccati
 /// equation, returned only after it has passed every a-posteriori check (residual, stability of
 /// A − BK, symmetry of P).
 #[derive(Clone, Debug, PartialEq)]
 pub struct RiccatiSolution {
-    /// The stabilizing solution P (n×n), symmetric positive semidefinite.
+    /// The stabilizing solution P (n×n), symmetric (positive semidefinite when Q is).
     pub p: Mat<f64>,
     /// The optimal state-feedback gain K (m×n) of u = −Kx: R⁻¹BᵀP (continuous, equation 26)
     /// or (R + BᵀPB)⁻¹BᵀPA (discrete).
@@ -184,8 +184,7 @@ pub(crate) fn care_rounding_amplification(a: &Dense, g: &Dense, q: &Dense, p: &D
 }
 
 /// The discrete counterpart of [`care_rounding_amplification`]: ‖|A_cl|ᵀ|P||A_cl| + |P|‖_F
-/// over the terms of the discrete residual, A_cl = A − BK. None when R + BᵀPB is not positive
-/// definite.
+/// over the terms of the discrete residual, A_cl = A − BK. None when R + BᵀPB is singular.
 pub(crate) fn dare_rounding_amplification(
     a: &Dense,
     b: &Dense,
@@ -212,7 +211,7 @@ pub(crate) fn care_residual_dense(a: &Dense, g: &Dense, q: &Dense, p: &Dense) ->
 
 /// The residual matrix AᵀPA − P − F + Q of the discrete equation, F = AᵀPB(R + BᵀPB)⁻¹BᵀPA,
 /// its scale-free relative size ‖·‖_F / (‖AᵀPA‖_F + ‖P‖_F + ‖F‖_F + ‖Q‖_F), and the gain
-/// K = (R + BᵀPB)⁻¹BᵀPA. None when R + BᵀPB is not positive definite.
+/// K = (R + BᵀPB)⁻¹BᵀPA. None when R + BᵀPB is singular.
 pub(crate) fn dare_residual_matrix(
     a: &Dense,
     b: &Dense,
@@ -226,9 +225,10 @@ pub(crate) fn dare_residual_matrix(
     let pb = p.mul(b);
     let mut s = r.add_scaled(1.0, &b.tr_mul(&pb));
     s.symmetrize();
-    let chol = Cholesky::new(&s, 0.0)?;
     let mut k = bt_pa.clone();
-    chol.solve_in_place(&mut k); // (R + BᵀPB)⁻¹BᵀPA
+    if !solve_symmetric_in_place(&s, &mut k) {
+        return None;
+    } // (R + BᵀPB)⁻¹BᵀPA
     let f = bt_pa.tr_mul(&k); // AᵀPB (R + BᵀPB)⁻¹ BᵀPA
     let res = atpa
         .add_scaled(-1.0, p)
@@ -237,6 +237,22 @@ pub(crate) fn dare_residual_matrix(
     let denom = atpa.norm_fro() + p.norm_fro() + f.norm_fro() + q.norm_fro();
     let relative = scale_free(res.norm_fro(), denom);
     Some((res, relative, k))
+}
+
+/// Solves S·X = B in place for a symmetric nonsingular S: by Cholesky when S is positive
+/// definite (R + BᵀPB always is when Q ⪰ 0 and R ≻ 0), else by LU with partial pivoting (an
+/// indefinite Q or R can make R + BᵀPB indefinite yet nonsingular). False when S is singular
+/// or the solution is not finite.
+pub(crate) fn solve_symmetric_in_place(s: &Dense, b: &mut Dense) -> bool {
+    if let Some(chol) = Cholesky::new(s, 0.0) {
+        chol.solve_in_place(b);
+        return true;
+    }
+    let Some(lu) = Lu::new(s) else {
+        return false;
+    };
+    lu.solve_in_place(b);
+    b.data().iter().all(|x| x.is_finite())
 }
 
 /// The relative residual of the discrete equation, see [`dare_residual_matrix`].
@@ -292,7 +308,7 @@ pub fn care_residual(
 ///
 /// # Errors
 /// The validation errors of [`crate::solve_dare`], a shape error for `p`, and
-/// [`crate::LqrError::NotPositiveDefinite`] when R + BᵀPB is not positive definite.
+/// [`crate::LqrError::IllConditioned`] when R + BᵀPB is singular.
 pub fn dare_residual(
     a: MatRef<'_, f64>,
     b: MatRef<'_, f64>,
@@ -300,14 +316,16 @@ pub fn dare_residual(
     r: MatRef<'_, f64>,
     p: MatRef<'_, f64>,
 ) -> Result<f64, crate::LqrError> {
-    let v = crate::validate::validate(a, b, q, r)?;
+    let mut v = crate::validate::Validated::empty();
+    crate::validate::validate_data_into(&mut v, a, b, q, r)?;
     let n = v.a.rows();
     crate::validate::check_shape(p, "p", n, n)?;
     crate::validate::check_finite(p, "p")?;
     dare_residual_dense(&v.a, &v.b, &v.q, &v.r, &Dense::from_faer(p)).ok_or(
-        crate::LqrError::NotPositiveDefinite {
+        crate::LqrError::IllConditioned {
             matrix: "r + bᵀpb",
-            min_eigenvalue: f64::NAN,
+            reciprocal_condition: 0.0,
+            tolerance: 0.0,
         },
     )
 }

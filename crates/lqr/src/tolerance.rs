@@ -8,12 +8,13 @@ const EPS: f64 = f64::EPSILON;
 /// transpose by a few ε at most. The matrix is then replaced by its symmetric part.
 pub const INPUT_SYMMETRY: f64 = 100.0 * EPS;
 
-/// Q is accepted as positive semidefinite when its pivoted Cholesky factorization breaks down
-/// only on a remainder below `PSD_FACTOR · n · ε · max|q_ij|` (round-off of a PSD matrix).
-pub const PSD_FACTOR: f64 = 10.0;
-
-/// R must be numerically positive definite: its Cholesky pivots must exceed
-/// `PD_FACTOR · m · ε · max|r_ij|`, else R⁻¹ amplifies round-off without bound.
+/// Where R⁻¹ is needed (the continuous equation, the discrete one's symplectic-matrix routes),
+/// R must be numerically positive definite relative to its diagonal: each Cholesky pivot d_j
+/// must exceed `PD_FACTOR · m · ε · r_jj`, i.e. the matrix scaled to a unit diagonal,
+/// D⁻¹RD⁻¹, must be positive definite by that margin. Scaling by the diagonal makes the test
+/// independent of the units of the inputs (R = diag(1, 10¹⁶) passes); below the margin R⁻¹
+/// amplifies round-off without bound. The discrete equation accepts any symmetric R through its
+/// extended pencil.
 pub const PD_FACTOR: f64 = 10.0;
 
 /// Smallest accepted min |Re λ(H)| / ‖H‖_F (continuous) and min ||λ| − 1| (discrete), as a

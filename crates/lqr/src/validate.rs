@@ -1,10 +1,11 @@
-//! Input validation shared by the solvers: shapes, finiteness, symmetry and definiteness.
+//! Input validation shared by the solvers: shapes, finiteness, symmetry, and the definiteness
+//! of R where the route needs R⁻¹.
 
 use faer::{MatRef, Side};
 
 use crate::LqrError;
-use crate::dense::{Cholesky, Dense, is_positive_semidefinite_with, with_size};
-use crate::tolerance::{INPUT_SYMMETRY, PD_FACTOR, PSD_FACTOR};
+use crate::dense::{Cholesky, Dense, with_size};
+use crate::tolerance::{INPUT_SYMMETRY, PD_FACTOR};
 
 /// The validated data of a Riccati equation, copied into the solver's own storage.
 #[derive(Debug)]
@@ -15,7 +16,8 @@ pub(crate) struct Validated {
     pub(crate) q: Dense,
     /// R replaced by its symmetric part.
     pub(crate) r: Dense,
-    /// Cholesky factor of R.
+    /// Cholesky factor of R, filled by [`factor_r`] (every route but the discrete solver's
+    /// extended pencil, which never reads it, needs R positive definite).
     pub(crate) r_chol: Cholesky,
 }
 
@@ -118,13 +120,35 @@ fn symmetrize_checked(d: &mut Dense, name: &'static str) -> Result<(), LqrError>
     Ok(())
 }
 
-/// Smallest eigenvalue of a symmetric matrix (for error messages only).
-fn min_eigenvalue(d: &Dense) -> f64 {
-    d.to_faer()
+/// The smallest eigenvalue of a symmetric matrix scaled to a unit diagonal, D⁻¹MD⁻¹ with
+/// D = diag(√|m_ii|) (1 where m_ii = 0), for the refusal of a matrix that is not positive
+/// definite. By Sylvester's law of inertia its sign is that of M's smallest eigenvalue, and
+/// unlike M's it does not depend on the units of the inputs: diag(1, 10¹⁶) scales to I.
+/// Accurate to a few m·ε·‖D⁻¹MD⁻¹‖₂ (backward-stable symmetric eigenvalues).
+pub(crate) fn min_scaled_eigenvalue(d: &Dense) -> f64 {
+    let m = d.rows();
+    let scale: Vec<f64> = (0..m)
+        .map(|i| {
+            let x = d.get(i, i).abs().sqrt();
+            if x > 0.0 { x } else { 1.0 }
+        })
+        .collect();
+    let mut s = Dense::zeros(m, m);
+    for j in 0..m {
+        for i in 0..m {
+            s.set(i, j, d.get(i, j) / scale[i] / scale[j]);
+        }
+    }
+    s.to_faer()
         .self_adjoint_eigenvalues(Side::Lower)
         .ok()
         .and_then(|v| v.first().copied())
         .unwrap_or(f64::NAN)
+}
+
+/// The tolerance of [`factor_r`] for an m×m R: `PD_FACTOR · m · ε`, relative to the diagonal.
+pub(crate) fn r_pivot_tolerance(m: usize) -> f64 {
+    PD_FACTOR * m as f64 * f64::EPSILON
 }
 
 impl Validated {
@@ -140,23 +164,7 @@ impl Validated {
     }
 }
 
-/// Storage for the positive-semidefiniteness test of Q.
-#[derive(Debug)]
-pub(crate) struct ValidateScratch {
-    s: Dense,
-    done: Vec<bool>,
-}
-
-impl ValidateScratch {
-    pub(crate) fn new() -> Self {
-        Self {
-            s: Dense::zeros(0, 0),
-            done: Vec::new(),
-        }
-    }
-}
-
-/// Validates A (n×n), B (n×m), Q (n×n, symmetric PSD), R (m×m, symmetric PD).
+/// Validates A (n×n), B (n×m), Q (n×n, symmetric), R (m×m, symmetric positive definite).
 pub(crate) fn validate(
     a: MatRef<'_, f64>,
     b: MatRef<'_, f64>,
@@ -164,14 +172,28 @@ pub(crate) fn validate(
     r: MatRef<'_, f64>,
 ) -> Result<Validated, LqrError> {
     let mut v = Validated::empty();
-    validate_into(&mut v, &mut ValidateScratch::new(), a, b, q, r)?;
+    validate_into(&mut v, a, b, q, r)?;
     Ok(v)
 }
 
 /// [`validate`] into the caller's storage `v` (allocations reused).
 pub(crate) fn validate_into(
     v: &mut Validated,
-    scratch: &mut ValidateScratch,
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    q: MatRef<'_, f64>,
+    r: MatRef<'_, f64>,
+) -> Result<(), LqrError> {
+    validate_data_into(v, a, b, q, r)?;
+    factor_r(v)
+}
+
+/// Shapes, finiteness and the symmetry of Q and R, into `v` (Q and R replaced by their
+/// symmetric parts); `v.r_chol` is left as it was. Q may be indefinite: a stabilizing
+/// solution can exist all the same (as MATLAB's `icare`/`idare` accept), and the checks of the
+/// answer decide.
+pub(crate) fn validate_data_into(
+    v: &mut Validated,
     a: MatRef<'_, f64>,
     b: MatRef<'_, f64>,
     q: MatRef<'_, f64>,
@@ -196,18 +218,29 @@ pub(crate) fn validate_into(
     check_finite_copy(&v.r, "r")?;
     symmetrize_checked(&mut v.q, "q")?;
     symmetrize_checked(&mut v.r, "r")?;
-    let q_tol = PSD_FACTOR * n as f64 * f64::EPSILON * v.q.norm_max();
-    if !is_positive_semidefinite_with(&v.q, q_tol, &mut scratch.s, &mut scratch.done) {
-        return Err(LqrError::NotPositiveSemidefinite {
-            matrix: "q",
-            min_eigenvalue: min_eigenvalue(&v.q),
-        });
-    }
-    let r_floor = PD_FACTOR * m as f64 * f64::EPSILON * v.r.norm_max();
-    if !v.r_chol.factor(&v.r, r_floor) {
+    Ok(())
+}
+
+/// The Cholesky factor of R into `v.r_chol`, refusing an R that is not numerically positive
+/// definite relative to its own diagonal: every pivot d_j (the Schur complement left for
+/// r_jj) must exceed [`r_pivot_tolerance`]·r_jj. Cholesky's pivots scale with the diagonal, so
+/// this is the test on D⁻¹RD⁻¹ (unit diagonal): an R of entries 1 and 10¹⁶ is as definite as
+/// I, and only a direction in which R is singular to working accuracy is refused.
+///
+/// # Errors
+/// [`LqrError::NotPositiveDefinite`] with the smallest eigenvalue of D⁻¹RD⁻¹ (see
+/// [`min_scaled_eigenvalue`]). A failed pivot d_j ≤ tol·r_jj bounds that eigenvalue by tol
+/// (d_j/r_jj is a pivot of the scaled matrix, and no pivot is below its smallest
+/// eigenvalue), so the reported value is at most the tolerance, up to its own accuracy of a
+/// few m·ε.
+pub(crate) fn factor_r(v: &mut Validated) -> Result<(), LqrError> {
+    let m = v.r.rows();
+    let tolerance = r_pivot_tolerance(m);
+    if !v.r_chol.factor_relative(&v.r, tolerance) {
         return Err(LqrError::NotPositiveDefinite {
             matrix: "r",
-            min_eigenvalue: min_eigenvalue(&v.r),
+            min_eigenvalue: min_scaled_eigenvalue(&v.r),
+            tolerance,
         });
     }
     Ok(())

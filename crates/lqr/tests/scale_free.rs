@@ -473,20 +473,9 @@ fn agrees_with_scipy_references() {
     }
     assert_eq!(largest_n, 30);
     eprintln!("worst relative error {:e} ({})", worst.0, worst.1);
-    // Known gap: one discrete problem with badly scaled weights and a nearly singular A, which
-    // neither route (the symplectic matrix, the Cayley-transformed pencil, each refined by
-    // Newton steps) brings through the residual and closed-loop checks; it is refused as
-    // having λ = 1 (to working accuracy) in the pencil's spectrum, while scipy's QZ-based solver
-    // solves it. Three others are solved since an ill-conditioned M − N no longer refuses by
-    // itself and a route whose answer fails the checks hands over to the other. Listed here so
-    // that a fix (or a regression elsewhere) shows up.
-    let known: [&str; 1] = ["dare-badly_scaled-n30-m4-27"];
-    assert_eq!(refused.len(), known.len(), "refused: {refused:#?}");
-    for (got, name) in refused.iter().zip(known) {
-        assert!(
-            got.starts_with(name) && got.contains("unit circle"),
-            "refused: {refused:#?}"
-        );
-    }
+    // Every problem is solved: the one discrete problem with badly scaled weights and a nearly
+    // singular A that both symplectic-matrix routes fail (it was refused as having λ = 1 in the
+    // pencil's spectrum, a false reason) is solved through the extended pencil.
+    assert!(refused.is_empty(), "refused: {refused:#?}");
     assert!(problems.len() - refused.len() >= 29);
 }
