@@ -161,10 +161,8 @@ pub fn solve_dare(
     // ill-conditioned for G = BR⁻¹Bᵀ to be accurate; otherwise the extended pencil, which
     // never inverts R, is the only route.
     let standard = factor_r(&mut v).is_ok() && r_is_well_conditioned(&v);
-    if standard {
-        if let Ok(solution) = symplectic_routes(&v) {
-            return Ok(solution);
-        }
+    if let Some(Ok(solution)) = standard.then(|| symplectic_routes(&v)) {
+        return Ok(solution);
     }
     // Every answer passes `accept` whichever route gave it; when all fail, the extended
     // pencil's reason is reported: its eigenvalues are computed by the QZ iteration of a
@@ -172,10 +170,9 @@ pub fn solve_dare(
     extended_route(&v)
 }
 
-/// Whether the Cholesky factor of R (relative to its diagonal) is conditioned well enough
-/// for G = BR⁻¹Bᵀ to be formed: the ratio of the largest to the smallest pivot of D⁻¹RD⁻¹ is
-/// below 1/[`R_CONDITION_LIMIT`] squared root. A cheap estimate (exact for diagonal R, which
-/// scales to I).
+/// Whether R is conditioned well enough for G = BR⁻¹Bᵀ to be formed: the smallest over the
+/// largest Cholesky pivot of D⁻¹RD⁻¹ (D² = diag R) is at least [`R_CONDITION_LIMIT`]. A cheap
+/// estimate of 1/cond(D⁻¹RD⁻¹), exact for a diagonal R (which scales to I).
 fn r_is_well_conditioned(v: &Validated) -> bool {
     v.r_chol.relative_pivot_ratio(&v.r) >= R_CONDITION_LIMIT
 }

@@ -139,6 +139,20 @@ pub enum LqrError {
         /// Sweeps spent.
         iterations: usize,
     },
+    /// The QZ iteration of the discrete equation's extended pencil returned a generalized
+    /// Schur form that does not reproduce the pencil to round-off (faer reports no convergence
+    /// flag, so the form is checked).
+    #[error(
+        "the QZ iteration of the extended pencil is inaccurate: relative backward error \
+         {backward_error:e} above {tolerance:e}"
+    )]
+    GeneralizedSchurInaccurate {
+        /// max(‖QSZᴴ − M‖_F/‖M‖_F, ‖QTZᴴ − N‖_F/‖N‖_F), or the largest entry below the
+        /// diagonal of S or T relative to its matrix.
+        backward_error: f64,
+        /// The largest accepted, 1000·(2n)·ε.
+        tolerance: f64,
+    },
     /// Reordering the Schur form failed: a stable and an unstable eigenvalue are too close to be
     /// separated.
     #[error(

@@ -58,9 +58,9 @@ fn fro(m: &Mat<Complex64>) -> f64 {
 /// reordered so that the eigenvalues (s, t) for which `select(s, t)` holds come first.
 ///
 /// # Errors
-/// [`LqrError::SchurDidNotConverge`] when the QZ iteration left a nonzero subdiagonal or the
-/// form does not reproduce the pencil to round-off (faer reports no convergence flag, so the
-/// result is checked), [`LqrError::ReorderingFailed`] when a swap would perturb the pencil by
+/// [`LqrError::GeneralizedSchurInaccurate`] when the QZ iteration left a nonzero subdiagonal
+/// or the form does not reproduce the pencil to round-off (faer reports no convergence flag,
+/// so the result is checked), [`LqrError::ReorderingFailed`] when a swap would perturb the pencil by
 /// more than round-off.
 pub(crate) fn ordered_schur(
     m: &Dense,
@@ -147,24 +147,25 @@ fn check_form(
     t: &mut Mat<Complex64>,
 ) -> Result<(), LqrError> {
     let size = m.nrows();
-    let failed = LqrError::SchurDidNotConverge { iterations: 0 };
     let tolerance = 1e3 * size.max(1) as f64 * f64::EPSILON;
     let (m_norm, n_norm) = (fro(m), fro(n));
+    let mut worst = 0.0_f64;
     for (x, norm) in [(&mut *s, m_norm), (&mut *t, n_norm)] {
         for j in 0..size {
             for i in j + 1..size {
-                let entry = x[(i, j)];
-                if !(entry.norm() <= tolerance * norm) {
-                    return Err(failed);
-                }
+                worst = worst.max(x[(i, j)].norm() / norm);
                 x[(i, j)] = Complex64::new(0.0, 0.0);
             }
         }
     }
     let back_m = q * &*s * z.adjoint() - m;
     let back_n = q * &*t * z.adjoint() - n;
-    if !(fro(&back_m) <= tolerance * m_norm && fro(&back_n) <= tolerance * n_norm) {
-        return Err(failed);
+    worst = worst.max(fro(&back_m) / m_norm).max(fro(&back_n) / n_norm);
+    if !(worst <= tolerance) {
+        return Err(LqrError::GeneralizedSchurInaccurate {
+            backward_error: worst,
+            tolerance,
+        });
     }
     Ok(())
 }

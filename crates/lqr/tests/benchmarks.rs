@@ -6,6 +6,9 @@
 //! Each answer must meet scipy's own criterion: every entry of the residual matrix, formed as
 //! scipy's test forms it, at most scipy's tolerance for that case.
 
+// The checks are written `!(x <= bound)` on purpose: a NaN must fail them.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 use faer::Mat;
 use faer::linalg::solvers::Solve;
 use mecanum_lqr::{solve_care, solve_dare};

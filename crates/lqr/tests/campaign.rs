@@ -10,6 +10,9 @@
 //! solution, no wrong count of stable eigenvalues, and a distance from the unit circle that is
 //! the pencil's.
 
+// The checks are written `!(x <= bound)` on purpose: a NaN must fail them.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 use faer::Mat;
 use mecanum_lqr::{LqrError, care_residual, dare_residual, solve_care, solve_dare};
 use serde_json::Value;

@@ -144,6 +144,18 @@ fn an_indefinite_state_weight_is_accepted_when_a_stabilizing_solution_exists() {
     let exact = (5.0 + 17.0_f64.sqrt()) / 4.0;
     assert!(relative_error(sol.p[(0, 0)], exact) < 1e-14, "{:?}", sol.p);
     assert!(sol.closed_loop_eigenvalues[0].norm() < 1.0);
+    // The double integrator with Q = [[1, 2], [2, 1]]: P = [[√3 − 2, 1], [1, √3]], indefinite.
+    let s3 = 3.0_f64.sqrt();
+    let sol = care(
+        &mat![[0.0, 1.0], [0.0, 0.0]],
+        &mat![[0.0], [1.0]],
+        &mat![[1.0, 2.0], [2.0, 1.0]],
+        &one,
+    )
+    .unwrap_or_else(|e| panic!("double integrator: {e}"));
+    for (i, j, exact) in [(0, 0, s3 - 2.0), (0, 1, 1.0), (1, 1, s3)] {
+        assert!((sol.p[(i, j)] - exact).abs() < 1e-13, "{:?}", sol.p);
+    }
     // Without a stabilizing solution an indefinite Q is still refused: q = −2 in the
     // continuous scalar case gives 2p − p² − 2 = 0, which has no real root (λ(H) = ±i).
     assert!(care(&one, &one, &mat![[-2.0]], &one).is_err());

@@ -160,9 +160,10 @@ fn solver_refusals_are_bad_input() {
     let out =
         run_with(r#"{"a": [[1, 0], [0, -1]], "b": [[0], [1]], "q": [[1, 0], [0, 1]], "r": [[1]]}"#);
     assert_bad_input(&out, &["not stabilizable"]);
+    // The continuous equation needs R⁻¹.
     let out =
-        run_with(r#"{"a": [[0, 1], [0, 0]], "b": [[0], [1]], "q": [[1, 2], [2, 1]], "r": [[1]]}"#);
-    assert_bad_input(&out, &["`q`", "positive semidefinite"]);
+        run_with(r#"{"a": [[0, 1], [0, 0]], "b": [[0], [1]], "q": [[1, 0], [0, 1]], "r": [[0]]}"#);
+    assert_bad_input(&out, &["`r`", "not positive definite"]);
     let out = run_with(
         r#"{"a": [[0, 1], [0, 0]], "b": [[0], [1]], "q": [[1, 0], [0, 1]], "r": [[1, 0]]}"#,
     );
@@ -191,4 +192,40 @@ fn duplicate_keys_are_refused_and_tiny_weights_are_solved() {
     let out = run_with(r#"{"a": [[-1]], "b": [[1]], "q": [[1e-40]], "r": [[1]]}"#);
     let p = entry(&stdout_json(&out)["p"], 0, 0);
     assert!((p / 5e-41 - 1.0).abs() < 1e-14, "p = {p:e}");
+}
+
+/// An indefinite Q is solved when a stabilizing solution exists (as MATLAB's `icare` does):
+/// the double integrator with Q = [[1, 2], [2, 1]] has P = [[√3 − 2, 1], [1, √3]] (indefinite)
+/// with A − BK stable; and a discrete problem with R = 0 (DAREX 3 of Benner, Laub and
+/// Mehrmann's collection) is solved through the extended pencil.
+#[test]
+fn an_indefinite_q_and_a_singular_discrete_r_are_solved() {
+    let out =
+        run_with(r#"{"a": [[0, 1], [0, 0]], "b": [[0], [1]], "q": [[1, 2], [2, 1]], "r": [[1]]}"#);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let json = stdout_json(&out);
+    let s3 = 3.0_f64.sqrt();
+    for (i, j, exact) in [(0, 0, s3 - 2.0), (0, 1, 1.0), (1, 1, s3)] {
+        let p = entry(&json["p"], i, j);
+        assert!((p - exact).abs() < 1e-13, "p[{i}][{j}] = {p}");
+    }
+    // DAREX 3: A = [[2, −1], [1, 0]], B = e₁, Q = e₂e₂ᵀ, R = 0.
+    let out = run_with(
+        r#"{"a": [[2, -1], [1, 0]], "b": [[1], [0]], "q": [[0, 0], [0, 1]], "r": [[0]],
+            "discrete": true}"#,
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let json = stdout_json(&out);
+    assert!(
+        json["residual"].as_f64().is_some_and(|r| r < 1e-14),
+        "{json}"
+    );
 }
