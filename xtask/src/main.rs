@@ -64,6 +64,9 @@ fn workspace_root() -> PathBuf {
 }
 
 fn main() -> ExitCode {
+    // The output writer's cleanup on SIGINT, SIGTERM or SIGHUP (the libraries install no
+    // handler of their own).
+    mecanum_output::install_signal_handler();
     let cli = Cli::parse();
     let outcome = match cli.command {
         Command::Reproduce(args) => reproduce(&args),

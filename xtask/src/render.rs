@@ -123,7 +123,7 @@ pub(crate) fn render(args: &RenderArgs, root: &Path) -> Result<()> {
             let png = rasterize(&svg, args.scale, &options, &file)?;
             let stem = file.file_stem().unwrap_or_default();
             let png_path = target.join(stem).with_extension("png");
-            mecanum::output::write_atomically(&png_path, &png)
+            mecanum_output::write_atomically(&png_path, &png)
                 .with_context(|| format!("writing {}", png_path.display()))?;
             println!("{} -> {}", file.display(), png_path.display());
             rendered += 1;

@@ -15,8 +15,8 @@ use std::process::ExitCode;
 use mecanum::comparison::ComparisonError;
 use mecanum::design::GainsFileError;
 use mecanum::lqr_problem::LqrProblemError;
-use mecanum::output::OutputError;
-use mecanum::robustness::{RobustnessError, StudyError};
+use mecanum_output::OutputError;
+use mecanum::robustness::{RenderError, RobustnessError, StudyError};
 use mecanum::scenario::{ScenarioError, ScenarioRunError};
 use mecanum::tuning::TuningError;
 
@@ -143,9 +143,9 @@ impl From<RobustnessError> for CliError {
     }
 }
 
-impl From<mecanum::robustness::OutputError> for CliError {
+impl From<RenderError> for CliError {
     /// A study's document or figure that cannot be rendered, after the runs: run time.
-    fn from(error: mecanum::robustness::OutputError) -> Self {
+    fn from(error: RenderError) -> Self {
         Self::runtime(error.to_string())
     }
 }

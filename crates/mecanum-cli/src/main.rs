@@ -32,6 +32,9 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    // Removes an interrupted command's unfinished output on SIGINT, SIGTERM or SIGHUP (the
+    // library never installs a handler of its own).
+    mecanum_output::install_signal_handler();
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) => return exit::usage(&e),

@@ -7,7 +7,7 @@ use std::fs;
 use std::path::PathBuf;
 use std::process::{Command, Stdio};
 
-use mecanum::output::LOCK_FILE;
+use mecanum_output::LOCK_FILE;
 
 /// Bad input, an unusable `--out` included.
 const BAD_INPUT: i32 = 2;

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-use mecanum::output::{LOCK_FILE, RESERVED_PREFIX};
+use mecanum_output::{LOCK_FILE, RESERVED_PREFIX};
 
 fn scenario(dir: &Path, name: &str, duration: f64) -> PathBuf {
     let path = dir.join(format!("{name}.toml"));

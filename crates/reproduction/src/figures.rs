@@ -85,7 +85,7 @@ fn write_svg(
     draw: impl FnOnce(&Area<'_>) -> Result<(), String>,
 ) -> Result<()> {
     let svg = render_svg(size, draw).map_err(|e| anyhow!("drawing {file}: {e}"))?;
-    mecanum::output::write_atomically(&out.join(file), svg.as_bytes())?;
+    mecanum_output::write_atomically(&out.join(file), svg.as_bytes())?;
     Ok(())
 }
 

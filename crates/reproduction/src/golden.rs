@@ -206,7 +206,7 @@ impl Golden {
     /// Writes the file (pretty JSON, sorted keys, final newline).
     pub(crate) fn write(&self, path: &Path) -> Result<()> {
         let text = serde_json::to_string_pretty(self)? + "\n";
-        mecanum::output::write_atomically(path, text.as_bytes())
+        mecanum_output::write_atomically(path, text.as_bytes())
             .with_context(|| format!("writing {}", path.display()))
     }
 

@@ -122,7 +122,7 @@ pub fn reproduce(root: &Path, args: &Options) -> Result<bool> {
         figures::write_all(&out, &fixed, &tuned_runs, &tuned)
     })?;
     let json = results.to_json()?;
-    mecanum::output::write_atomically(&out.join("results.json"), json.as_bytes())
+    mecanum_output::write_atomically(&out.join("results.json"), json.as_bytes())
         .context("writing results.json")?;
 
     let golden_path = root
@@ -173,7 +173,7 @@ pub fn reproduce(root: &Path, args: &Options) -> Result<bool> {
         timings.record("total CPU time, all threads (user + system)", cpu);
     }
     let report = report::render(&results, &timings, &figure_files);
-    mecanum::output::write_atomically(&out.join("report.md"), report.as_bytes())
+    mecanum_output::write_atomically(&out.join("report.md"), report.as_bytes())
         .context("writing report.md")?;
     println!("report: {}", out.join("report.md").display());
     println!("output: {}", out.display());

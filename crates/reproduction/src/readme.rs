@@ -144,13 +144,13 @@ pub(crate) fn update(
         std::fs::read_to_string(readme).with_context(|| format!("reading {}", readme.display()))?;
     let new = replaced(&text, block)?;
     if new != text {
-        mecanum::output::write_atomically(readme, new.as_bytes())?;
+        mecanum_output::write_atomically(readme, new.as_bytes())?;
         println!("updated the generated block of {}", readme.display());
     }
     let generated = std::fs::read(generated_figure)
         .with_context(|| format!("reading {}", generated_figure.display()))?;
     if std::fs::read(committed_figure).ok().as_deref() != Some(generated.as_slice()) {
-        mecanum::output::write_atomically(committed_figure, &generated)?;
+        mecanum_output::write_atomically(committed_figure, &generated)?;
         println!("updated {}", committed_figure.display());
     }
     Ok(())

@@ -9,10 +9,11 @@ use std::path::Path;
 
 use anyhow::{Context, Result};
 use mecanum::robustness::{
-    ConfigurationResult, OutputFile, Percentiles, SampledDataComparison, SampledDataRow, Study,
+    ConfigurationResult, Percentiles, SampledDataComparison, SampledDataRow, Study,
     StudyResult, describe, run_study, sampled_data_comparison, sampled_data_files, study_files,
 };
 use mecanum::scenario::Scenario;
+use mecanum_output::OutputFile;
 use serde::Serialize;
 
 use crate::timings::Timings;
@@ -63,7 +64,7 @@ pub(crate) fn write_files(out: &Path, run: &RobustnessRun) -> Result<Vec<String>
     let directory = out.join(DIRECTORY);
     for file in &files {
         let path = directory.join(&file.name);
-        mecanum::output::write_atomically(&path, file.contents.as_bytes())
+        mecanum_output::write_atomically(&path, file.contents.as_bytes())
             .with_context(|| format!("writing {}", path.display()))?;
     }
     Ok(files.into_iter().map(|f| f.name).collect())

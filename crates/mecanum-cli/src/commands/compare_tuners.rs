@@ -21,7 +21,7 @@ use mecanum::comparison::{
     self, ComparisonError, DEFAULT_BUDGET, DEFAULT_COLONY, DEFAULT_SEEDS, StudySettings, TunerRun,
     figure, report,
 };
-use mecanum::output::OutputSet;
+use mecanum_output::OutputSet;
 use mecanum::scenario::Scenario;
 
 /// Arguments of `mecanum compare-tuners`.

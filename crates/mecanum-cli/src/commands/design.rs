@@ -16,7 +16,7 @@ use mecanum_sim::Gains;
 
 use crate::CliError;
 use mecanum::design::GainsFile;
-use mecanum::output::OutputSet;
+use mecanum_output::OutputSet;
 use mecanum::scenario::{ControllerSpec, Scenario, ScenarioRunError};
 
 /// Arguments of `mecanum design`.

@@ -27,7 +27,7 @@ use std::time::Instant;
 
 use crate::CliError;
 use crate::progress::progress_bar;
-use mecanum::output::{MAX_FILE_NAME_BYTES, OutputSet};
+use mecanum_output::{MAX_FILE_NAME_BYTES, OutputSet};
 use mecanum::robustness::{
     Study, run_study, sampled_data_comparison, sampled_data_files, study_files,
 };

@@ -15,7 +15,7 @@ use mecanum_sim::{Metrics, Recording};
 use super::gates::Gates;
 use super::tune::parse_non_negative;
 use crate::CliError;
-use mecanum::output::OutputSet;
+use mecanum_output::OutputSet;
 use mecanum::run_plots::run_figures;
 use mecanum::scenario::Scenario;
 use mecanum::scenario::report::{summary_json, write_thinned_log_csv};

@@ -21,7 +21,7 @@ use mecanum_aco::{IterationRecord, Method};
 
 use crate::CliError;
 use crate::progress::progress_bar;
-use mecanum::output::OutputSet;
+use mecanum_output::OutputSet;
 use mecanum::scenario::Scenario;
 use mecanum::tuning::report::{best_json, history_csv};
 use mecanum::tuning::{

@@ -4,7 +4,7 @@
 
 use std::path::Path;
 
-use mecanum::output::OutputSet;
+use mecanum_output::OutputSet;
 use mecanum::scenario::Scenario;
 use mecanum_sim::Recording;
 

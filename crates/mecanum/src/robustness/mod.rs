@@ -74,8 +74,7 @@ pub use figures::{BoxPlotMetric, FigureError, box_plot_svg, envelope_svg};
 pub use monte_carlo::{StudyResult, run_study};
 pub use outcome::{Divergence, MonteCarloRun, RunMetrics};
 pub use outputs::{
-    OutputError, OutputFile, SampledDataComparison, sampled_data_comparison, sampled_data_files,
-    study_files,
+    RenderError, SampledDataComparison, sampled_data_comparison, sampled_data_files, study_files,
 };
 pub use perturb::perturbed_params;
 pub use probe::EnvelopeProbe;

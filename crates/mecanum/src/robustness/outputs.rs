@@ -9,28 +9,12 @@ use super::report::{envelope_csv, study_json, study_markdown};
 use super::sampled::{SampledDataRow, continuous_breakdown_period, sampled_data_study};
 use super::sampled_report::{sampled_data_json, sampled_data_markdown};
 use crate::scenario::Scenario;
+use mecanum_output::OutputFile;
 
-/// One output file: its name within the output directory and its contents.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct OutputFile {
-    /// File name, for example `robustness.json` or `envelope-nominal.svg`.
-    pub name: String,
-    /// The file's text.
-    pub contents: String,
-}
-
-impl OutputFile {
-    fn new(name: impl Into<String>, contents: String) -> Self {
-        Self {
-            name: name.into(),
-            contents,
-        }
-    }
-}
-
-/// An output that cannot be rendered.
+/// A study's file that cannot be rendered (a document or a figure, in memory: nothing is
+/// written here).
 #[derive(Debug, thiserror::Error)]
-pub enum OutputError {
+pub enum RenderError {
     /// serde_json failed to encode a document.
     #[error("cannot encode JSON: {0}")]
     Json(#[from] serde_json::Error),
@@ -44,8 +28,8 @@ pub enum OutputError {
 /// [`BoxPlotMetric`].
 ///
 /// # Errors
-/// [`OutputError`] when a document cannot be encoded or a figure drawn.
-pub fn study_files(result: &StudyResult) -> Result<Vec<OutputFile>, OutputError> {
+/// [`RenderError`] when a document cannot be encoded or a figure drawn.
+pub fn study_files(result: &StudyResult) -> Result<Vec<OutputFile>, RenderError> {
     let mut files = vec![
         OutputFile::new("robustness.json", study_json(result)?),
         OutputFile::new("robustness.md", study_markdown(result)),
@@ -119,10 +103,10 @@ fn bracketed_periods(periods: &[f64], breakdown: Option<f64>, step: f64) -> Vec<
 /// The comparison's files: `sampled_data.json` and `sampled_data.md`.
 ///
 /// # Errors
-/// [`OutputError::Json`] when the document cannot be encoded.
+/// [`RenderError::Json`] when the document cannot be encoded.
 pub fn sampled_data_files(
     comparison: &SampledDataComparison,
-) -> Result<Vec<OutputFile>, OutputError> {
+) -> Result<Vec<OutputFile>, RenderError> {
     let c = comparison;
     Ok(vec![
         OutputFile::new(

@@ -65,7 +65,6 @@ impl OutputSet {
         command: &str,
         manifest: String,
     ) -> Result<Self, OutputError> {
-        cleanup::install_signal_handler();
         check_out(out)?;
         let mut registry = cleanup::registry();
         let created = create_missing(out)?;

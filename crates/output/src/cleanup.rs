@@ -1,6 +1,8 @@
 //! What an unfinished output set leaves behind (its staging directory, its lock, the
 //! directories it created), and the signal handler that removes it on SIGINT, SIGTERM or
-//! SIGHUP.
+//! SIGHUP: [`install_signal_handler`], for a binary's `main` to call. The library never
+//! installs it, so that a program embedding it keeps its own signal handling; without it a
+//! signal ends the process by its default action, as SIGKILL does.
 //!
 //! Every file-system step that creates or commits something of a set is taken while holding
 //! [`registry`]; the handler takes it too before it cleans up, so it never runs in the middle
@@ -45,11 +47,22 @@ pub(super) fn registry() -> MutexGuard<'static, Vec<Pending>> {
     PENDING.lock().unwrap_or_else(PoisonError::into_inner)
 }
 
-/// Installs (once per process) a thread that, on SIGINT, SIGTERM or SIGHUP, removes what the
-/// unfinished sets left and exits with status 128 + the signal number. If the handler cannot
+/// Installs (once per process; later calls do nothing) a thread that, on SIGINT, SIGTERM or
+/// SIGHUP, removes what the unfinished sets left and exits the process with status 128 + the
+/// signal number, after `error: interrupted by signal N` on standard error.
+///
+/// For the `main` of a binary that owns its process (the `mecanum` command, xtask): it ends
+/// the process, so a library or a language binding must not call it. If the handler cannot
 /// be installed the signals keep their default action (the process dies and may leave the
 /// staging directory and the lock behind, as after SIGKILL).
-pub(super) fn install_signal_handler() {
+///
+/// ```no_run
+/// fn main() {
+///     mecanum_output::install_signal_handler();
+///     // ... the command's work, writing through `OutputSet`s ...
+/// }
+/// ```
+pub fn install_signal_handler() {
     static ONCE: Once = Once::new();
     ONCE.call_once(|| {
         use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};

@@ -1,18 +1,41 @@
-//! Writing output files: [`OutputSet`], the transaction every command writes its files
-//! through (a private staging directory inside `--out`, a lock, a manifest, and a commit that
-//! replaces the previous set as a whole; [`OutputSet::begin_file`] for a set of one named
-//! file), and [`write_atomically`] for a single file on its own. Failures are
-//! [`OutputError`]s, by kind.
+//! # mecanum-output
+//!
+//! Writing the output files of the `mecanum` commands: [`OutputSet`], the transaction every
+//! command writes its files through (a private staging directory inside `--out`, a lock, a
+//! manifest, and a commit that replaces the previous set as a whole; [`OutputSet::begin_file`]
+//! for a set of one named file), [`OutputFile`] for a file rendered in memory, and
+//! [`write_atomically`] for a single file on its own. Failures are [`OutputError`]s, by kind.
+//!
+//! A set left unfinished by an error or a panic cleans up after itself when dropped. On
+//! SIGINT, SIGTERM or SIGHUP it does so only if the binary called [`install_signal_handler`]
+//! in its `main`: the library never installs a handler (nor ends the process) on its own.
+//!
+//! ```
+//! # fn main() -> Result<(), mecanum_output::OutputError> {
+//! # let dir = tempfile::tempdir().expect("temporary directory");
+//! # let out = dir.path().join("out");
+//! let mut set = mecanum_output::OutputSet::begin(&out, "example")?;
+//! set.write("a.txt", b"one")?;
+//! set.write("b.txt", b"two")?;
+//! // Nothing is in `out` yet; the commit puts both files in place together.
+//! let written = set.commit()?;
+//! assert_eq!(written, [out.join("a.txt"), out.join("b.txt")]);
+//! # Ok(())
+//! # }
+//! ```
 //!
 //! The contract (where files go, what is atomic, the lock, the exit statuses) is in
 //! `docs/interfaces.md`, section "Outputs".
 
 mod cleanup;
 mod error;
+mod file;
 mod set;
 mod single;
 
+pub use cleanup::install_signal_handler;
 pub use error::OutputError;
+pub use file::OutputFile;
 pub use set::{LOCK_FILE, OutputSet, RESERVED_PREFIX, manifest_name, staging_candidates};
 
 /// The longest file name most file systems accept, in bytes: output file names (and their
