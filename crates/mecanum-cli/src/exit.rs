@@ -15,10 +15,10 @@ use std::process::ExitCode;
 use mecanum::comparison::ComparisonError;
 use mecanum::design::GainsFileError;
 use mecanum::lqr_problem::LqrProblemError;
-use mecanum_output::OutputError;
 use mecanum::robustness::{RenderError, RobustnessError, StudyError};
 use mecanum::scenario::{ScenarioError, ScenarioRunError};
 use mecanum::tuning::TuningError;
+use mecanum_output::OutputError;
 
 use crate::CliError;
 
@@ -40,6 +40,8 @@ impl CliError {
 /// Ends a command: nothing on success; on an error its message after `error: ` on standard
 /// error, and its exit status.
 pub fn finish(result: Result<(), CliError>) -> ExitCode {
+    // What is still buffered must reach standard output too: a failure there is the command's.
+    let result = result.and_then(|()| std::io::stdout().flush().map_err(|e| stdout_error(&e)));
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
@@ -65,14 +67,34 @@ pub fn stdout_error(error: &std::io::Error) -> CliError {
     CliError::runtime(format!("cannot write to standard output: {error}"))
 }
 
+/// Standard output, locked, once it is known to be open: Rust's standard library drops
+/// writes to a closed standard output (`EBADF`, `mecanum ... >&-`) without an error, so the
+/// descriptor is checked first (duplicating it fails on a closed one), and a closed one is a
+/// failure at run time like any other that loses the output.
+///
+/// # Errors
+/// [`CliError::Runtime`] when standard output is closed.
+pub fn stdout() -> Result<std::io::StdoutLock<'static>, CliError> {
+    #[cfg(unix)]
+    {
+        use std::os::fd::AsFd as _;
+        std::io::stdout()
+            .as_fd()
+            .try_clone_to_owned()
+            .map_err(|e| stdout_error(&e))?;
+    }
+    Ok(std::io::stdout().lock())
+}
+
 /// `print!` that returns a [`CliError`] (a failure at run time) instead of panicking when
-/// standard output cannot be written (`mecanum ... > /dev/full`, a closed pipe).
+/// standard output cannot be written (`mecanum ... > /dev/full`, a closed pipe, `>&-`).
 #[macro_export]
 macro_rules! out {
     ($($arg:tt)*) => {{
         use ::std::io::Write as _;
-        ::std::write!(::std::io::stdout(), $($arg)*)
-            .map_err(|e| $crate::exit::stdout_error(&e))
+        $crate::exit::stdout().and_then(|mut stdout| {
+            ::std::write!(stdout, $($arg)*).map_err(|e| $crate::exit::stdout_error(&e))
+        })
     }};
 }
 
@@ -81,8 +103,9 @@ macro_rules! out {
 macro_rules! outln {
     ($($arg:tt)*) => {{
         use ::std::io::Write as _;
-        ::std::writeln!(::std::io::stdout(), $($arg)*)
-            .map_err(|e| $crate::exit::stdout_error(&e))
+        $crate::exit::stdout().and_then(|mut stdout| {
+            ::std::writeln!(stdout, $($arg)*).map_err(|e| $crate::exit::stdout_error(&e))
+        })
     }};
 }
 
@@ -170,11 +193,15 @@ impl From<GainsFileError> for CliError {
 }
 
 impl From<OutputError> for CliError {
-    /// An unusable `--out` is bad input (nothing was computed yet); a busy `--out` (another
-    /// run's lock) and a file that cannot be written or put in place are failures at run time.
+    /// An unusable `--out`, a file there that the set must not replace (the user's, changed
+    /// or never written by the command, without `--force`) and one of the command's inputs at
+    /// an output's name are bad input; a busy `--out` (another run's lock: contention between
+    /// runs) and a file that cannot be written or put in place are failures at run time.
     fn from(error: OutputError) -> Self {
         match error {
-            OutputError::Unusable(message) => Self::Input(message),
+            OutputError::Unusable(message)
+            | OutputError::Changed(message)
+            | OutputError::Input(message) => Self::Input(message),
             OutputError::Busy(message) | OutputError::Write(message) => Self::Runtime(message),
         }
     }

@@ -40,13 +40,21 @@ fn writes_a_gains_file_that_reads_back() {
     assert!((0..4).all(|i| controller.gain()[(i, i)] > 0.5));
     let text = fs::read_to_string(&out).expect("read");
     assert!(text.contains("paper-circle.toml"), "{text}");
-    // Written as an output set of one file: its manifest beside it, no lock or staging left.
+    // Written as an output set of one file: its manifest beside it, the directory's lock file
+    // (never removed), no staging left.
     let mut names: Vec<String> = fs::read_dir(dir.path().join("sub"))
         .expect("list")
         .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
         .collect();
     names.sort();
-    assert_eq!(names, [".mecanum-design-gains.json.files", "gains.json"]);
+    assert_eq!(
+        names,
+        [
+            ".mecanum-design-gains.json.files",
+            ".mecanum.lock",
+            "gains.json"
+        ]
+    );
     // A second design into the same directory under another name leaves the first in place.
     let other = dir.path().join("sub/other.json");
     assert!(

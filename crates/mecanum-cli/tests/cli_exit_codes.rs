@@ -7,7 +7,7 @@ use std::fs;
 use std::path::PathBuf;
 use std::process::{Command, Stdio};
 
-use mecanum_output::LOCK_FILE;
+use mecanum_output::{LOCK_FILE, OutputSet, SetOptions};
 
 /// Bad input, an unusable `--out` included.
 const BAD_INPUT: i32 = 2;
@@ -64,12 +64,12 @@ impl Sandbox {
         fs::write(self.path(name), text).expect("write a test file");
     }
 
-    /// A directory holding another run's lock.
-    fn locked_dir(&self, name: &str) -> PathBuf {
+    /// A directory whose lock another run (this test's set, until dropped) holds.
+    fn locked_dir(&self, name: &str) -> (PathBuf, OutputSet) {
         let dir = self.path(name);
-        fs::create_dir(&dir).expect("mkdir");
-        fs::write(dir.join(LOCK_FILE), "4242\nmecanum simulate\n").expect("lock");
-        dir
+        let _ = fs::create_dir(&dir);
+        let held = OutputSet::begin(&dir, "simulate", &SetOptions::default()).expect("lock");
+        (dir, held)
     }
 
     /// Runs `mecanum` with `args` (`@name` is the sandbox's file `name`), standard output to
@@ -147,13 +147,14 @@ fn expect_out_faults(sandbox: &Sandbox, command: &[&str]) {
         fs::read_to_string(sandbox.path("a-file")).expect("a-file"),
         "not a directory"
     );
-    let locked = sandbox.locked_dir("locked");
+    let (locked, held) = sandbox.locked_dir("locked");
     sandbox.expect(
         &with_out(&locked.display().to_string()),
         None,
         RUNTIME_FAILURE,
         "another run is writing there",
     );
+    drop(held);
     assert!(sandbox.nothing_written("locked"));
 }
 
@@ -302,7 +303,7 @@ fn design_exit_codes() {
         BAD_INPUT,
         "exists and is not a directory",
     );
-    let locked = sandbox.locked_dir("locked");
+    let (locked, held) = sandbox.locked_dir("locked");
     sandbox.expect(
         &[
             "design",
@@ -314,6 +315,7 @@ fn design_exit_codes() {
         RUNTIME_FAILURE,
         "another run is writing there",
     );
+    drop(held);
     assert!(sandbox.nothing_written("locked"));
     assert!(!sandbox.path("gains.json").exists());
     #[cfg(target_os = "linux")]
@@ -347,4 +349,164 @@ fn kinematics_exit_codes() {
         RUNTIME_FAILURE,
         "cannot write to standard output",
     );
+}
+
+/// Runs `mecanum` with `args` in `dir`, standard output discarded; (status, standard error).
+fn run_in(dir: &std::path::Path, args: &[&str]) -> (Option<i32>, String) {
+    let output = Command::new(env!("CARGO_BIN_EXE_mecanum"))
+        .args(args)
+        .current_dir(dir)
+        .stdout(Stdio::null())
+        .output()
+        .expect("run mecanum");
+    (
+        output.status.code(),
+        String::from_utf8_lossy(&output.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn kinematics_that_overflow_are_bad_input() {
+    let dir = tempfile::tempdir().expect("temporary directory");
+    let (status, stderr) = run_in(dir.path(), &["kinematics", "--twist", "1e308,1e308,1e308"]);
+    assert_eq!(status, Some(BAD_INPUT), "{stderr}");
+    assert!(
+        stderr.contains("--twist") && stderr.contains("overflow"),
+        "{stderr}"
+    );
+    let (status, stderr) = run_in(
+        dir.path(),
+        &["kinematics", "--wheels", "1e308,1e308,-1e308,1e308"],
+    );
+    assert_eq!(status, Some(BAD_INPUT), "{stderr}");
+    assert!(stderr.contains("--wheels"), "{stderr}");
+}
+
+#[cfg(unix)]
+#[test]
+fn a_closed_or_broken_standard_output_is_a_runtime_failure() {
+    // `>&-`: descriptor 1 closed.
+    let output = Command::new("sh")
+        .arg("-c")
+        .arg("exec \"$0\" kinematics --twist 1,0,0 >&-")
+        .arg(env!("CARGO_BIN_EXE_mecanum"))
+        .output()
+        .expect("sh runs");
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(RUNTIME_FAILURE), "{stderr}");
+    assert!(
+        stderr.contains("cannot write to standard output"),
+        "{stderr}"
+    );
+    // EPIPE: a pipe whose reader is gone (SIGPIPE is ignored by Rust programs).
+    let (reader, writer) = std::io::pipe().expect("pipe");
+    drop(reader);
+    let output = Command::new(env!("CARGO_BIN_EXE_mecanum"))
+        .args(["kinematics", "--twist", "1,0,0"])
+        .stdout(writer)
+        .output()
+        .expect("run mecanum");
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(RUNTIME_FAILURE), "{stderr}");
+}
+
+#[test]
+fn a_dormand_prince_run_longer_than_the_rk4_log_limit_runs() {
+    let dir = tempfile::tempdir().expect("temporary directory");
+    // At rest under zero torques: few adaptive steps over 6000 s (the RK4 limit is 5000 s at
+    // the default 1 ms step, which this integrator does not use).
+    fs::write(
+        dir.path().join("long.toml"),
+        "[robot]\npreset = \"paper\"\n[trajectory]\nkind = \"line\"\nvelocity = [0.0, 0.0]\n\
+         [controller]\nkind = \"open-loop\"\ntorque = [0.0, 0.0, 0.0, 0.0]\n\
+         [simulation]\nintegrator = \"dormand-prince\"\nduration = 6000.0\nsettling_time = 1.0\n",
+    )
+    .expect("scenario");
+    let (status, stderr) = run_in(dir.path(), &["simulate", "long.toml", "--out", "out"]);
+    assert_eq!(status, Some(0), "{stderr}");
+}
+
+#[test]
+fn a_bad_sampled_data_period_is_refused_before_the_runs_naming_the_study_key() {
+    let dir = tempfile::tempdir().expect("temporary directory");
+    fs::write(
+        dir.path().join("short.toml"),
+        "[robot]\npreset = \"paper\"\n[trajectory]\n[simulation]\nduration = 0.2\nsettling_time = 0.1\n",
+    )
+    .expect("scenario");
+    fs::write(
+        dir.path().join("study.toml"),
+        "seed = 1\nruns = 100000\nenvelope_interval = 0.01\n[simulation]\ncontrol_period = 0.01\n\
+         [sampled_data]\nperiods = [0.0015]\n[[configuration]]\nname = \"nominal\"\n",
+    )
+    .expect("study");
+    let started = std::time::Instant::now();
+    let (status, stderr) = run_in(
+        dir.path(),
+        &[
+            "robustness",
+            "short.toml",
+            "--study",
+            "study.toml",
+            "--sampled-data",
+            "--out",
+            "out",
+        ],
+    );
+    assert_eq!(status, Some(BAD_INPUT), "{stderr}");
+    assert!(
+        stderr.contains("study.toml") && stderr.contains("sampled_data.periods[0]"),
+        "{stderr}"
+    );
+    // 10⁵ runs would take minutes: refused before them.
+    assert!(started.elapsed().as_secs() < 30, "{:?}", started.elapsed());
+}
+
+#[test]
+fn a_path_far_from_the_start_blames_the_trajectory() {
+    let dir = tempfile::tempdir().expect("temporary directory");
+    fs::write(
+        dir.path().join("far.toml"),
+        "[robot]\npreset = \"paper\"\n[trajectory]\nkind = \"circle\"\ncenter = [1e308, 0.0]\n\
+         [initial]\npose = [1.0, 0.0, 1.5707963267948966]\n\
+         [simulation]\nduration = 0.1\nsettling_time = 0.0\n",
+    )
+    .expect("scenario");
+    let (status, stderr) = run_in(dir.path(), &["simulate", "far.toml", "--out", "out"]);
+    assert_eq!(status, Some(BAD_INPUT), "{stderr}");
+    assert!(stderr.contains("key `trajectory`"), "{stderr}");
+}
+
+#[test]
+fn figures_of_a_range_they_cannot_draw_are_refused_without_hanging() {
+    let dir = tempfile::tempdir().expect("temporary directory");
+    fs::write(
+        dir.path().join("far.toml"),
+        "[robot]\npreset = \"paper\"\n[trajectory]\nkind = \"infinity\"\ncenter = [1e308, 0.0]\n\
+         [simulation]\nduration = 0.1\nsettling_time = 0.0\n",
+    )
+    .expect("scenario");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_mecanum"))
+        .args(["simulate", "far.toml", "--plot", "--out", "out"])
+        .current_dir(dir.path())
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("spawn");
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(60);
+    let status = loop {
+        if let Some(status) = child.try_wait().expect("wait") {
+            break status;
+        }
+        if std::time::Instant::now() > deadline {
+            let _ = child.kill();
+            panic!("simulate --plot hangs on a path at 1e308 m");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    };
+    let mut stderr = String::new();
+    std::io::Read::read_to_string(&mut child.stderr.take().expect("stderr"), &mut stderr)
+        .expect("stderr");
+    assert_eq!(status.code(), Some(RUNTIME_FAILURE), "{stderr}");
+    assert!(stderr.contains("cannot draw"), "{stderr}");
 }

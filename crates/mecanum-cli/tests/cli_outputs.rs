@@ -33,13 +33,13 @@ fn stderr(output: &Output) -> String {
     String::from_utf8_lossy(&output.stderr).into_owned()
 }
 
-/// The entries of `dir` whose names start with `.mecanum` other than the manifests: staging
-/// and previous-set directories and the lock, none of which may outlive a run.
+/// The entries of `dir` whose names start with `.mecanum` other than the manifests and the
+/// lock file (which stays): staging and previous-set directories, which may not outlive a run.
 fn leftovers(dir: &Path) -> Vec<String> {
     fs::read_dir(dir)
         .expect("list")
         .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
-        .filter(|n| n.starts_with(RESERVED_PREFIX) && !n.ends_with(".files"))
+        .filter(|n| n.starts_with(RESERVED_PREFIX) && !n.ends_with(".files") && n != LOCK_FILE)
         .collect()
 }
 
@@ -52,10 +52,11 @@ fn sorted_names(dir: &Path) -> Vec<String> {
     names
 }
 
-/// Every file of `dir` with its bytes.
+/// Every file of `dir` with its bytes, but the lock file (its content names the last holder).
 fn snapshot(dir: &Path) -> Vec<(String, Vec<u8>)> {
     sorted_names(dir)
         .into_iter()
+        .filter(|n| n != LOCK_FILE)
         .map(|n| {
             let bytes = fs::read(dir.join(&n)).expect("read");
             (n, bytes)
@@ -139,11 +140,21 @@ fn planted_links_are_never_written_through() {
         symlink(&victim, out.join(format!(".log.csv.tmp{p}"))).expect("plant");
         symlink(&victim, out.join(format!(".summary.json.tmp{p}"))).expect("plant");
     }
+    // Links the command did not write are the user's: refused without --force.
     let output = mecanum(&[
         "simulate".as_ref(),
         circle.as_os_str(),
         "--out".as_ref(),
         out.as_os_str(),
+    ]);
+    assert_eq!(output.status.code(), Some(2), "{}", stderr(&output));
+    assert!(stderr(&output).contains("--force"), "{}", stderr(&output));
+    let output = mecanum(&[
+        "simulate".as_ref(),
+        circle.as_os_str(),
+        "--out".as_ref(),
+        out.as_os_str(),
+        "--force".as_ref(),
     ]);
     assert!(output.status.success(), "{}", stderr(&output));
     assert_eq!(fs::read_to_string(&victim).expect("victim"), "precious");
@@ -184,6 +195,7 @@ fn planted_links_are_never_written_through() {
 
     // A link planted at the lock: refused, exit 1, nothing followed or replaced.
     let before = fs::read(out.join("log.csv")).expect("log");
+    fs::remove_file(out.join(LOCK_FILE)).expect("the lock file");
     symlink(&victim, out.join(LOCK_FILE)).expect("plant");
     let short = scenario(dir.path(), "short", 0.2);
     let output = mecanum(&[
@@ -510,7 +522,7 @@ fn unwritable_directory(scratch: &Path) -> Option<PathBuf> {
 
 #[cfg(unix)]
 #[test]
-fn sigterm_during_a_run_removes_its_temporaries_and_the_directory_it_created() {
+fn sigterm_during_a_run_removes_its_temporaries_and_keeps_the_directory_it_created() {
     let dir = tempfile::tempdir().expect("temporary directory");
     // About 2·10⁶ steps: seconds of work, then a large log.
     let long = scenario(dir.path(), "long", 2000.0);
@@ -524,12 +536,9 @@ fn sigterm_during_a_run_removes_its_temporaries_and_the_directory_it_created() {
         .stderr(Stdio::piped())
         .spawn()
         .expect("spawn");
-    // The lock exists from the start of the work to the end of the run.
+    // The staging directory exists from the start of the work to the end of the run.
     let deadline = Instant::now() + Duration::from_secs(60);
-    while !out.join(LOCK_FILE).exists() {
-        assert!(Instant::now() < deadline, "the run never took its lock");
-        std::thread::sleep(Duration::from_millis(5));
-    }
+    wait_for_staging(&out, deadline);
     let status = Command::new("kill")
         .arg("-TERM")
         .arg(child.id().to_string())
@@ -543,8 +552,11 @@ fn sigterm_during_a_run_removes_its_temporaries_and_the_directory_it_created() {
         "{}",
         stderr(&output)
     );
-    assert!(
-        !dir.path().join("new").exists(),
+    // A concurrent run may be using the directories it created: they stay, empty but for
+    // the lock file.
+    assert_eq!(
+        sorted_names(&out),
+        [LOCK_FILE],
         "left {:?}",
         sorted_names(&out)
     );
@@ -569,10 +581,7 @@ fn sigterm_during_a_run_removes_its_temporaries_and_the_directory_it_created() {
         .stderr(Stdio::piped())
         .spawn()
         .expect("spawn");
-    while !out.join(LOCK_FILE).exists() {
-        assert!(Instant::now() < deadline, "the run never took its lock");
-        std::thread::sleep(Duration::from_millis(5));
-    }
+    wait_for_staging(&out, deadline);
     Command::new("kill")
         .arg("-INT")
         .arg(child.id().to_string())
@@ -581,4 +590,203 @@ fn sigterm_during_a_run_removes_its_temporaries_and_the_directory_it_created() {
     let output = child.wait_with_output().expect("wait");
     assert_eq!(output.status.code(), Some(128 + 2), "{}", stderr(&output));
     assert_eq!(snapshot(&out), before);
+}
+
+/// Waits until a run has begun its set in `out` (its staging directory exists).
+fn wait_for_staging(out: &Path, deadline: Instant) {
+    loop {
+        let started = fs::read_dir(out).is_ok_and(|entries| {
+            entries.filter_map(Result::ok).any(|e| {
+                e.file_name()
+                    .to_string_lossy()
+                    .starts_with(".mecanum-staging-")
+            })
+        });
+        if started {
+            return;
+        }
+        assert!(Instant::now() < deadline, "the run never began its set");
+        std::thread::sleep(Duration::from_millis(5));
+    }
+}
+
+fn simulate(scenario: &Path, out: &Path, extra: &[&str]) -> Output {
+    let mut args: Vec<&std::ffi::OsStr> = vec![
+        "simulate".as_ref(),
+        scenario.as_os_str(),
+        "--out".as_ref(),
+        out.as_os_str(),
+    ];
+    args.extend(extra.iter().map(|a| std::ffi::OsStr::new(*a)));
+    mecanum(&args)
+}
+
+#[test]
+fn a_figure_the_user_replaced_is_refused_before_the_run_and_force_removes_it() {
+    let dir = tempfile::tempdir().expect("temporary directory");
+    let short = scenario(dir.path(), "short", 0.2);
+    let out = dir.path().join("d");
+    assert!(simulate(&short, &out, &["--plot"]).status.success());
+    fs::write(out.join("path.svg"), "<svg>the user's own figure</svg>").expect("user");
+    let before = snapshot(&out);
+    // Without --plot the set would remove path.svg: refused, exit 2, naming it, nothing run.
+    let output = simulate(&short, &out, &[]);
+    assert_eq!(output.status.code(), Some(2), "{}", stderr(&output));
+    assert!(
+        stderr(&output).contains(&out.join("path.svg").display().to_string()),
+        "{}",
+        stderr(&output)
+    );
+    assert!(output.stdout.is_empty(), "refused before the run");
+    assert_eq!(snapshot(&out), before);
+    let output = simulate(&short, &out, &["--force"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    assert!(!out.join("path.svg").exists());
+    assert_consistent_simulate_set(&out);
+}
+
+#[test]
+fn a_gains_file_written_over_a_figure_is_never_deleted_by_the_next_simulate() {
+    let dir = tempfile::tempdir().expect("temporary directory");
+    let short = scenario(dir.path(), "short", 0.2);
+    let out = dir.path().join("d");
+    assert!(simulate(&short, &out, &["--plot"]).status.success());
+    let gains = out.join("wheels.svg");
+    let design = |extra: &[&str]| {
+        let mut args: Vec<&std::ffi::OsStr> = vec![
+            "design".as_ref(),
+            short.as_os_str(),
+            "--out".as_ref(),
+            gains.as_os_str(),
+        ];
+        args.extend(extra.iter().map(|a| std::ffi::OsStr::new(*a)));
+        mecanum(&args)
+    };
+    // simulate's figure is not design's to replace.
+    let output = design(&[]);
+    assert_eq!(output.status.code(), Some(2), "{}", stderr(&output));
+    let output = design(&["--force"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let written = fs::read(&gains).expect("gains");
+    // simulate's manifest still lists wheels.svg, whose content is now design's.
+    let output = simulate(&short, &out, &[]);
+    assert_eq!(output.status.code(), Some(2), "{}", stderr(&output));
+    assert!(
+        stderr(&output).contains("wheels.svg"),
+        "{}",
+        stderr(&output)
+    );
+    assert_eq!(fs::read(&gains).expect("gains"), written);
+}
+
+#[test]
+fn an_output_that_is_an_input_is_refused_before_the_work() {
+    let dir = tempfile::tempdir().expect("temporary directory");
+    let victim = scenario(dir.path(), "victim", 0.2);
+    let before = fs::read(&victim).expect("victim");
+    let output = mecanum(&[
+        "design".as_ref(),
+        victim.as_os_str(),
+        "--out".as_ref(),
+        victim.as_os_str(),
+        "--force".as_ref(),
+    ]);
+    assert_eq!(output.status.code(), Some(2), "{}", stderr(&output));
+    assert!(
+        stderr(&output).contains("is an input"),
+        "{}",
+        stderr(&output)
+    );
+    assert_eq!(fs::read(&victim).expect("victim"), before);
+    // A waypoint file inside --out that the set would replace: the scenario reads log.csv.
+    let out = dir.path().join("d");
+    let short = scenario(dir.path(), "short", 0.2);
+    assert!(simulate(&short, &out, &[]).status.success());
+    let csv = out.join("log.csv");
+    fs::write(&csv, "t,x,y\n0,0,0\n1,1,0\n2,2,0\n").expect("waypoints");
+    let reader = dir.path().join("reader.toml");
+    fs::write(
+        &reader,
+        format!(
+            "[robot]\npreset = \"paper\"\n[trajectory]\nkind = \"waypoints\"\nfile = {:?}\n\
+             [simulation]\nduration = 0.2\nsettling_time = 0.1\n",
+            csv.display().to_string()
+        ),
+    )
+    .expect("scenario");
+    let output = simulate(&reader, &out, &["--force"]);
+    assert_eq!(output.status.code(), Some(2), "{}", stderr(&output));
+    assert!(
+        stderr(&output).contains("is an input"),
+        "{}",
+        stderr(&output)
+    );
+    assert_eq!(
+        fs::read_to_string(&csv).expect("csv"),
+        "t,x,y\n0,0,0\n1,1,0\n2,2,0\n"
+    );
+}
+
+#[cfg(unix)]
+#[test]
+fn a_run_killed_by_sigkill_blocks_no_later_run() {
+    let dir = tempfile::tempdir().expect("temporary directory");
+    let long = scenario(dir.path(), "long", 2000.0);
+    let short = scenario(dir.path(), "short", 0.2);
+    let out = dir.path().join("d");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_mecanum"))
+        .arg("simulate")
+        .arg(&long)
+        .arg("--out")
+        .arg(&out)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("spawn");
+    wait_for_staging(&out, Instant::now() + Duration::from_secs(60));
+    child.kill().expect("SIGKILL");
+    let status = child.wait().expect("wait");
+    assert_eq!(
+        std::os::unix::process::ExitStatusExt::signal(&status),
+        Some(9)
+    );
+    assert!(
+        !leftovers(&out).is_empty(),
+        "the killed run left its staging directory"
+    );
+    let output = simulate(&short, &out, &[]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    assert_consistent_simulate_set(&out);
+    assert!(leftovers(&out).is_empty(), "{:?}", leftovers(&out));
+}
+
+#[test]
+fn concurrent_runs_into_a_new_directory_never_fail_as_bad_input() {
+    let dir = tempfile::tempdir().expect("temporary directory");
+    let short = scenario(dir.path(), "short", 0.05);
+    let bad = dir.path().join("bad.toml");
+    fs::write(&bad, "[robot]\npreset = \"paper\"\n[trajectory]\n[simulation]\nduration = 0.05\nsettling_time = 0\n[controller]\nkind = \"open-loop\"\ntorque = [1e300, 1e300, 1e300, 1e300]\n").expect("bad");
+    for round in 0..4 {
+        let out = dir.path().join(format!("r{round}")).join("a").join("b");
+        // Runs that succeed, and runs that fail at run time (they diverge) after creating
+        // the directories: none may take a directory from under another.
+        let children: Vec<_> = (0..8)
+            .map(|i| {
+                Command::new(env!("CARGO_BIN_EXE_mecanum"))
+                    .arg("simulate")
+                    .arg(if i % 2 == 0 { &short } else { &bad })
+                    .arg("--out")
+                    .arg(&out)
+                    .env("RAYON_NUM_THREADS", "1")
+                    .stdout(Stdio::null())
+                    .stderr(Stdio::piped())
+                    .spawn()
+                    .expect("spawn")
+            })
+            .collect();
+        for child in children {
+            let output = child.wait_with_output().expect("wait");
+            assert_ne!(output.status.code(), Some(2), "{}", stderr(&output));
+        }
+    }
 }

@@ -1,8 +1,9 @@
-//! What an unfinished output set leaves behind (its staging directory, its lock, the
-//! directories it created), and the signal handler that removes it on SIGINT, SIGTERM or
+//! What an unfinished output set leaves behind (its staging directory; a temporary file of
+//! [`crate::write_atomically`]), and the signal handler that removes it on SIGINT, SIGTERM or
 //! SIGHUP: [`install_signal_handler`], for a binary's `main` to call. The library never
 //! installs it, so that a program embedding it keeps its own signal handling; without it a
-//! signal ends the process by its default action, as SIGKILL does.
+//! signal ends the process by its default action, as SIGKILL does, and the next run into the
+//! same directory removes what was left (the lock is the kernel's: it goes with the process).
 //!
 //! Every file-system step that creates or commits something of a set is taken while holding
 //! [`registry`]; the handler takes it too before it cleans up, so it never runs in the middle
@@ -11,50 +12,63 @@
 
 use std::fs;
 use std::path::PathBuf;
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Mutex, MutexGuard, Once, PoisonError};
 
-/// What to remove if the set is not committed.
+/// What to remove if the set (or the atomic write) does not finish.
 #[derive(Debug, Clone)]
 pub(super) struct Pending {
-    /// The set's number in this process.
+    /// Its number in this process.
     pub(super) id: u64,
-    /// The private staging directory (removed with everything in it).
-    pub(super) staging: PathBuf,
-    /// The lock file in `--out`.
-    pub(super) lock: PathBuf,
-    /// Directories the set created, outermost first (each removed only if empty).
-    pub(super) created: Vec<PathBuf>,
+    /// The private staging directory (removed with everything in it), or a temporary file.
+    pub(super) path: PathBuf,
 }
 
 impl Pending {
-    /// Removes the staging directory and the lock and, if `remove_created`, the directories
-    /// the set created (when they are empty). Errors are ignored: this is the last resort.
-    pub(super) fn undo(&self, remove_created: bool) {
-        let _ = fs::remove_dir_all(&self.staging);
-        let _ = fs::remove_file(&self.lock);
-        if remove_created {
-            for dir in self.created.iter().rev() {
-                let _ = fs::remove_dir(dir);
+    /// What `path` is, with a number of its own.
+    pub(super) fn new(path: PathBuf) -> Self {
+        static NEXT_ID: AtomicU64 = AtomicU64::new(0);
+        Self {
+            id: NEXT_ID.fetch_add(1, Ordering::Relaxed),
+            path,
+        }
+    }
+
+    /// Removes it. Errors are ignored: this is the last resort. Never follows a symbolic
+    /// link (`symlink_metadata`, and `remove_dir_all` does not follow the links inside).
+    pub(super) fn undo(&self) {
+        match fs::symlink_metadata(&self.path) {
+            Ok(meta) if meta.is_dir() => {
+                let _ = fs::remove_dir_all(&self.path);
             }
+            Ok(_) => {
+                let _ = fs::remove_file(&self.path);
+            }
+            Err(_) => {}
         }
     }
 }
 
 static PENDING: Mutex<Vec<Pending>> = Mutex::new(Vec::new());
 
-/// The sets of this process that are not finished, locked.
+/// The unfinished sets and writes of this process, locked.
 pub(super) fn registry() -> MutexGuard<'static, Vec<Pending>> {
     PENDING.lock().unwrap_or_else(PoisonError::into_inner)
 }
 
+/// Forgets the entry `id` (done, or undone by its owner).
+pub(super) fn forget(registry: &mut Vec<Pending>, id: u64) {
+    registry.retain(|p| p.id != id);
+}
+
 /// Installs (once per process; later calls do nothing) a thread that, on SIGINT, SIGTERM or
-/// SIGHUP, removes what the unfinished sets left and exits the process with status 128 + the
-/// signal number, after `error: interrupted by signal N` on standard error.
+/// SIGHUP, removes what the unfinished sets and writes left and exits the process with
+/// status 128 + the signal number, after `error: interrupted by signal N` on standard error.
 ///
 /// For the `main` of a binary that owns its process (the `mecanum` command, xtask): it ends
 /// the process, so a library or a language binding must not call it. If the handler cannot
-/// be installed the signals keep their default action (the process dies and may leave the
-/// staging directory and the lock behind, as after SIGKILL).
+/// be installed the signals keep their default action (the process dies and leaves its
+/// staging directory, which the next run into that directory removes, as after SIGKILL).
 ///
 /// ```no_run
 /// fn main() {
@@ -76,7 +90,7 @@ pub fn install_signal_handler() {
                     // Waits for a commit in progress; never released: the process exits.
                     let pending = registry();
                     for set in pending.iter() {
-                        set.undo(true);
+                        set.undo();
                     }
                     let left = if pending.is_empty() {
                         ""

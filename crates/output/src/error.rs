@@ -11,6 +11,15 @@ pub enum OutputError {
     /// the user must name another location.
     #[error("{0}")]
     Unusable(String),
+    /// A file at one of the set's names was not written there by the command, or changed
+    /// since it was (its SHA-256 differs from the manifest's): the set would replace or
+    /// remove the user's file. Refused with nothing changed, unless the set is forced.
+    #[error("{0}")]
+    Changed(String),
+    /// A file at one of the set's names is one of the command's input files: refused with
+    /// nothing changed, forced or not.
+    #[error("{0}")]
+    Input(String),
     /// Another run holds the lock of the output directory (or something else is at its name).
     #[error("{0}")]
     Busy(String),

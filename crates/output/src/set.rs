@@ -1,100 +1,138 @@
 //! [`OutputSet`]: the files of one command, written into a private staging directory inside
-//! `--out` and put in place together, under a lock (see `docs/interfaces.md`, "Outputs").
+//! `--out` and put in place together, under the directory's lock (see `docs/interfaces.md`,
+//! "Outputs").
 
 use std::fs;
-use std::io::{self, Read, Write};
+use std::io::{self, Write};
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
 
 use super::OutputError;
 use super::cleanup::{self, Pending};
-
-/// The lock file every command creates in `--out` before its work and removes when it ends.
-pub const LOCK_FILE: &str = ".mecanum.lock";
+use super::identity::Inputs;
+use super::lock::DirectoryLock;
+use super::manifest::{self, Digest, Entry, Hashing, Ownership};
+use super::recover;
 
 /// Names beginning with this are the output machinery's own (lock, manifests, staging and
 /// previous-set directories); no output file may have one.
 pub const RESERVED_PREFIX: &str = ".mecanum";
 
-const STAGING_PREFIX: &str = ".mecanum-staging-";
-const PREVIOUS_PREFIX: &str = ".mecanum-previous-";
+pub(super) const STAGING_PREFIX: &str = ".mecanum-staging-";
+pub(super) const PREVIOUS_PREFIX: &str = ".mecanum-previous-";
 
-/// The manifest of `command`'s files in `--out`: one file name per line, written last.
+/// The manifest of `command`'s files in `--out`: one `<SHA-256>  <name>` line per file,
+/// written last.
 pub fn manifest_name(command: &str) -> String {
     format!(".mecanum-{command}.files")
 }
 
-static NEXT_ID: AtomicU64 = AtomicU64::new(0);
+/// What a set may replace or remove besides the command's own unchanged files, and what it
+/// must never: the command's `--force` and its input files.
+#[derive(Debug, Clone, Default)]
+pub struct SetOptions {
+    /// Replace or remove a file at one of the set's names that the command did not write
+    /// there, or that changed since it did (`--force`). Without it such a file makes the set
+    /// refuse ([`OutputError::Changed`]).
+    pub force: bool,
+    /// The command's input files (scenario, trajectory files, study; standard input is not
+    /// one). A set never replaces or removes one of them, `force` or not
+    /// ([`OutputError::Input`]); compared by device and inode, whatever path names them.
+    pub inputs: Vec<PathBuf>,
+}
+
+/// The file of a set being written, handed to [`OutputSet::write_with`]'s closure: buffered,
+/// and hashed on the way for the manifest.
+#[derive(Debug)]
+pub struct StagedFile(Hashing<io::BufWriter<fs::File>>);
+
+impl Write for StagedFile {
+    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+        self.0.write(buf)
+    }
+
+    fn flush(&mut self) -> io::Result<()> {
+        self.0.flush()
+    }
+}
 
 /// The output files of one command run: a transaction on `--out`.
 ///
-/// [`OutputSet::begin`] checks `--out` (creating it if missing), takes its lock and creates
-/// the staging directory, all before the command's work, so that an unusable `--out` is
-/// reported before minutes of computing. [`OutputSet::write`] puts files into the staging
-/// directory only; [`OutputSet::commit`] moves them into `--out`, replacing the command's
-/// previous set (the files its manifest lists) as a whole: on an error in the middle the
-/// previous set is restored. Dropped without a commit (an error, a panic), or interrupted by
-/// SIGINT/SIGTERM/SIGHUP, the set removes its staging directory, its lock and the directories
-/// it created, and `--out` is as before.
+/// [`OutputSet::begin`] checks `--out` (creating it if missing), takes its lock, puts right
+/// what a killed run left, checks that every file the command's previous set has is still
+/// what it wrote, and creates the staging directory, all before the command's work, so that
+/// an unusable `--out` or a file the user changed is reported before minutes of computing.
+/// [`OutputSet::write`] puts files into the staging directory only; [`OutputSet::commit`]
+/// moves them into `--out`, replacing the command's previous set (the files its manifest
+/// lists) as a whole: on an error in the middle the previous set is restored. Dropped
+/// without a commit (an error, a panic) the set removes its staging directory and `--out`
+/// is as before. A set never removes a directory other than its own staging ones.
 #[derive(Debug)]
 pub struct OutputSet {
     out: PathBuf,
+    command: String,
     /// The manifest's file name in `out` (see [`manifest_name`]).
     manifest: String,
+    force: bool,
+    inputs: Inputs,
+    lock: DirectoryLock,
     pending: Pending,
-    files: Vec<String>,
+    files: Vec<(String, Digest)>,
     finished: bool,
 }
 
 impl OutputSet {
-    /// Checks `out`, creates it if missing, takes its lock ([`LOCK_FILE`]) and creates a
-    /// fresh staging directory in it for the files of `command` (`simulate`, `tune`, ...).
+    /// Checks `out`, creates it if missing, takes its lock ([`crate::LOCK_FILE`]), recovers
+    /// what a killed run left, checks the command's previous set and creates a fresh staging
+    /// directory in `out` for the files of `command` (`simulate`, `tune`, ...).
     ///
     /// # Errors
     /// [`OutputError::Unusable`] when `out` exists and is not a directory, is a dangling
     /// symbolic link, or cannot be created or written in; [`OutputError::Busy`] when
-    /// another run holds the lock.
-    pub fn begin(out: &Path, command: &str) -> Result<Self, OutputError> {
-        Self::begin_with_manifest(out, command, manifest_name(command))
+    /// another run holds the lock; [`OutputError::Changed`] when a file of the previous set
+    /// changed since it was written (unless `options.force`); [`OutputError::Input`] when
+    /// one is an input of the command.
+    pub fn begin(out: &Path, command: &str, options: &SetOptions) -> Result<Self, OutputError> {
+        Self::begin_with_manifest(out, command, manifest_name(command), options, None)
     }
 
-    /// [`OutputSet::begin`] with the manifest file `manifest` (a plain name in `out`), for a
-    /// command whose set is one file the user names ([`OutputSet::begin_file`]).
+    /// [`OutputSet::begin`] with the manifest file `manifest` (a plain name in `out`); `only`
+    /// is the one file name of a set that has one ([`OutputSet::begin_file`]), checked
+    /// before the work like the previous set's files.
     pub(super) fn begin_with_manifest(
         out: &Path,
         command: &str,
         manifest: String,
+        options: &SetOptions,
+        only: Option<&str>,
     ) -> Result<Self, OutputError> {
         check_out(out)?;
-        let mut registry = cleanup::registry();
-        let created = create_missing(out)?;
-        let mut pending = Pending {
-            id: NEXT_ID.fetch_add(1, Ordering::Relaxed),
-            staging: PathBuf::new(),
-            lock: PathBuf::new(),
-            created,
-        };
-        let lock = out.join(LOCK_FILE);
-        if let Err(e) = create_lock(&lock, command) {
-            pending.undo(true);
-            return Err(lock_error(out, &lock, e));
-        }
-        pending.lock = lock;
-        match create_private_dir(out, STAGING_PREFIX) {
-            Ok(staging) => pending.staging = staging,
-            Err(e) => {
-                pending.undo(true);
-                return Err(unwritable(out, &e));
-            }
-        }
-        registry.push(pending.clone());
-        Ok(Self {
+        create_missing(out)?;
+        let lock = DirectoryLock::acquire(out, command)?;
+        recover::leftovers(out);
+        let mut set = Self {
             out: out.to_path_buf(),
+            command: command.to_owned(),
             manifest,
-            pending,
+            force: options.force,
+            inputs: Inputs::new(&options.inputs),
+            lock,
+            pending: Pending::new(PathBuf::new()),
             files: Vec::new(),
-            finished: false,
-        })
+            finished: true,
+        };
+        // Every file of the previous set is replaced or removed by the new one.
+        let previous = manifest::read(&out.join(&set.manifest));
+        let mut names: Vec<&str> = previous.iter().map(|e| e.name.as_str()).collect();
+        names.extend(only);
+        set.check_targets(&previous, &names)?;
+        let mut registry = cleanup::registry();
+        match create_private_dir(out, STAGING_PREFIX) {
+            Ok(staging) => set.pending = Pending::new(staging),
+            Err(e) => return Err(unwritable(out, &e)),
+        }
+        registry.push(set.pending.clone());
+        set.finished = false;
+        Ok(set)
     }
 
     /// `--out`.
@@ -109,7 +147,7 @@ impl OutputSet {
 
     /// The staging directory (private to this run; removed when the run ends).
     pub fn staging_dir(&self) -> &Path {
-        &self.pending.staging
+        &self.pending.path
     }
 
     /// Writes the file `name` of the set (into the staging directory; nothing in `--out`
@@ -130,27 +168,27 @@ impl OutputSet {
     pub fn write_with(
         &mut self,
         name: &str,
-        fill: impl FnOnce(&mut io::BufWriter<fs::File>) -> io::Result<()>,
+        fill: impl FnOnce(&mut StagedFile) -> io::Result<()>,
     ) -> Result<(), OutputError> {
         check_name(name)
             .map_err(|m| OutputError::Write(format!("{}: {m}", self.path(name).display())))?;
-        if self.files.iter().any(|f| f == name) {
+        if self.files.iter().any(|(f, _)| f == name) {
             return Err(OutputError::Write(format!(
                 "{}: written twice in one output set",
                 self.path(name).display()
             )));
         }
-        self.write_file(name, fill)?;
-        self.files.push(name.to_owned());
+        let digest = self.write_file(name, fill)?;
+        self.files.push((name.to_owned(), digest));
         Ok(())
     }
 
     fn write_file(
         &self,
         name: &str,
-        fill: impl FnOnce(&mut io::BufWriter<fs::File>) -> io::Result<()>,
-    ) -> Result<(), OutputError> {
-        let staged = self.pending.staging.join(name);
+        fill: impl FnOnce(&mut StagedFile) -> io::Result<()>,
+    ) -> Result<Digest, OutputError> {
+        let staged = self.pending.path.join(name);
         let file = {
             // Creating under the registry's lock: a signal handler removing the staging
             // directory never races with a file appearing in it.
@@ -158,9 +196,14 @@ impl OutputSet {
             create_new_file(&staged)
         };
         let result = file.and_then(|file| {
-            let mut writer = io::BufWriter::with_capacity(1 << 20, file);
+            let mut writer = StagedFile(Hashing::new(io::BufWriter::with_capacity(1 << 20, file)));
             fill(&mut writer)?;
-            writer.into_inner().map_err(|e| e.into_error())?.sync_all()
+            let (digest, buffered) = writer.0.finish();
+            buffered
+                .into_inner()
+                .map_err(|e| e.into_error())?
+                .sync_all()?;
+            Ok(digest)
         });
         result.map_err(|e| {
             let _ = fs::remove_file(&staged);
@@ -174,69 +217,112 @@ impl OutputSet {
 
     /// Puts the set in place: the files written replace the command's previous set in
     /// `--out` (the files of its manifest, stale ones removed), then the staging directory
-    /// and the lock are removed. Returns the files' final paths, in the order written.
+    /// is removed and the lock released. Returns the files' final paths, in the order
+    /// written.
     ///
     /// # Errors
     /// [`OutputError::Write`] when a file cannot be put in place (the previous set is then
-    /// restored) or a file name of the set is a directory in `--out`.
+    /// restored) or a file name of the set is a directory in `--out`;
+    /// [`OutputError::Changed`] or [`OutputError::Input`] when a file at one of the names
+    /// is not the command's to replace (as for [`OutputSet::begin`]); nothing is changed.
     pub fn commit(mut self) -> Result<Vec<PathBuf>, OutputError> {
         let manifest = self.manifest.clone();
-        let mut list = String::new();
-        for name in &self.files {
-            list.push_str(name);
-            list.push('\n');
-        }
+        let list = manifest::render(&self.files);
         self.write_file(&manifest, |file| file.write_all(list.as_bytes()))?;
         let mut registry = cleanup::registry();
         let result = self.swap(&manifest);
-        self.finish(&mut registry, result.is_err());
+        self.finish(&mut registry);
         drop(registry);
         result?;
-        Ok(self.files.iter().map(|name| self.out.join(name)).collect())
+        Ok(self
+            .files
+            .iter()
+            .map(|(name, _)| self.out.join(name))
+            .collect())
     }
 
-    /// Removes what is left of the run (staging directory, lock, and on failure the
-    /// directories it created) and forgets it.
-    fn finish(&mut self, registry: &mut Vec<Pending>, failed: bool) {
+    /// Removes the staging directory and forgets it.
+    fn finish(&mut self, registry: &mut Vec<Pending>) {
         if self.finished {
             return;
         }
         self.finished = true;
-        self.pending.undo(failed);
-        registry.retain(|p| p.id != self.pending.id);
+        self.pending.undo();
+        cleanup::forget(registry, self.pending.id);
+    }
+
+    /// Refuses when a file at one of `names` is a directory, an input of the command, or
+    /// (without `force`) not the command's unchanged file per its manifest `previous`.
+    fn check_targets(&self, previous: &[Entry], names: &[&str]) -> Result<(), OutputError> {
+        let manifest_path = self.out.join(&self.manifest);
+        for name in names {
+            let target = self.out.join(name);
+            if let Some(input) = self.inputs.matching(&target) {
+                return Err(OutputError::Input(format!(
+                    "--out {}: {} is an input of this command ({}); this run would replace or \
+                     remove it: choose another output",
+                    self.out.display(),
+                    target.display(),
+                    input.display()
+                )));
+            }
+            let entry = previous.iter().find(|e| e.name == *name);
+            match manifest::ownership(&self.out, name, entry, &self.command) {
+                Ownership::Absent | Ownership::Own => {}
+                Ownership::Directory => {
+                    return Err(OutputError::Write(format!(
+                        "cannot replace {}: it is a directory; nothing in {} was changed",
+                        target.display(),
+                        self.out.display()
+                    )));
+                }
+                Ownership::Foreign(_) if self.force => {}
+                Ownership::Foreign(why) => {
+                    return Err(OutputError::Changed(format!(
+                        "--out {}: {} {why} (its manifest: {}); this run would replace or \
+                         remove it: move it away, or give --force to replace it",
+                        self.out.display(),
+                        target.display(),
+                        manifest_path.display()
+                    )));
+                }
+            }
+        }
+        Ok(())
     }
 
     /// The renames of [`OutputSet::commit`], undone in reverse order on the first error.
     fn swap(&self, manifest: &str) -> Result<(), OutputError> {
         let out = &self.out;
-        let staging = &self.pending.staging;
-        let old = read_manifest(&out.join(manifest));
+        let staging = &self.pending.path;
+        let old = manifest::read(&out.join(manifest));
         let new: Vec<&str> = self
             .files
             .iter()
-            .map(String::as_str)
+            .map(|(name, _)| name.as_str())
             .chain([manifest])
             .collect();
         let stale: Vec<&str> = old
             .iter()
-            .map(String::as_str)
+            .map(|e| e.name.as_str())
             .filter(|name| !new.contains(name))
             .collect();
-        for name in new.iter().chain(&stale) {
-            if fs::symlink_metadata(out.join(name)).is_ok_and(|m| m.is_dir()) {
-                return Err(OutputError::Write(format!(
-                    "cannot replace {}: it is a directory; nothing in {} was changed",
-                    out.join(name).display(),
+        let files: Vec<&str> = new[..new.len() - 1].iter().chain(&stale).copied().collect();
+        self.check_targets(&old, &files)?;
+        let previous = create_private_dir(out, PREVIOUS_PREFIX)
+            .and_then(|previous| {
+                recover::write_journal(&previous, staging, manifest, &stale)
+                    .map(|()| previous.clone())
+                    .inspect_err(|_| {
+                        let _ = fs::remove_dir_all(&previous);
+                    })
+            })
+            .map_err(|e| {
+                OutputError::Write(format!(
+                    "cannot put the files in place in {}: {e}; nothing was changed",
                     out.display()
-                )));
-            }
-        }
-        let previous = create_private_dir(out, PREVIOUS_PREFIX).map_err(|e| {
-            OutputError::Write(format!(
-                "cannot put the files in place in {}: {e}; nothing was changed",
-                out.display()
-            ))
-        })?;
+                ))
+            })?;
         let mut journal = Vec::new();
         let result = apply(out, staging, &previous, &new, &stale, &mut journal);
         if result.is_err() {
@@ -254,13 +340,18 @@ impl OutputSet {
             ))
         })
     }
+
+    /// The lock file of `--out` (held until the set is committed or dropped).
+    pub fn lock_file(&self) -> &Path {
+        self.lock.path()
+    }
 }
 
 impl Drop for OutputSet {
     fn drop(&mut self) {
         if !self.finished {
             let mut registry = cleanup::registry();
-            self.finish(&mut registry, true);
+            self.finish(&mut registry);
         }
     }
 }
@@ -328,33 +419,16 @@ fn undo(out: &Path, staging: &Path, previous: &Path, journal: &[Step]) {
     }
 }
 
-/// The names of a manifest; a missing, unreadable or non-regular manifest lists nothing,
-/// and lines that are not plain file names (or are reserved) are ignored.
-fn read_manifest(path: &Path) -> Vec<String> {
-    if !fs::symlink_metadata(path).is_ok_and(|m| m.is_file()) {
-        return Vec::new();
-    }
-    let mut text = String::new();
-    let read = fs::File::open(path).and_then(|f| f.take(1 << 20).read_to_string(&mut text));
-    if read.is_err() {
-        return Vec::new();
-    }
-    text.lines()
-        .filter(|name| check_name(name).is_ok())
-        .map(str::to_owned)
-        .collect()
-}
-
-/// A file name of a set: one plain path component, not reserved.
+/// A file name of a set: one plain path component, on one line, not reserved.
 pub(super) fn check_name(name: &str) -> Result<(), String> {
     if name.is_empty()
         || name == "."
         || name == ".."
-        || name.contains(['/', '\\', '\0'])
+        || name.contains(['/', '\\', '\0', '\n', '\r'])
         || name.starts_with(RESERVED_PREFIX)
     {
         return Err(format!(
-            "{name:?} is not a plain file name (no separators, not starting with \
+            "{name:?} is not a plain file name (one line, no separators, not starting with \
              {RESERVED_PREFIX:?})"
         ));
     }
@@ -398,9 +472,10 @@ fn check_out(out: &Path) -> Result<(), OutputError> {
     }
 }
 
-/// Creates `out` and its missing ancestors, one `create_dir` each; returns those it created,
-/// outermost first (removed again if the run fails).
-fn create_missing(out: &Path) -> Result<Vec<PathBuf>, OutputError> {
+/// Creates `out` and its missing ancestors, one `create_dir` each. A directory another run
+/// creates at the same time counts as created; nothing created is ever removed again (a
+/// concurrent run may be about to use it).
+fn create_missing(out: &Path) -> Result<(), OutputError> {
     let mut missing = Vec::new();
     let mut dir = out;
     loop {
@@ -416,15 +491,11 @@ fn create_missing(out: &Path) -> Result<Vec<PathBuf>, OutputError> {
             Err(e) => return Err(unwritable(out, &e)),
         }
     }
-    let mut created = Vec::new();
     for dir in missing.into_iter().rev() {
         match fs::create_dir(&dir) {
-            Ok(()) => created.push(dir),
+            Ok(()) => {}
             Err(e) if e.kind() == io::ErrorKind::AlreadyExists && dir.is_dir() => {}
             Err(e) => {
-                for dir in created.iter().rev() {
-                    let _ = fs::remove_dir(dir);
-                }
                 return Err(OutputError::Unusable(format!(
                     "--out {}: cannot create the directory {}: {e}; expected a writable \
                      location",
@@ -434,49 +505,13 @@ fn create_missing(out: &Path) -> Result<Vec<PathBuf>, OutputError> {
             }
         }
     }
-    Ok(created)
-}
-
-fn unwritable(out: &Path, e: &io::Error) -> OutputError {
-    OutputError::Unusable(format!(
-        "--out {}: cannot write in it ({e}); expected a writable directory",
-        out.display()
-    ))
-}
-
-/// The lock file: created exclusively (a symbolic link planted there counts as taken and is
-/// never followed), holding the process id and the command.
-fn create_lock(lock: &Path, command: &str) -> io::Result<()> {
-    let mut file = create_new_file(lock)?;
-    let written = writeln!(file, "{}\nmecanum {command}", std::process::id());
-    if let Err(e) = written {
-        let _ = fs::remove_file(lock);
-        return Err(e);
-    }
     Ok(())
 }
 
-fn lock_error(out: &Path, lock: &Path, e: io::Error) -> OutputError {
-    if e.kind() != io::ErrorKind::AlreadyExists {
-        return unwritable(out, &e);
-    }
-    let holder = match fs::symlink_metadata(lock) {
-        Ok(meta) if meta.is_file() => {
-            let mut text = String::new();
-            let _ = fs::File::open(lock).and_then(|f| f.take(256).read_to_string(&mut text));
-            let mut lines = text.lines();
-            match (lines.next(), lines.next()) {
-                (Some(pid), Some(command)) => format!("held by `{command}`, process {pid}"),
-                _ => "held by another run".to_owned(),
-            }
-        }
-        _ => "not a file mecanum made".to_owned(),
-    };
-    OutputError::Busy(format!(
-        "--out {}: another run is writing there ({} exists, {holder}); wait for it to \
-         finish, or remove that file if no mecanum run is using this directory",
-        out.display(),
-        lock.display()
+pub(super) fn unwritable(out: &Path, e: &io::Error) -> OutputError {
+    OutputError::Unusable(format!(
+        "--out {}: cannot write in it ({e}); expected a writable directory",
+        out.display()
     ))
 }
 

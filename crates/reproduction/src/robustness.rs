@@ -9,8 +9,8 @@ use std::path::Path;
 
 use anyhow::{Context, Result};
 use mecanum::robustness::{
-    ConfigurationResult, Percentiles, SampledDataComparison, SampledDataRow, Study,
-    StudyResult, describe, run_study, sampled_data_comparison, sampled_data_files, study_files,
+    ConfigurationResult, Percentiles, SampledDataComparison, SampledDataRow, Study, StudyResult,
+    describe, run_study, sampled_data_comparison, sampled_data_files, study_files,
 };
 use mecanum::scenario::Scenario;
 use mecanum_output::OutputFile;

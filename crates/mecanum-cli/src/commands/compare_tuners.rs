@@ -15,14 +15,15 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
+use super::output_options::set_options;
 use crate::CliError;
 use crate::progress::progress_bar;
 use mecanum::comparison::{
     self, ComparisonError, DEFAULT_BUDGET, DEFAULT_COLONY, DEFAULT_SEEDS, StudySettings, TunerRun,
     figure, report,
 };
-use mecanum_output::OutputSet;
 use mecanum::scenario::Scenario;
+use mecanum_output::OutputSet;
 
 /// Arguments of `mecanum compare-tuners`.
 #[derive(Debug, clap::Args)]
@@ -34,6 +35,10 @@ pub struct Args {
     /// Directory for comparison.json, comparison.md, convergence.csv and convergence.svg.
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
+    /// Replace or remove files in --out that this command did not write there, or that
+    /// changed since it did (without it such a file is refused, exit 2).
+    #[arg(long)]
+    pub force: bool,
     /// Number of seeds per method (seeds 0, 1, …, N − 1), at least 2.
     #[arg(long, value_name = "N", default_value_t = DEFAULT_SEEDS)]
     pub seeds: usize,
@@ -65,7 +70,14 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let settings = settings(args)?;
     let scenarios = scenarios(args)?;
     // Refuse an unusable or busy output directory before the study, not after.
-    let mut out = OutputSet::begin(&args.out, "compare-tuners")?;
+    let inputs: Vec<_> = args
+        .scenarios
+        .iter()
+        .map(PathBuf::as_path)
+        .zip(&scenarios)
+        .collect();
+    let options = set_options(args.force, &inputs, &[]);
+    let mut out = OutputSet::begin(&args.out, "compare-tuners", &options)?;
     let started = Instant::now();
     let runs = settings.methods.len() * settings.seeds.len();
     let bar = progress_bar(runs as u64, "runs", None);

@@ -14,10 +14,11 @@ use std::path::PathBuf;
 use mecanum_model::Robot;
 use mecanum_sim::Gains;
 
+use super::output_options::set_options;
 use crate::CliError;
 use mecanum::design::GainsFile;
-use mecanum_output::OutputSet;
 use mecanum::scenario::{ControllerSpec, Scenario, ScenarioRunError};
+use mecanum_output::OutputSet;
 
 /// Arguments of `mecanum design`.
 #[derive(Debug, clap::Args)]
@@ -29,6 +30,10 @@ pub struct Args {
     /// The gains file to write (JSON; replaced if it exists).
     #[arg(long, value_name = "GAINS.json")]
     pub out: PathBuf,
+    /// Replace or remove files in --out that this command did not write there, or that
+    /// changed since it did (without it such a file is refused, exit 2).
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// Designs the gains of a scenario's controller, on the scenario's robot.
@@ -62,7 +67,8 @@ pub fn design_gains(scenario: &Scenario) -> Result<Gains, CliError> {
 pub fn run(args: &Args) -> Result<(), CliError> {
     let scenario = Scenario::from_toml_path(&args.scenario)?;
     // Refuse an unusable or busy output location before the design, not after.
-    let (mut files, name) = OutputSet::begin_file(&args.out, "design")?;
+    let options = set_options(args.force, &[(&args.scenario, &scenario)], &[]);
+    let (mut files, name) = OutputSet::begin_file(&args.out, "design", &options)?;
     let gains = design_gains(&scenario)?;
     let text = GainsFile::new(gains, scenario.source(), scenario.name())
         .to_json()

@@ -52,6 +52,23 @@ fn numbers<const N: usize>(option: &str, text: &str, what: &str) -> Result<[f64;
     Ok(out)
 }
 
+/// Refuses values of `--option` whose results overflow (`--twist 1e308,1e308,1e308`): the
+/// numbers are finite, but what they give is not.
+fn finite<'a>(
+    option: &str,
+    text: &str,
+    mut results: impl Iterator<Item = &'a f64>,
+    what: &str,
+) -> Result<(), CliError> {
+    if results.all(|x| x.is_finite()) {
+        return Ok(());
+    }
+    Err(CliError::input(format!(
+        "--{option} {text:?}: the {what} overflow (are not finite) for this robot; expected \
+         values whose {what} are finite numbers"
+    )))
+}
+
 /// The wheel speeds named in one order, `FL = .., FR = .., ...`.
 fn named(names: &[&str; 4], speeds: &Vector4<f64>) -> String {
     names
@@ -134,10 +151,17 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let report = match (&args.twist, &args.wheels) {
         (Some(text), _) => {
             let twist = numbers::<3>("twist", text, "v_x, v_y in m/s and omega in rad/s")?;
+            let speeds = robot.wheel_speeds_from_body(&Vector3::from(twist));
+            finite("twist", text, speeds.iter().chain(&twist), "wheel speeds")?;
             twist_report(&robot, &Vector3::from(twist))
         }
         (None, Some(text)) => {
             let wheels = numbers::<4>("wheels", text, "rad/s, in the order FL, FR, RL, RR")?;
+            let twist = robot.body_velocity_from_wheels(&Vector4::from(wheels));
+            let rigid = robot.wheel_speeds_from_body(&twist);
+            let null = null_direction().dot(&Vector4::from(wheels));
+            let results = twist.iter().chain(&rigid).chain([&null]);
+            finite("wheels", text, results, "twist and null-space component")?;
             wheels_report(&robot, &Vector4::from(wheels))
         }
         (None, None) => {

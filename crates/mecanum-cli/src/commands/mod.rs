@@ -7,6 +7,7 @@ pub mod design;
 pub mod gates;
 pub mod kinematics;
 pub mod lqr;
+pub mod output_options;
 pub mod robustness;
 pub mod simulate;
 pub mod tune;

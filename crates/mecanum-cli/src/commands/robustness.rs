@@ -22,16 +22,17 @@
 //! A malformed scenario or study exits with status 2; nothing is written before every run has
 //! finished, and then the files replace the previous run's set together ([`OutputSet`]).
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+use super::output_options::set_options;
 use crate::CliError;
 use crate::progress::progress_bar;
-use mecanum_output::{MAX_FILE_NAME_BYTES, OutputSet};
 use mecanum::robustness::{
-    Study, run_study, sampled_data_comparison, sampled_data_files, study_files,
+    Study, StudyError, run_study, sampled_data_comparison, sampled_data_files, study_files,
 };
 use mecanum::scenario::Scenario;
+use mecanum_output::{MAX_FILE_NAME_BYTES, OutputSet};
 
 /// Arguments of `mecanum robustness`.
 #[derive(Debug, clap::Args)]
@@ -57,6 +58,10 @@ pub struct Args {
     /// Directory for the output files (created if missing; existing files replaced).
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
+    /// Replace or remove files in --out that this command did not write there, or that
+    /// changed since it did (without it such a file is refused, exit 2).
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// Runs `mecanum robustness`.
@@ -81,8 +86,13 @@ pub fn run(args: &Args) -> Result<(), CliError> {
 
     check_file_names(&study, args)?;
     check_total_runs(&study)?;
+    if args.sampled_data {
+        check_sampled_data_periods(&scenario, &study)?;
+    }
     // Refuse an unusable or busy output directory before the study, not after.
-    let mut out = OutputSet::begin(&args.out, "robustness")?;
+    let study_file: Vec<&Path> = args.study.iter().map(PathBuf::as_path).collect();
+    let options = set_options(args.force, &[(&args.scenario, &scenario)], &study_file);
+    let mut out = OutputSet::begin(&args.out, "robustness", &options)?;
 
     let total = study.total_runs() as u64;
     let bar = progress_bar(total, "runs", None);
@@ -218,4 +228,29 @@ fn check_total_runs(study: &Study) -> Result<(), CliError> {
             study.runs
         ))),
     }
+}
+
+/// Refuses, before the Monte Carlo runs, a `sampled_data.periods` entry the scenario cannot be
+/// sampled at (not a whole multiple of its step), naming the study file's key.
+fn check_sampled_data_periods(scenario: &Scenario, study: &Study) -> Result<(), CliError> {
+    for (i, &period) in study.sampled_data_periods.iter().enumerate() {
+        let settings = mecanum_sim::SimulationSettings {
+            control_period: Some(period),
+            ..*scenario.simulation()
+        };
+        if let Err(e) = scenario.with_simulation(settings) {
+            return Err(StudyError::InvalidValue {
+                file: study.source.clone(),
+                key: format!("sampled_data.periods[{i}]"),
+                value: format!("{period:?}"),
+                expected: format!(
+                    "a sample period {} accepts (a whole multiple of its step {} s): {e}",
+                    scenario.source(),
+                    scenario.simulation().step
+                ),
+            }
+            .into());
+        }
+    }
+    Ok(())
 }

@@ -10,15 +10,16 @@
 
 use std::path::PathBuf;
 
-use mecanum_sim::{Metrics, Recording};
+use mecanum_sim::{Integrator, Metrics, Recording};
 
 use super::gates::Gates;
+use super::output_options::set_options;
 use super::tune::parse_non_negative;
 use crate::CliError;
-use mecanum_output::OutputSet;
 use mecanum::run_plots::run_figures;
 use mecanum::scenario::Scenario;
 use mecanum::scenario::report::{summary_json, write_thinned_log_csv};
+use mecanum_output::OutputSet;
 
 /// Most integration steps `mecanum simulate` logs: 5·10⁶ rows (5000 s at 1 ms) hold about
 /// 1 GB in memory and write a 2 GB CSV (streamed from the log, not built as text). Longer runs are refused before they start, as bad input,
@@ -35,6 +36,10 @@ pub struct Args {
     /// Directory for log.csv and summary.json (created if missing; existing files replaced).
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
+    /// Replace or remove files in --out that this command did not write there, or that
+    /// changed since it did (without it such a file is refused, exit 2).
+    #[arg(long)]
+    pub force: bool,
     /// Fail (exit status 1, after writing the outputs) when the settled tracking error
     /// max(|e_x|, |e_y|) over [settling_time, duration] exceeds X m.
     #[arg(long, value_name = "X", value_parser = parse_non_negative)]
@@ -64,7 +69,8 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let scenario = Scenario::from_toml_path(&args.scenario)?;
     check_log_size(&scenario)?;
     // Refuse an unusable or busy output directory before the run, not after.
-    let mut files = OutputSet::begin(&args.out, "simulate")?;
+    let options = set_options(args.force, &[(&args.scenario, &scenario)], &[]);
+    let mut files = OutputSet::begin(&args.out, "simulate", &options)?;
     let output = scenario.run(Recording::FullLog)?;
     let summary = summary_json(&scenario, &output.metrics)
         .map_err(|e| CliError::runtime(format!("cannot encode summary.json: {e}")))?;
@@ -130,9 +136,14 @@ fn saturation_warnings(scenario: &Scenario, metrics: &Metrics) -> Vec<String> {
         .collect()
 }
 
-/// Refuses runs whose log would exceed [`MAX_LOGGED_STEPS`] rows.
+/// Refuses RK4 runs whose log would exceed [`MAX_LOGGED_STEPS`] rows. A Dormand–Prince run
+/// logs one row per accepted step, at most its `max_steps` (10⁶), whatever its duration: the
+/// RK4 `step` it does not use sets no limit on it.
 fn check_log_size(scenario: &Scenario) -> Result<(), CliError> {
     let sim = &scenario.simulation();
+    if !matches!(sim.integrator, Integrator::Rk4) {
+        return Ok(());
+    }
     // The simulator shortens the last step to end exactly at the duration.
     let steps = (sim.duration / sim.step).ceil();
     if steps > MAX_LOGGED_STEPS {

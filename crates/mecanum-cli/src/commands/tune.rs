@@ -19,15 +19,16 @@ use std::path::PathBuf;
 use clap::builder::RangedU64ValueParser;
 use mecanum_aco::{IterationRecord, Method};
 
+use super::output_options::set_options;
 use crate::CliError;
 use crate::progress::progress_bar;
-use mecanum_output::OutputSet;
 use mecanum::scenario::Scenario;
 use mecanum::tuning::report::{best_json, history_csv};
 use mecanum::tuning::{
     DEFAULT_EFFORT_WEIGHT, DEFAULT_SEED, OBJECTIVE_NAMES, Objective, TuningError, TuningResult,
     TuningSettings, tune,
 };
+use mecanum_output::OutputSet;
 
 /// Arguments of `mecanum tune`.
 #[derive(Debug, clap::Args)]
@@ -39,6 +40,10 @@ pub struct Args {
     /// Directory for best.json and history.csv (created if missing; existing files replaced).
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
+    /// Replace or remove files in --out that this command did not write there, or that
+    /// changed since it did (without it such a file is refused, exit 2).
+    #[arg(long)]
+    pub force: bool,
     /// Optimizer: graph (the paper's ACO on a 0.01 grid), acor (continuous ACO_R) or random.
     #[arg(long, value_name = "METHOD", default_value = "graph", value_parser = parse_method)]
     pub method: Method,
@@ -195,7 +200,14 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         }
     }
     // Refuse an unusable or busy output directory before a search that may take minutes.
-    let mut files = OutputSet::begin(&args.out, "tune")?;
+    let inputs: Vec<_> = args
+        .scenarios
+        .iter()
+        .map(PathBuf::as_path)
+        .zip(&scenarios)
+        .collect();
+    let options = set_options(args.force, &inputs, &[]);
+    let mut files = OutputSet::begin(&args.out, "tune", &options)?;
     let bar = progress_bar(budget as u64, "runs", Some("best"));
     let mut update = |record: &IterationRecord| {
         bar.set_position(record.evaluations as u64);

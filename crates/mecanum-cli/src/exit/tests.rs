@@ -4,8 +4,8 @@
 
 use std::path::Path;
 
-use mecanum_output::OutputSet;
 use mecanum::scenario::Scenario;
+use mecanum_output::{OutputSet, SetOptions};
 use mecanum_sim::Recording;
 
 use super::*;
@@ -48,13 +48,14 @@ fn an_unusable_out_is_bad_input_and_a_busy_one_a_runtime_failure() {
     let dir = tempfile::tempdir().expect("temporary directory");
     let file = dir.path().join("file");
     std::fs::write(&file, "x").expect("file");
-    let error = OutputSet::begin(&file, "test").expect_err("a file");
+    let error = OutputSet::begin(&file, "test", &SetOptions::default()).expect_err("a file");
     assert_eq!(CliError::from(error).exit_code(), BAD_INPUT);
-    let error = OutputSet::begin_file(dir.path(), "test").expect_err("a directory");
+    let error =
+        OutputSet::begin_file(dir.path(), "test", &SetOptions::default()).expect_err("a directory");
     assert_eq!(CliError::from(error).exit_code(), BAD_INPUT);
 
-    let held = OutputSet::begin(dir.path(), "test").expect("free");
-    let error = OutputSet::begin(dir.path(), "test").expect_err("locked");
+    let held = OutputSet::begin(dir.path(), "test", &SetOptions::default()).expect("free");
+    let error = OutputSet::begin(dir.path(), "test", &SetOptions::default()).expect_err("locked");
     assert_eq!(CliError::from(error).exit_code(), RUNTIME_FAILURE);
     drop(held);
 }

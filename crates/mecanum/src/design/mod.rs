@@ -170,7 +170,7 @@ impl GainsFile {
 /// not a valid gains file.
 pub fn read_gains_file(path: &Path) -> Result<Gains, GainsFileError> {
     let name = path.display().to_string();
-    let text = std::fs::read_to_string(path)
+    let text = crate::source_text::read_file(path)
         .map_err(|e| GainsFileError(format!("{name}: cannot read the gains file: {e}")))?;
     read_gains_str(&text, &name)
 }

@@ -87,7 +87,7 @@ pub use sampled::{
 };
 pub use sampled_report::{sampled_data_json, sampled_data_markdown};
 pub use setup::StudySetup;
-pub use statistics::{ConfigurationResult, Envelope};
+pub use statistics::{ConfigurationResult, Envelope, MAX_ENVELOPE_RUNS};
 pub use study::{
     Configuration, DEFAULT_SAMPLED_DATA_PERIODS, DEFAULT_STUDY_TOML, Distribution, MAX_DELAY,
     MAX_RUNS, ParameterSpreads, SimulationOverrides, Study,

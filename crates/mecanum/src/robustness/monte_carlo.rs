@@ -1,20 +1,24 @@
 //! The Monte Carlo study: every (configuration, run) pair is one closed-loop simulation of a
 //! perturbed plant under the nominal controller, wrapped in noise and delay. Runs are
 //! independent and seeded by their place in the study, evaluated in parallel (rayon) and
-//! collected in run order, so the results are identical for any thread count.
+//! collected in run order, so the results are identical for any thread count. Each run keeps
+//! its figures of merit (a [`MonteCarloRun`], 72 bytes); only the first
+//! [`MAX_ENVELOPE_RUNS`] runs of a configuration keep their error over time, so that a study's
+//! memory grows by a few numbers per run.
 
 use mecanum_model::Robot;
 use mecanum_sim::{ActuatorLimits, HybridLqr, Recording, SimulationSettings};
 use rayon::prelude::*;
+use std::sync::{Mutex, OnceLock, PoisonError};
 
 use super::controller::PerturbedController;
 use super::error::{RobustnessError, StudyError};
-use super::outcome::{MonteCarloRun, finished};
+use super::outcome::{Divergence, MonteCarloRun, finished};
 use super::perturb::perturbed_params;
 use super::probe::EnvelopeProbe;
 use super::random::run_stream;
 use super::setup::{StudySetup, sample_period, whole_multiple};
-use super::statistics::ConfigurationResult;
+use super::statistics::{ConfigurationResult, MAX_ENVELOPE_RUNS};
 use super::study::{Configuration, Study};
 use crate::scenario::Scenario;
 
@@ -58,9 +62,6 @@ pub fn run_study(
     // Samples at j·interval for j·interval ≤ duration (the controller is called at t = 0 and
     // then every period; the last call is at or before the end).
     let capacity = (setup.simulation().duration / interval * (1.0 + 1e-9)).floor() as usize + 1;
-    let jobs: Vec<(usize, usize)> = (0..study.configurations.len())
-        .flat_map(|c| (0..study.runs).map(move |r| (c, r)))
-        .collect();
     // One scenario per configuration, its torque limit validated once for all its runs.
     let scenarios = study
         .configurations
@@ -76,28 +77,61 @@ pub fn run_study(
         every,
         capacity,
     };
-    let outcomes: Vec<Result<MonteCarloRun, RobustnessError>> = jobs
-        .par_iter()
-        .map(|&(c, r)| {
-            let outcome = context.run(c, r);
+    let kept = study.runs.min(MAX_ENVELOPE_RUNS);
+    let envelopes: Vec<OnceLock<Vec<f64>>> = (0..study.configurations.len() * kept)
+        .map(|_| OnceLock::new())
+        .collect();
+    // The first failure in run order, whatever the thread count; a failed run's place in
+    // `outcomes` holds a placeholder that is never read.
+    let failure: Mutex<Option<(usize, RobustnessError)>> = Mutex::new(None);
+    let mut outcomes: Vec<MonteCarloRun> = Vec::new();
+    (0..study.total_runs())
+        .into_par_iter()
+        .map(|job| {
+            let (c, r) = (job / study.runs, job % study.runs);
+            let outcome = match context.run(c, r, r < kept) {
+                Ok((outcome, envelope)) => {
+                    if r < kept {
+                        let _ = envelopes[c * kept + r].set(envelope);
+                    }
+                    outcome
+                }
+                Err(error) => {
+                    let mut first = failure.lock().unwrap_or_else(PoisonError::into_inner);
+                    if first.as_ref().is_none_or(|(at, _)| job < *at) {
+                        *first = Some((job, error));
+                    }
+                    MonteCarloRun::Diverged(Divergence {
+                        time: f64::NAN,
+                        quantity: "",
+                    })
+                }
+            };
             progress();
             outcome
         })
-        .collect();
-    let mut outcomes = outcomes.into_iter();
-    let mut configurations = Vec::with_capacity(study.configurations.len());
-    for configuration in &study.configurations {
-        let runs: Vec<MonteCarloRun> = outcomes
-            .by_ref()
-            .take(study.runs)
-            .collect::<Result<_, _>>()?;
-        configurations.push(ConfigurationResult::new(
-            configuration.clone(),
-            &runs,
-            study.error_bound,
-            capacity,
-        ));
+        .collect_into_vec(&mut outcomes);
+    if let Some((_, error)) = failure.into_inner().unwrap_or_else(PoisonError::into_inner) {
+        return Err(error);
     }
+    let envelopes: Vec<Vec<f64>> = envelopes
+        .into_iter()
+        .map(|e| e.into_inner().unwrap_or_default())
+        .collect();
+    let configurations = study
+        .configurations
+        .iter()
+        .enumerate()
+        .map(|(c, configuration)| {
+            ConfigurationResult::new(
+                configuration.clone(),
+                &outcomes[c * study.runs..(c + 1) * study.runs],
+                &envelopes[c * kept..(c + 1) * kept],
+                study.error_bound,
+                capacity,
+            )
+        })
+        .collect();
     Ok(StudyResult {
         study: study.clone(),
         scenario: scenario.name().to_owned(),
@@ -119,8 +153,14 @@ struct RunContext<'a> {
 }
 
 impl RunContext<'_> {
-    /// Run `run` of configuration `index`.
-    fn run(&self, index: usize, run: usize) -> Result<MonteCarloRun, RobustnessError> {
+    /// Run `run` of configuration `index`: how it ended and, if `envelope`, its error on the
+    /// envelope grid (empty otherwise).
+    fn run(
+        &self,
+        index: usize,
+        run: usize,
+        envelope: bool,
+    ) -> Result<(MonteCarloRun, Vec<f64>), RobustnessError> {
         let configuration: &Configuration = &self.study.configurations[index];
         // Indices fit: at most MAX_RUNS runs, and a study file cannot hold 2³² tables.
         let mut rng = run_stream(
@@ -154,20 +194,14 @@ impl RunContext<'_> {
             value: e.delay.to_string(),
             expected: e.to_string(),
         })?;
-        let mut probe = EnvelopeProbe::new(perturbed, self.every, self.capacity);
+        // The same controller either way (the probe only records): the same run, bit for bit.
+        let capacity = if envelope { self.capacity } else { 0 };
+        let mut probe = EnvelopeProbe::new(perturbed, self.every, capacity);
         let result = scenario.simulate(&plant, &mut probe, Recording::MetricsOnly);
         let envelope = probe.into_samples();
         match finished(result) {
-            Ok(Ok(metrics)) => Ok(MonteCarloRun {
-                completed: Some(metrics),
-                divergence: None,
-                envelope,
-            }),
-            Ok(Err(divergence)) => Ok(MonteCarloRun {
-                completed: None,
-                divergence: Some(divergence),
-                envelope,
-            }),
+            Ok(Ok(metrics)) => Ok((MonteCarloRun::Completed(metrics), envelope)),
+            Ok(Err(divergence)) => Ok((MonteCarloRun::Diverged(divergence), envelope)),
             Err(e) => Err(RobustnessError::Simulation {
                 context: format!("configuration `{}`, run {run}", configuration.name),
                 error: e.error,

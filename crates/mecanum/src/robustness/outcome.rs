@@ -14,15 +14,32 @@ pub struct Divergence {
     pub quantity: &'static str,
 }
 
-/// The figures of merit of one Monte Carlo run.
-#[derive(Debug, Clone, PartialEq)]
-pub struct MonteCarloRun {
+/// How one Monte Carlo run ended: its figures of merit, or where and why it diverged. A few
+/// numbers (72 bytes), kept for every run of a study so that its percentiles are exact.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum MonteCarloRun {
+    /// The run completed.
+    Completed(RunMetrics),
+    /// The run diverged.
+    Diverged(Divergence),
+}
+
+impl MonteCarloRun {
     /// The metrics of a completed run (`None` if it diverged).
-    pub completed: Option<RunMetrics>,
+    pub fn completed(&self) -> Option<&RunMetrics> {
+        match self {
+            Self::Completed(metrics) => Some(metrics),
+            Self::Diverged(_) => None,
+        }
+    }
+
     /// Why it stopped early, if it did.
-    pub divergence: Option<Divergence>,
-    /// |(e_x, e_y)| (m) on the envelope grid, up to the divergence if any.
-    pub envelope: Vec<f64>,
+    pub fn divergence(&self) -> Option<Divergence> {
+        match self {
+            Self::Completed(_) => None,
+            Self::Diverged(divergence) => Some(*divergence),
+        }
+    }
 }
 
 /// The metrics of a completed run (see `mecanum_sim::Metrics`).

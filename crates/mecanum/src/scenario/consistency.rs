@@ -40,6 +40,27 @@ pub(crate) fn check_initial_state(
 ) -> Result<(), ScenarioError> {
     use mecanum_sim::divergence::{MAX_POSITION_ERROR, MAX_SPEED};
     let error = (desired_pose.xy() - initial.q.xy()).amax();
+    // A start near the origin and a path far from it: the path's parameters are at fault
+    // (`trajectory.center = 1e308`), not the start.
+    if !(error <= MAX_POSITION_ERROR)
+        && initial.q.xy().amax() <= MAX_POSITION_ERROR
+        && !(desired_pose.xy().amax() <= MAX_POSITION_ERROR)
+    {
+        return Err(check.invalid(
+            "trajectory",
+            format!(
+                "a desired position at t = 0 of ({}, {})",
+                check::toml_number(desired_pose[0]),
+                check::toml_number(desired_pose[1])
+            ),
+            format!(
+                "a path that starts within {MAX_POSITION_ERROR:e} m of initial.pose ({}, {}) \
+                 (the simulator stops a run whose position error exceeds that)",
+                check::toml_number(initial.q[0]),
+                check::toml_number(initial.q[1])
+            ),
+        ));
+    }
     if !(initial.q.iter().all(|v| v.is_finite()) && error <= MAX_POSITION_ERROR) {
         return Err(check.invalid(
             "initial.pose",

@@ -313,7 +313,7 @@ impl<'a> CsvFile<'a> {
         what: &str,
     ) -> Result<Self, ScenarioError> {
         let path = base_dir.join(file);
-        let text = std::fs::read_to_string(&path).map_err(|e| ScenarioError::Waypoints {
+        let text = crate::source_text::read_file(&path).map_err(|e| ScenarioError::Waypoints {
             file: check.file.to_owned(),
             csv: path.display().to_string(),
             message: format!("cannot read the {what} file: {e}"),
