@@ -74,8 +74,7 @@ pub use figures::{BoxPlotMetric, FigureError, box_plot_svg, envelope_svg};
 pub use monte_carlo::{StudyResult, run_study};
 pub use outcome::{Divergence, MonteCarloRun, RunMetrics};
 pub use outputs::{
-    OutputError, OutputFile, SampledDataComparison, sampled_data_comparison, sampled_data_files,
-    study_files,
+    RenderError, SampledDataComparison, sampled_data_comparison, sampled_data_files, study_files,
 };
 pub use perturb::perturbed_params;
 pub use probe::EnvelopeProbe;
@@ -88,7 +87,7 @@ pub use sampled::{
 };
 pub use sampled_report::{sampled_data_json, sampled_data_markdown};
 pub use setup::StudySetup;
-pub use statistics::{ConfigurationResult, Envelope};
+pub use statistics::{ConfigurationResult, Envelope, MAX_ENVELOPE_RUNS};
 pub use study::{
     Configuration, DEFAULT_SAMPLED_DATA_PERIODS, DEFAULT_STUDY_TOML, Distribution, MAX_DELAY,
     MAX_RUNS, ParameterSpreads, SimulationOverrides, Study,
