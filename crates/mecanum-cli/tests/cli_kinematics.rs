@@ -108,3 +108,26 @@ fn bad_numbers_and_missing_input_exit_with_status_2() {
     assert_eq!(output.status.code(), Some(2), "{stderr}");
     assert!(stderr.contains("missing.toml"), "{stderr}");
 }
+
+/// `--center X,Y`: turning at 1 rad/s about the front-left wheel's contact point (a, b) =
+/// (0.2, 0.15) of the paper's robot leaves that wheel still (WPILib's
+/// testOffCenterRotationInverseKinematics on this robot): ν of C = (b, −a, 1) = (0.15, −0.2, 1),
+/// φ̇ = J ν = (0, 6, −8, 14) rad/s. `--center` without `--twist` is a usage error (status 2).
+#[test]
+fn twist_about_a_centre_of_rotation() {
+    let text = stdout(&kinematics(&["--twist", "0,0,1", "--center", "0.2,0.15"]));
+    let paper = "wheel speeds (rad/s), paper order";
+    for (name, expected) in [("FL", 0.0), ("FR", 6.0), ("RL", -8.0), ("RR", 14.0)] {
+        let got = value(&text, paper, name);
+        assert!((got - expected).abs() < 1e-12, "{name}: {got} in {text}");
+    }
+    let centre = "centre of rotation (body)";
+    assert!((value(&text, centre, "v_x") - 0.15).abs() < 1e-15, "{text}");
+    assert!((value(&text, centre, "v_y") + 0.2).abs() < 1e-15, "{text}");
+    for args in [
+        &["--wheels", "1,2,3,4", "--center", "0,0"][..],
+        &["--twist", "0,0,1", "--center", "0.2"][..],
+    ] {
+        assert_eq!(kinematics(args).status.code(), Some(2), "{args:?}");
+    }
+}

@@ -1,5 +1,6 @@
-//! `mecanum kinematics (--twist VX,VY,WZ | --wheels W1,W2,W3,W4) [SCENARIO.toml]`: the wheel
-//! speeds of a body twist (equation 2, φ̇ = J ν), named in the paper's order and in ROS 2's,
+//! `mecanum kinematics (--twist VX,VY,WZ [--center X,Y] | --wheels W1,W2,W3,W4) [SCENARIO.toml]`:
+//! the wheel speeds of a body twist (equation 2, φ̇ = J ν; with `--center`, the twist is about
+//! that body point, WPILib's centre of rotation), named in the paper's order and in ROS 2's,
 //! or the twist of four wheel speeds (equation 5, ν = J⁺ φ̇) with the null-space component
 //! n · φ̇ that no rigid motion explains (a wheel wired backwards, or a front and a rear wheel
 //! swapped, shows up there). The robot is the scenario's, or the paper's without one.
@@ -7,8 +8,8 @@
 use std::path::PathBuf;
 
 use mecanum_model::ros2::{ROS2_WHEEL_ORDER, to_ros2_wheel_order};
-use mecanum_model::{Robot, null_direction};
-use nalgebra::{Vector3, Vector4};
+use mecanum_model::{Robot, body_velocity_about, null_direction};
+use nalgebra::{Vector2, Vector3, Vector4};
 
 use crate::CliError;
 use mecanum::design::{PAPER_WHEEL_ORDER, ROS2_WHEEL_ORDER_NAMES};
@@ -24,6 +25,15 @@ pub struct Args {
     /// Wheel speeds in the paper's order FL,FR,RL,RR (rad/s) → the body twist.
     #[arg(long, value_name = "W1,W2,W3,W4", allow_hyphen_values = true)]
     pub wheels: Option<String>,
+    /// With `--twist`: the centre of rotation x,y (body frame, m, relative to the centre C of
+    /// the wheel rectangle): the twist is that point's velocity and the turn rate about it.
+    #[arg(
+        long,
+        value_name = "X,Y",
+        allow_hyphen_values = true,
+        requires = "twist"
+    )]
+    pub center: Option<String>,
     /// A scenario file whose `[robot]` to use (default: the paper's robot); `-` reads it from
     /// standard input.
     #[arg(value_name = "SCENARIO.toml")]
@@ -62,12 +72,24 @@ fn named(names: &[&str; 4], speeds: &Vector4<f64>) -> String {
         .join(", ")
 }
 
-/// The report for a twist: the wheel speeds in both orders.
-pub fn twist_report(robot: &Robot, twist: &Vector3<f64>) -> String {
-    let speeds = robot.wheel_speeds_from_body(twist);
+/// The report for a twist about the body point `center` (zero: about C): the twist of C when
+/// `center` is not C, and the wheel speeds in both orders.
+pub fn twist_report(robot: &Robot, twist: &Vector3<f64>, center: &Vector2<f64>) -> String {
+    let speeds = robot.wheel_speeds_about(twist, center);
     let ros2 = to_ros2_wheel_order(&speeds);
+    let about = if *center == Vector2::zeros() {
+        String::new()
+    } else {
+        let at_c = body_velocity_about(twist, center);
+        format!(
+            "centre of rotation (body): x = {} m, y = {} m; twist of C: v_x = {} m/s, \
+             v_y = {} m/s, omega = {} rad/s\n",
+            center.x, center.y, at_c.x, at_c.y, at_c.z
+        )
+    };
     format!(
         "twist (body): v_x = {} m/s, v_y = {} m/s, omega = {} rad/s\n\
+         {about}\
          wheel speeds (rad/s), paper order (FL, FR, RL, RR): {}\n\
          wheel speeds (rad/s), ROS 2 order (FL, FR, RR, RL): {}\n\
          ROS 2 index i is paper index {:?}[i]\n",
@@ -134,7 +156,11 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let report = match (&args.twist, &args.wheels) {
         (Some(text), _) => {
             let twist = numbers::<3>("twist", text, "v_x, v_y in m/s and omega in rad/s")?;
-            twist_report(&robot, &Vector3::from(twist))
+            let center = match &args.center {
+                Some(text) => numbers::<2>("center", text, "x, y in m, body frame")?,
+                None => [0.0, 0.0],
+            };
+            twist_report(&robot, &Vector3::from(twist), &Vector2::from(center))
         }
         (None, Some(text)) => {
             let wheels = numbers::<4>("wheels", text, "rad/s, in the order FL, FR, RL, RR")?;
