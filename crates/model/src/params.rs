@@ -146,8 +146,10 @@ pub struct RobotParams {
     ///   of 2.78 (the step could be about 280 times longer, or ε 280 times smaller). Robots
     ///   with much lighter wheels (small I_w / r²) are stiffer: check with that method.
     pub friction_smoothing: f64,
-    /// Which dynamic model to use (scenario key `model`): [`ModelVariant::Nonholonomic`] by
+    /// Which dynamic model to use (key `model`, in scenario and gains files alike; serde also
+    /// reads `variant`, the key of earlier gains files): [`ModelVariant::Nonholonomic`] by
     /// default.
+    #[cfg_attr(feature = "serde", serde(rename = "model", alias = "variant"))]
     pub variant: ModelVariant,
 }
 

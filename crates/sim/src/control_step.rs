@@ -4,10 +4,14 @@
 //! mecanum-sim --no-default-features`); [`HybridLqr`](crate::HybridLqr) and
 //! [`FixedGainLqr`](crate::FixedGainLqr) both call it, so their torques are the same bits.
 //!
-//! Its feedback part, [`FeedbackStep`], is generic over the float type: `f64` (what the
-//! simulator and the design use) or `f32`, for a microcontroller whose FPU has single
-//! precision only ([`FeedbackStep::to_f32`] converts the gains once). The feed-forward needs the
-//! design model's inverse dynamics, which are `f64`, so it stays in [`ControlStep`].
+//! Its feedback part, [`FeedbackStep`] (both loops and the wheel-speed limit between them), is
+//! generic over the float type: `f64` (what the simulator and the design use) or `f32`, for a
+//! microcontroller whose FPU has single precision only ([`ControlStep::to_f32`] converts the
+//! gains and the limit once). The feed-forward needs the design model's inverse dynamics, which
+//! are `f64`, so it stays in [`ControlStep`]: `to_f32` refuses a step with the feed-forward on
+//! ([`FeedforwardNeedsF64`]) rather than drop it.
+
+use core::fmt;
 
 use mecanum_model::Robot;
 use nalgebra::{Matrix4, RealField, Vector3, Vector4};
@@ -17,8 +21,9 @@ use crate::desaturate::WheelSpeedLimit;
 
 /// The feedback part of the hybrid control step (equation 28 inside the kinematic outer loop)
 /// in the float type `T` (`f64` by default, or `f32`): J (wheel speeds from body velocity, by
-/// its two distinct entries 1/r and (a + b)/r), K, V and K_p. In `f64` it is the feedback of [`ControlStep`] bit for bit (which calls
-/// its two loops, with the wheel-speed limit, if one is set, between them).
+/// its two distinct entries 1/r and (a + b)/r), K, V, K_p and the wheel-speed limit of the
+/// outer loop's command, if any. In `f64` it is the feedback of [`ControlStep`] bit for bit;
+/// in `f32` it is the whole step of gains without feed-forward ([`ControlStep::to_f32`]).
 ///
 /// ```
 /// use mecanum_model::Robot;
@@ -26,7 +31,7 @@ use crate::desaturate::WheelSpeedLimit;
 /// use nalgebra::{Matrix4, Vector3, Vector4};
 ///
 /// let step = ControlStep::new(Robot::paper(), Matrix4::identity(), Matrix4::identity(), Vector3::repeat(5.0), false);
-/// let single = step.feedback().to_f32();
+/// let single = step.to_f32().expect("no feed-forward");
 /// let q = Vector3::new(1.0_f32, 0.0, 1.0);
 /// let (pose_d, velocity_d) = (Vector3::new(1.01_f32, 0.0, 1.0), Vector3::zeros());
 /// let tau = single.torques(&q, q.z.sin_cos(), &Vector4::zeros(), (&pose_d, &velocity_d));
@@ -39,26 +44,48 @@ pub struct FeedbackStep<T: RealField + Copy = f64> {
     kinematic_gain: Vector3<T>,
     k: Matrix4<T>,
     v: Matrix4<T>,
+    wheel_speed_limit: Option<WheelSpeedLimit<T>>,
 }
 
 impl FeedbackStep {
-    /// The same step in `f32`, each gain rounded once to the nearest `f32`.
-    pub fn to_f32(&self) -> FeedbackStep<f32> {
+    /// The same feedback in `f32`, each gain (and the limit) rounded once to the nearest `f32`.
+    fn to_f32(&self) -> FeedbackStep<f32> {
         let single = |x: f64| x as f32;
         FeedbackStep {
             wheel_factors: (single(self.wheel_factors.0), single(self.wheel_factors.1)),
             kinematic_gain: self.kinematic_gain.map(single),
             k: self.k.map(single),
             v: self.v.map(single),
+            wheel_speed_limit: self.wheel_speed_limit.map(|limit| limit.to_f32()),
         }
     }
 }
+
+/// Why a [`ControlStep`] has no `f32` form: its gains have the dynamic-model feed-forward on,
+/// which is the design model's inverse dynamics in `f64`. Run the `f64` step (most
+/// single-precision FPUs emulate `f64` in software, slower but exact), or design the gains
+/// without the feed-forward (`feedforward = false`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct FeedforwardNeedsF64;
+
+impl fmt::Display for FeedforwardNeedsF64 {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(
+            "the gains have the feed-forward on, and the feed-forward (the design model's \
+             inverse dynamics) runs in f64 only: run the f64 control step, or design the gains \
+             with feedforward = false",
+        )
+    }
+}
+
+impl core::error::Error for FeedforwardNeedsF64 {}
 
 impl<T: RealField + Copy> FeedbackStep<T> {
     /// Four wheel torques (N m, wheel order FL, FR, RL, RR) from the measured pose `q`,
     /// (sin θ, cos θ) of the measured heading, the measured wheel speeds (rad/s) and the
     /// reference pose and velocity: e = q_d − q (θ wrapped), q̇_cmd = q̇_d + K_p e,
-    /// φ̇_ref = J R(θ) q̇_cmd, τ = V φ̇_ref − K φ̇. No allocation.
+    /// φ̇_ref = J R(θ) q̇_cmd (desaturated by the wheel-speed limit, if one is set),
+    /// τ = V φ̇_ref − K φ̇. No allocation.
     #[inline]
     pub fn torques(
         &self,
@@ -67,8 +94,36 @@ impl<T: RealField + Copy> FeedbackStep<T> {
         wheel_speeds: &Vector4<T>,
         reference: (&Vector3<T>, &Vector3<T>),
     ) -> Vector4<T> {
-        let wheel_speed_ref = self.wheel_speed_reference(q, heading, reference);
+        let wheel_speed_ref = self.limited_wheel_speed_reference(q, heading, reference);
         self.inner_loop(&wheel_speed_ref, wheel_speeds)
+    }
+
+    /// The limit of the wheel-speed command, if any.
+    pub fn wheel_speed_limit(&self) -> Option<WheelSpeedLimit<T>> {
+        self.wheel_speed_limit
+    }
+
+    /// Limits the outer loop's wheel-speed command to the motors' largest speed (`None`:
+    /// unlimited); see [`ControlStep::set_wheel_speed_limit`].
+    pub fn set_wheel_speed_limit(&mut self, limit: Option<WheelSpeedLimit<T>>) {
+        self.wheel_speed_limit = limit;
+    }
+
+    /// [`wheel_speed_reference`](Self::wheel_speed_reference) within the wheel-speed limit,
+    /// if one is set: the command the inner loop tracks.
+    #[inline]
+    pub fn limited_wheel_speed_reference(
+        &self,
+        q: &Vector3<T>,
+        heading: (T, T),
+        reference: (&Vector3<T>, &Vector3<T>),
+    ) -> Vector4<T> {
+        let wheel_speed_ref = self.wheel_speed_reference(q, heading, reference);
+        match &self.wheel_speed_limit {
+            // The motors cannot follow a faster command: track the one they can.
+            Some(limit) => limit.apply(&wheel_speed_ref),
+            None => wheel_speed_ref,
+        }
     }
 
     /// The outer (kinematic) loop alone: the wheel-speed command φ̇_ref = J R(θ) (q̇_d + K_p e),
@@ -132,7 +187,6 @@ pub struct ControlStep {
     model: Robot,
     feedback: FeedbackStep,
     feedforward: bool,
-    wheel_speed_limit: Option<WheelSpeedLimit>,
 }
 
 impl ControlStep {
@@ -151,19 +205,41 @@ impl ControlStep {
             kinematic_gain,
             k,
             v,
+            wheel_speed_limit: None,
         };
         Self {
             model,
             feedback,
             feedforward,
-            wheel_speed_limit: None,
         }
     }
 
-    /// The feedback part (everything but the feed-forward), to run it in `f32` with
-    /// [`FeedbackStep::to_f32`].
+    /// The feedback part (everything but the feed-forward).
     pub fn feedback(&self) -> &FeedbackStep {
         &self.feedback
+    }
+
+    /// The whole step in `f32`, for an FPU with single precision only: each gain, the
+    /// kinematic factors and the wheel-speed limit rounded once to the nearest `f32`.
+    ///
+    /// # Errors
+    /// [`FeedforwardNeedsF64`] when the feed-forward is on: it is the design model's inverse
+    /// dynamics, in `f64` only, and leaving it out would change the controller (a run that
+    /// relies on it tracks worse), so it is refused rather than dropped.
+    ///
+    /// ```
+    /// use mecanum_model::Robot;
+    /// use mecanum_sim::{ControlStep, FeedforwardNeedsF64};
+    /// use nalgebra::{Matrix4, Vector3};
+    /// let with_ff = ControlStep::new(Robot::paper(), Matrix4::identity(), Matrix4::identity(), Vector3::repeat(5.0), true);
+    /// assert_eq!(with_ff.to_f32().unwrap_err(), FeedforwardNeedsF64);
+    /// ```
+    pub fn to_f32(&self) -> Result<FeedbackStep<f32>, FeedforwardNeedsF64> {
+        if self.feedforward {
+            Err(FeedforwardNeedsF64)
+        } else {
+            Ok(self.feedback.to_f32())
+        }
     }
 
     /// Limits the kinematic loop's wheel-speed command φ̇_ref to the motors' largest speed
@@ -171,12 +247,12 @@ impl ControlStep {
     /// choice: it is not part of the stored gains. The feed-forward, when on, still follows
     /// the unlimited reference; the actuators' speed wall keeps it from driving a wheel on.
     pub fn set_wheel_speed_limit(&mut self, limit: Option<WheelSpeedLimit>) {
-        self.wheel_speed_limit = limit;
+        self.feedback.set_wheel_speed_limit(limit);
     }
 
     /// The limit of the wheel-speed command, if any.
     pub fn wheel_speed_limit(&self) -> Option<WheelSpeedLimit> {
-        self.wheel_speed_limit
+        self.feedback.wheel_speed_limit()
     }
 
     /// The design model.
@@ -219,13 +295,9 @@ impl ControlStep {
         wheel_speeds: &Vector4<f64>,
         (pose_d, velocity_d, acceleration_d): (&Vector3<f64>, &Vector3<f64>, &Vector3<f64>),
     ) -> Vector4<f64> {
-        let mut wheel_speed_ref =
+        let wheel_speed_ref =
             self.feedback
-                .wheel_speed_reference(q, heading, (pose_d, velocity_d));
-        if let Some(limit) = &self.wheel_speed_limit {
-            // The motors cannot follow a faster command: track the one they can.
-            wheel_speed_ref = limit.apply(&wheel_speed_ref);
-        }
+                .limited_wheel_speed_reference(q, heading, (pose_d, velocity_d));
         let mut tau = self.feedback.inner_loop(&wheel_speed_ref, wheel_speeds);
         if self.feedforward {
             let q_ddot_cmd = acceleration_d
@@ -325,7 +397,7 @@ mod tests {
             let double = step
                 .feedback()
                 .torques(&q, heading, &phi_dot, (&pose_d, &velocity_d));
-            let single = step.feedback().to_f32();
+            let single = step.to_f32().expect("no feed-forward");
             let to32 = |v: &Vector3<f64>| v.map(|x| x as f32);
             let q32 = to32(&q);
             let tau32 = single.torques(

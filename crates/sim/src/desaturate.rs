@@ -1,8 +1,9 @@
 //! Bringing four per-wheel values within their bounds, either wheel by wheel or by one common
 //! factor that keeps their ratio; and the wheel-speed limit of the kinematic loop that uses it.
-//! Plain arithmetic on fixed-size values, so it builds `no_std` with the control step.
+//! Plain arithmetic on fixed-size values, generic over the float type (`f64`, or `f32` for the
+//! single-precision control step), so it builds `no_std` with the control step.
 
-use nalgebra::Vector4;
+use nalgebra::{RealField, Vector4};
 
 /// How per-wheel values (wheel-speed commands, torques) beyond their bounds are desaturated.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -30,21 +31,40 @@ impl Desaturate {
 
     /// `values` brought within [−bounds_i, bounds_i] as this mode says (with `Scale`, then
     /// clipped, which only absorbs the rounding of the product); values within every bound are
-    /// returned unchanged. Bounds must be ≥ 0.
+    /// returned unchanged. Bounds must be ≥ 0. In any float type `T` (`f64` or `f32`), the
+    /// same operations.
     #[inline]
-    pub fn apply(self, values: &Vector4<f64>, bounds: &Vector4<f64>) -> Vector4<f64> {
-        let clip = |v: Vector4<f64>| Vector4::from_fn(|i, _| v[i].clamp(-bounds[i], bounds[i]));
+    pub fn apply<T: RealField + Copy>(
+        self,
+        values: &Vector4<T>,
+        bounds: &Vector4<T>,
+    ) -> Vector4<T> {
+        // `f64::clamp`'s order of comparisons (a NaN stays NaN), for any `T`.
+        let clamp = |v: T, bound: T| {
+            if v < -bound {
+                -bound
+            } else if v > bound {
+                bound
+            } else {
+                v
+            }
+        };
+        let clip = |v: Vector4<T>| Vector4::from_fn(|i, _| clamp(v[i], bounds[i]));
         match self {
             Desaturate::Clamp => clip(*values),
             Desaturate::Scale => {
-                let mut s = 1.0f64;
+                let mut s = T::one();
                 for i in 0..4 {
                     let magnitude = values[i].abs();
                     if magnitude > bounds[i] {
                         s = s.min(bounds[i] / magnitude);
                     }
                 }
-                if s == 1.0 { *values } else { clip(*values * s) }
+                if s == T::one() {
+                    *values
+                } else {
+                    clip(*values * s)
+                }
             }
         }
     }
@@ -54,6 +74,8 @@ impl Desaturate {
 /// wheel-speed command φ̇_ref = J R(θ) q̇_cmd is brought within ±`max_speed` before the inner
 /// loop tracks it (with [`Desaturate::Scale`] all four by one factor, so the commanded
 /// direction of travel is kept; with [`Desaturate::Clamp`] each wheel clipped, which bends it).
+/// In the float type `T`: `f64` by default, `f32` for the single-precision control step
+/// ([`WheelSpeedLimit::to_f32`]).
 ///
 /// ```
 /// use mecanum_sim::{Desaturate, WheelSpeedLimit};
@@ -65,19 +87,30 @@ impl Desaturate {
 /// assert_eq!(clamp.apply(&command), Vector4::new(20.0, 26.0, 26.0, 20.0));
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct WheelSpeedLimit {
+pub struct WheelSpeedLimit<T: RealField + Copy = f64> {
     /// Largest wheel speed magnitude, rad/s (finite, > 0).
-    pub max_speed: f64,
+    pub max_speed: T,
     /// How a command beyond it is brought within it.
     pub desaturate: Desaturate,
 }
 
-impl WheelSpeedLimit {
+impl<T: RealField + Copy> WheelSpeedLimit<T> {
     /// The wheel-speed command `speeds` (rad/s) within ±`max_speed`.
     #[inline]
-    pub fn apply(&self, speeds: &Vector4<f64>) -> Vector4<f64> {
+    pub fn apply(&self, speeds: &Vector4<T>) -> Vector4<T> {
         self.desaturate
             .apply(speeds, &Vector4::repeat(self.max_speed))
+    }
+}
+
+impl WheelSpeedLimit {
+    /// The same limit in `f32` (the speed rounded to the nearest `f32`), for the
+    /// single-precision control step.
+    pub fn to_f32(&self) -> WheelSpeedLimit<f32> {
+        WheelSpeedLimit {
+            max_speed: self.max_speed as f32,
+            desaturate: self.desaturate,
+        }
     }
 }
 
@@ -102,5 +135,26 @@ mod tests {
         // A zero bound on a non-zero value stops all four under Scale.
         let stop = Desaturate::Scale.apply(&values, &Vector4::new(1.0, 1.0, 1.0, 0.0));
         assert_eq!(stop, Vector4::zeros());
+    }
+
+    /// In f32 the same operations: on values whose products are exact in both types (powers
+    /// of two), the same numbers; the f32 limit of an f64 limit is its rounding.
+    #[test]
+    fn f32_limit_is_the_same_arithmetic() {
+        let command = Vector4::new(20.0, 64.0, -64.0, 16.0);
+        for desaturate in [Desaturate::Scale, Desaturate::Clamp] {
+            let limit = WheelSpeedLimit {
+                max_speed: 32.0,
+                desaturate,
+            };
+            let double = limit.apply(&command);
+            let single = limit.to_f32().apply(&command.map(|x| x as f32));
+            assert_eq!(single.map(f64::from), double);
+        }
+        let limit = WheelSpeedLimit {
+            max_speed: 0.1,
+            desaturate: Desaturate::Scale,
+        };
+        assert_eq!(limit.to_f32().max_speed, 0.1_f32);
     }
 }

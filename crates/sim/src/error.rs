@@ -14,6 +14,7 @@ pub enum SimError {
         expected: &'static str,
     },
     /// The LQR design (Riccati equation, steady-state gain, discretization) failed.
+    #[cfg(feature = "design")]
     #[error("LQR design failed: {0}")]
     Design(#[from] mecanum_lqr::LqrError),
     /// The robot model rejected its parameters.

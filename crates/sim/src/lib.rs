@@ -62,6 +62,8 @@ pub mod divergence;
 mod dopri;
 #[cfg(feature = "std")]
 mod error;
+#[cfg(feature = "gains-file")]
+pub mod gains_file;
 #[cfg(feature = "std")]
 mod metrics;
 #[cfg(feature = "std")]
@@ -78,12 +80,11 @@ mod time_grid;
 #[cfg(feature = "std")]
 pub use actuator::{ActuatorLimits, TorqueSpeedLine};
 pub use angle::{pose_error, wrap_angle};
-pub use control_step::{ControlStep, FeedbackStep};
+pub use control_step::{ControlStep, FeedbackStep, FeedforwardNeedsF64};
 #[cfg(feature = "std")]
-pub use controller::{
-    Controller, FixedGainLqr, Gains, HybridLqr, HybridLqrSettings, LqrDesign, OpenLoop,
-    wheel_space_design_model,
-};
+pub use controller::{Controller, FixedGainLqr, Gains, OpenLoop};
+#[cfg(feature = "design")]
+pub use controller::{HybridLqr, HybridLqrSettings, LqrDesign, wheel_space_design_model};
 pub use desaturate::{Desaturate, WheelSpeedLimit};
 #[cfg(feature = "std")]
 pub use dopri::{Dopri5Step, IntegrationStats, OdeVector, dopri5_integrate, dopri5_step};

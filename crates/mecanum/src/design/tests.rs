@@ -10,6 +10,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use super::*;
+use serde_json::{Map, Value};
 
 fn text_of(gains: Gains) -> String {
     GainsFile::new(gains, "dir/s.toml", "s").to_json().unwrap()
@@ -115,7 +116,7 @@ fn file_has_the_metadata() {
         serde_json::json!(["FL", "FR", "RR", "RL"])
     );
     assert_eq!(value["sample_period"], Value::Null);
-    assert_eq!(value["design_model"]["variant"], "nonholonomic");
+    assert_eq!(value["design_model"]["model"], "nonholonomic");
     assert_eq!(value["units"]["k"], "N m s/rad");
     assert!(
         value["generator"]
@@ -136,7 +137,7 @@ fn bad_files_name_the_file_and_the_key() {
         (edited(gains, "k", None), &["gains.json", "missing key `k`"]),
         (
             edited(gains, "k", Some(serde_json::json!([[1.0, 2.0]]))),
-            &["gains.json", "key `k`", "4 x 4"],
+            &["gains.json", "key `k[0]`", "4 x 4", "length 4"],
         ),
         (
             edited(gains, "v", Some(serde_json::json!("x"))),
@@ -201,5 +202,67 @@ fn bad_files_name_the_file_and_the_key() {
     assert!(
         message.contains("key `design_model`") && message.contains("gravity"),
         "{message}"
+    );
+}
+
+/// The design model's variant is the key `model` (as in a scenario's `[robot]`); a file
+/// written when it was `variant` reads the same; both at once is refused, naming the key.
+#[test]
+fn model_key_and_the_earlier_variant_key() {
+    let gains = Gains::design(
+        &Robot::new(RobotParams {
+            variant: ModelVariant::PaperLagrangian,
+            ..RobotParams::paper()
+        })
+        .unwrap(),
+        &HybridLqrSettings::paper(),
+    )
+    .unwrap();
+    let text = text_of(gains);
+    assert!(text.contains("\"model\": \"paper-lagrangian\""), "{text}");
+    assert!(!text.contains("\"variant\""), "{text}");
+    let earlier = text.replace("\"model\":", "\"variant\":");
+    assert_eq!(read_gains_str(&earlier, "old.json").unwrap(), gains);
+    let both = text.replace(
+        "\"model\": \"paper-lagrangian\"",
+        "\"model\": \"paper-lagrangian\", \"variant\": \"as-printed\"",
+    );
+    let message = error_of(&both);
+    assert!(
+        message.contains("design_model") && message.contains("model"),
+        "{message}"
+    );
+    let unknown = text.replace("\"model\":", "\"modle\":");
+    let message = error_of(&unknown);
+    assert!(
+        message.contains("key `design_model") && message.contains("modle"),
+        "{message}"
+    );
+}
+
+/// The index at fault inside a matrix, and a missing `sample_period` (null is a continuous
+/// design; a file without the key is refused rather than read as one).
+#[test]
+fn index_at_fault_and_required_sample_period() {
+    let gains = Gains::design(&Robot::paper(), &HybridLqrSettings::paper()).unwrap();
+    let mut object: Map<String, Value> = serde_json::from_str(&text_of(gains)).unwrap();
+    object["v"][2][3] = serde_json::json!("fast");
+    let message = error_of(&serde_json::to_string(&object).unwrap());
+    assert!(message.contains("key `v[2][3]`"), "{message}");
+    let message = error_of(&edited(gains, "sample_period", None));
+    assert!(message.contains("missing key `sample_period`"), "{message}");
+    let units = edited(
+        gains,
+        "units",
+        Some(serde_json::json!({
+            "k": "N m s/deg", "v": "N m s/rad", "kinematic_gain": "1/s", "sample_period": "s",
+            "pose": "m, m, rad", "wheel_speed": "rad/s", "torque": "N m",
+            "design_model": "SI (kg, kg m^2, m, m/s^2, rad/s)"
+        })),
+    );
+    assert!(
+        error_of(&units).contains("key `units.k`"),
+        "{}",
+        error_of(&units)
     );
 }

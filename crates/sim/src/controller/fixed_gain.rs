@@ -7,7 +7,8 @@
 //! equal [`HybridLqr`](crate::HybridLqr)'s bit for bit: the same operations on the same numbers in the same order.
 //!
 //! With the `serde` feature `Gains` is `Serialize + Deserialize`; `mecanum design` writes it
-//! (with metadata) as `gains.json`, see `docs/embedding.md`.
+//! (with metadata) as `gains.json`, which [`crate::gains_file`] (feature `gains-file`) reads,
+//! see `docs/embedding.md`.
 
 use mecanum_model::{Robot, RobotParams};
 use mecanum_trajectories::Reference;
@@ -159,6 +160,7 @@ impl FixedGainLqr {
     }
 
     /// The controller of an already built step (how [`HybridLqr`](crate::HybridLqr) holds its design).
+    #[cfg(feature = "design")]
     pub(crate) fn from_step(step: ControlStep, sample_period: Option<f64>) -> Self {
         Self {
             step,
@@ -237,7 +239,8 @@ impl Controller for FixedGainLqr {
     }
 }
 
-#[cfg(test)]
+// The tests compare with the designed controller.
+#[cfg(all(test, feature = "design"))]
 mod tests {
     #![allow(clippy::unwrap_used)]
 

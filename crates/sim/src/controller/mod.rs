@@ -1,10 +1,12 @@
 //! The controller interface and the controllers of the paper.
 
 mod fixed_gain;
+#[cfg(feature = "design")]
 mod hybrid;
 mod open_loop;
 
 pub use fixed_gain::{FixedGainLqr, Gains};
+#[cfg(feature = "design")]
 pub use hybrid::{HybridLqr, HybridLqrSettings, LqrDesign, wheel_space_design_model};
 pub use open_loop::OpenLoop;
 
