@@ -20,7 +20,9 @@
 
 pub mod comparison;
 pub mod design;
+pub mod excite;
 pub mod figure;
+pub mod identify;
 pub mod lqr_problem;
 pub mod output;
 pub mod robustness;

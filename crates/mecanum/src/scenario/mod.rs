@@ -53,6 +53,7 @@ mod modify;
 mod raw;
 pub mod report;
 mod robot;
+pub mod robot_file;
 mod run;
 mod simulation;
 #[cfg(test)]
