@@ -6,11 +6,15 @@
 //! On even sampling this is the classical Savitzky–Golay filter; on uneven sampling the fit is
 //! made on the actual sample times, so the estimates stay unbiased for any cubic signal.
 //!
-//! **Window and bandwidth.** The window is [`WINDOW`] = 0.1 s wide (101 samples at 1 kHz).
+//! **Window and bandwidth.** The window is [`WINDOW`] = 0.05 s wide (51 samples at 1 kHz).
 //! A cubic Savitzky–Golay smoother of half-width M samples passes frequencies up to its −3 dB
 //! cutoff f_c ≈ (N + 1) / (3.2 M − 4.6) · f_s / 2 (N = 3, M ≥ 25; Schafer's rule for these
-//! filters), i.e. f_c ≈ (N + 1) / (6.4 · HALF_WINDOW) ≈ 12.5 Hz independently of the rate for
-//! rates of 500 Hz and more. Motion of the robot's base is far slower, while the quantization
+//! filters), i.e. f_c ≈ (N + 1) / (6.4 · HALF_WINDOW) ≈ 25 Hz independently of the rate for
+//! rates of 1 kHz and more. The window is this short because the Savitzky–Golay value and
+//! second-derivative outputs are different filters: on the excitation's few-hertz content
+//! their gains differ by (f / f_c)⁴-small amounts, which bias m (a 0.1 s window biased m by up
+//! to 1.8 % in the round-trip test), while the quantization noise it lets through stays
+//! small against the accelerations. Motion of the robot's base is far slower, while the quantization
 //! noise of the encoders (white, up to the Nyquist rate) is cut.
 //!
 //! The wheel torques go through the same smoother (its value output), so both sides of the
@@ -27,7 +31,7 @@ use super::error::LogError;
 use super::log::IdentificationLog;
 
 /// Full width of the differentiator's window, s.
-pub const WINDOW: f64 = 0.1;
+pub const WINDOW: f64 = 0.05;
 
 /// Half the window, s.
 pub const HALF_WINDOW: f64 = WINDOW / 2.0;
@@ -208,8 +212,8 @@ mod tests {
 
     #[test]
     fn the_cutoff_is_near_the_documented_frequency() {
-        // Gain of the value output at 12.5 Hz is about −3 dB (1/√2), near 1 at 2 Hz and small
-        // at 50 Hz: the documented bandwidth.
+        // Gain of the value output at 25 Hz is about −3 dB (1/√2), near 1 at 4 Hz and small
+        // at 100 Hz: the documented bandwidth.
         let t: Vec<f64> = (0..4000).map(|i| i as f64 * 1e-3).collect();
         let gain = |hz: f64| {
             let w = 2.0 * std::f64::consts::PI * hz;
@@ -217,15 +221,15 @@ mod tests {
             let peak = s.tau.iter().map(|q| q[0].abs()).fold(0.0, f64::max);
             peak
         };
-        assert!((gain(2.0) - 1.0).abs() < 0.01, "2 Hz: {}", gain(2.0));
-        let at_cutoff = gain(12.5);
-        assert!((at_cutoff - 0.707).abs() < 0.1, "12.5 Hz: {at_cutoff}");
-        assert!(gain(50.0) < 0.2, "50 Hz: {}", gain(50.0));
+        assert!((gain(4.0) - 1.0).abs() < 0.01, "4 Hz: {}", gain(4.0));
+        let at_cutoff = gain(25.0);
+        assert!((at_cutoff - 0.707).abs() < 0.1, "25 Hz: {at_cutoff}");
+        assert!(gain(100.0) < 0.2, "100 Hz: {}", gain(100.0));
     }
 
     #[test]
     fn sparse_sampling_is_refused_naming_the_line() {
-        let t: Vec<f64> = (0..300).map(|i| i as f64 * 0.05).collect();
+        let t: Vec<f64> = (0..300).map(|i| i as f64 * 0.02).collect();
         let err = smooth(&log_of(&t, |s| s), 0..t.len()).expect_err("too sparse");
         assert!(matches!(err, LogError::TooSparse { found: 3, .. }), "{err}");
     }
