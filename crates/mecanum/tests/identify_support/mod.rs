@@ -13,14 +13,14 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 /// Encoder counts per wheel revolution (after quadrature decoding).
-pub const COUNTS_PER_REVOLUTION: f64 = 4096.0;
+pub(crate) const COUNTS_PER_REVOLUTION: f64 = 4096.0;
 
 /// Sample period of the logs, s.
-pub const STEP: f64 = 1e-3;
+pub(crate) const STEP: f64 = 1e-3;
 
 /// A robot from the ranges of the identification tests: 6–20 kg, r 0.05–0.08 m,
 /// I_w 3e-4–3e-3 kg m² (log-uniform), offsets within ±5 cm, μ 0.005–0.03.
-pub fn random_robot(seed: u64) -> RobotParams {
+pub(crate) fn random_robot(seed: u64) -> RobotParams {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut p = RobotParams::paper();
     let total = rng.random_range(6.0..20.0);
@@ -39,7 +39,7 @@ pub fn random_robot(seed: u64) -> RobotParams {
 }
 
 /// The excitation the tests drive: 20 s inside a 3 m × 3 m floor.
-pub fn program(duration: f64) -> Excitation {
+pub(crate) fn program(duration: f64) -> Excitation {
     Excitation::plan(&ExcitationSettings {
         duration,
         reach: 1.2,
@@ -52,7 +52,7 @@ pub fn program(duration: f64) -> Excitation {
 
 /// Which plant integrates the run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Plant {
+pub(crate) enum Plant {
     /// `Robot::forward_dynamics` with a classical RK4 step, φ integrated alongside.
     Model,
     /// The global-frame equations written out here, solved by LU, integrated by Kutta's 3/8
@@ -181,7 +181,7 @@ fn step(plant: Plant, robot: &Robot, s: &State, tau: &Vector4<f64>, h: f64) -> S
 }
 
 /// One normal draw (Box–Muller).
-pub fn normal(rng: &mut ChaCha8Rng) -> f64 {
+pub(crate) fn normal(rng: &mut ChaCha8Rng) -> f64 {
     let u1: f64 = rng.random_range(f64::MIN_POSITIVE..1.0);
     let u2: f64 = rng.random_range(0.0..1.0);
     (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
@@ -190,7 +190,7 @@ pub fn normal(rng: &mut ChaCha8Rng) -> f64 {
 /// A logged run: the robot drives `excitation` under a wheel-speed P controller at 1 kHz
 /// (zero-order hold); the log has the angles quantized at 4096 counts per revolution and
 /// torques with white noise of σ = 1 % of the run's largest |τ|, and the gyro's yaw rate.
-pub fn logged_run(
+pub(crate) fn logged_run(
     params: &RobotParams,
     plant: Plant,
     excitation: &Excitation,
