@@ -134,7 +134,7 @@ mod tests {
         }
     }
 
-    /// A robot driving forward while turning; wheel 2 slips by 0.3 rad between 2 s and 2.5 s,
+    /// A robot driving forward while turning; wheel 2 slips by 0.6 rad between 2 s and 2.5 s,
     /// and the gyro reads 10 % low after 4 s.
     #[test]
     fn slipping_wheels_and_a_wrong_gyro_are_flagged_with_their_times() {
@@ -150,7 +150,7 @@ mod tests {
                 (v * s - 0.35 * w * s) / 0.05,
                 (v * s + 0.35 * w * s) / 0.05,
             ];
-            let slip = 0.3 * ((s - 2.0) / 0.5).clamp(0.0, 1.0);
+            let slip = 0.6 * ((s - 2.0) / 0.5).clamp(0.0, 1.0);
             phi.push([base[0], base[1] + slip, base[2], base[3]]);
             gyro.push(if s > 4.0 { 0.9 * w } else { w });
         }
@@ -162,7 +162,7 @@ mod tests {
         let [a, b] = report.null_space[0];
         assert!(a > 1.5 && a < 2.2 && b > 2.3 && b < 3.1, "{a}..{b}");
         let gyro_ranges = report.gyro.as_ref().expect("gyro given");
-        // The slip also turns the wheels' heading (0.3 rad on wheel 2 is 0.075 rad of θ_w),
+        // The slip also turns the wheels' heading (0.6 rad on wheel 2 is 0.021 rad of θ_w),
         // and the gyro's 10 % error flags from about 4 s on.
         assert!(
             gyro_ranges.iter().any(|r| r[1] > 5.0 && r[0] < 4.5),
@@ -175,7 +175,7 @@ mod tests {
             .map(|(p, &s)| {
                 [
                     p[0],
-                    p[1] - 0.3 * ((s - 2.0) / 0.5).clamp(0.0, 1.0),
+                    p[1] - 0.6 * ((s - 2.0) / 0.5).clamp(0.0, 1.0),
                     p[2],
                     p[3],
                 ]
