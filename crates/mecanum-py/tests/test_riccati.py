@@ -129,11 +129,12 @@ def test_riccati_report_diagnostics():
 @pytest.mark.parametrize(
     "args, words",
     [
-        (([[0, 1]], [[0], [1]], np.eye(2), 1), ["A"]),
-        (([[0, 1], [0, 0]], [[0], [1]], np.eye(2), -1), ["R", "positive definite"]),
-        (([[0, 1], [0, 0]], [[0], [1]], [[1, 2], [0, 1]], 1), ["Q", "symmetric"]),
-        (([[1, 0], [0, 1]], [[0], [1]], np.eye(2), 1), ["stabiliz"]),
-        (([[0, np.nan], [0, 0]], [[0], [1]], np.eye(2), 1), ["A"]),
+        # The solver's own messages name the matrices as `mecanum lqr`'s file keys do.
+        (([[0, 1]], [[0], [1]], np.eye(2), 1), ["matrix `a` is 1×2"]),
+        (([[0, 1], [0, 0]], [[0], [1]], np.eye(2), -1), ["matrix `r`", "positive definite"]),
+        (([[0, 1], [0, 0]], [[0], [1]], [[1, 2], [0, 1]], 1), ["matrix `q`", "not symmetric"]),
+        (([[1, 0], [0, 1]], [[0], [1]], np.eye(2), 1), ["(A, B) is not stabilizable"]),
+        (([[0, np.nan], [0, 0]], [[0], [1]], np.eye(2), 1), ["matrix `a`", "non-finite"]),
         (([[[0]]], [[0], [1]], np.eye(2), 1), ["A", "2-D"]),
         ((["x"], [[0], [1]], np.eye(2), 1), ["A", "real numbers"]),
     ],

@@ -94,7 +94,7 @@ def test_mass_matrix_is_symmetric_positive_definite_and_depends_on_theta_only():
 def test_bad_parameters_raise_value_error():
     with pytest.raises(ValueError, match="wheel_radius"):
         mecanum.Robot(wheel_radius=-1.0)
-    with pytest.raises(ValueError, match="unknown keyword 'wheel_radus'"):
+    with pytest.raises(ValueError, match='unknown keyword "wheel_radus"'):
         mecanum.Robot(wheel_radus=0.05)
     with pytest.raises(ValueError, match="missing: platform_mass"):
         mecanum.Robot(preset=None)
