@@ -14,15 +14,22 @@ Usage: python bench.py [--rounds N]
 """
 
 import argparse
+import os
 import pathlib
 import statistics
 import sys
 import time
 
-import control
-import numpy as np
+# One BLAS thread for scipy (set before numpy loads it): on a small problem its threads only
+# contend, and on a loaded machine they slow it by orders of magnitude; mecanum's solver is
+# single-threaded.
+for variable in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(variable, "1")
 
-import mecanum
+import control  # noqa: E402
+import numpy as np  # noqa: E402
+
+import mecanum  # noqa: E402
 
 REPO = pathlib.Path(__file__).resolve().parents[3]
 PAPER_CIRCLE = REPO / "fixtures" / "scenarios" / "paper-circle.toml"
