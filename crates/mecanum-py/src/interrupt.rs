@@ -67,7 +67,7 @@ impl<'a> Interruptible<'a> {
             return false;
         }
         let calls = self.calls.fetch_add(1, Ordering::Relaxed);
-        if calls % STEPS_PER_CLOCK_CHECK != 0 {
+        if !calls.is_multiple_of(STEPS_PER_CLOCK_CHECK) {
             return false;
         }
         let now = Instant::now();
