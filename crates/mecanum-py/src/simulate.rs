@@ -22,7 +22,7 @@ use crate::interrupt::{Interruptible, on_main_thread};
 
 /// The log's columns, in `log.csv`'s order (`mecanum::scenario::report::LOG_HEADER`), with
 /// the value of each in a row.
-const COLUMNS: [(&str, fn(&LogRow) -> f64); 21] = [
+const COLUMNS: [(&str, fn(&LogRow) -> f64); 25] = [
     ("t", |r| r.t),
     ("x", |r| r.state.q.x),
     ("y", |r| r.state.q.y),
@@ -44,6 +44,10 @@ const COLUMNS: [(&str, fn(&LogRow) -> f64); 21] = [
     ("tau_2", |r| r.torques[1]),
     ("tau_3", |r| r.torques[2]),
     ("tau_4", |r| r.torques[3]),
+    ("phi_1", |r| r.state.phi[0]),
+    ("phi_2", |r| r.state.phi[1]),
+    ("phi_3", |r| r.state.phi[2]),
+    ("phi_4", |r| r.state.phi[3]),
 ];
 
 /// The result of a run: one numpy array (float64) per column of `log.csv`, one entry per

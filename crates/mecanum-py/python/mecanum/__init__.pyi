@@ -189,7 +189,8 @@ class Simulation:
     (rad); ``x_dot``, ``y_dot`` (m/s), ``theta_dot`` (rad/s); ``x_d``, ``y_d``, ``theta_d``
     (the reference pose); ``e_x``, ``e_y`` (m), ``e_theta`` (rad, wrapped to (-pi, pi]): the
     error q_d - q; ``phi_dot_1`` .. ``phi_dot_4`` (wheel speeds, rad/s); ``tau_1`` .. ``tau_4``
-    (applied wheel torques on [t_k, t_k+1), N m); wheel i is ``WHEEL_ORDER[i - 1]``. Read a
+    (applied wheel torques on [t_k, t_k+1), N m); ``phi_1`` .. ``phi_4`` (wheel angles, rad,
+    positive driving forward); wheel i is ``WHEEL_ORDER[i - 1]``. Read a
     column as ``sim["tau_1"]`` or ``sim.tau_1``.
     """
 
