@@ -33,5 +33,5 @@ export MECANUM_BIN="$CARGO_TARGET_DIR/release/mecanum"
 echo "== python: pytest"
 (cd "$here" && "$venv/bin/python" -m pytest -q tests)
 
-echo "== python: benchmark"
-"$venv/bin/python" "$here/benchmarks/bench.py"
+echo "== python: benchmark (reported: CI machines are shared, so timings are not gated here)"
+"$venv/bin/python" "$here/benchmarks/bench.py" --report-only

@@ -8,7 +8,7 @@
 The two LQR solvers are timed in interleaved rounds, so that both see the same machine; each
 round's figure is the median of single calls, and the ratio is the median over rounds. The
 lap's figure is the fastest of its repetitions (the cost of the work itself; a loaded machine
-only adds to it). Exits with status 1 when a target is missed.
+only adds to it). Exits with status 1 when a target is missed (with `--report-only`: 0).
 
 Usage: python bench.py [--rounds N]
 """
@@ -61,6 +61,12 @@ def paper_sized_problem():
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--rounds", type=int, default=5)
+    parser.add_argument(
+        "--report-only",
+        action="store_true",
+        help="print the ratios and missed targets but exit 0 (timings on a shared CI machine "
+        "vary with its load; the correctness checks still fail the run)",
+    )
     args = parser.parse_args()
 
     a, b, q, r = paper_sized_problem()
@@ -101,7 +107,7 @@ def main():
         missed.append(f"lap {lap * 1e3:.2f} ms > {LAP_TARGET_S * 1e3:.0f} ms")
     if missed:
         print("missed: " + "; ".join(missed))
-        return 1
+        return 0 if args.report_only else 1
     print("both targets met")
     return 0
 

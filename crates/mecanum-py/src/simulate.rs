@@ -20,9 +20,12 @@ use pyo3::types::PyDict;
 use crate::errors::{py_err, to_py};
 use crate::interrupt::{Interruptible, on_main_thread};
 
+/// A log column: its name and the value of it in a row.
+type Column = (&'static str, fn(&LogRow) -> f64);
+
 /// The log's columns, in `log.csv`'s order (`mecanum::scenario::report::LOG_HEADER`), with
 /// the value of each in a row.
-const COLUMNS: [(&str, fn(&LogRow) -> f64); 25] = [
+const COLUMNS: [Column; 25] = [
     ("t", |r| r.t),
     ("x", |r| r.state.q.x),
     ("y", |r| r.state.q.y),

@@ -10,7 +10,7 @@ use mecanum::scenario::Scenario;
 use mecanum_model::Robot;
 use mecanum_sim::{
     ActuatorLimits, Controller, FeedbackStep, FeedforwardNeedsF64, HybridLqrSettings, PlantState,
-    Recording, SimulationOutput, WheelSpeedLimit,
+    Recording, RunContext, SimulationOutput, WheelSpeedLimit,
 };
 use mecanum_trajectories::Reference;
 use nalgebra::Vector4;
@@ -39,8 +39,15 @@ impl Controller for SinglePrecision {
             .map(f64::from)
     }
 
-    fn limit_wheel_speed_commands(&mut self, limit: Option<WheelSpeedLimit>) {
-        self.0.set_wheel_speed_limit(limit.map(|l| l.to_f32()));
+    /// The run's wheel-speed limit, in f32; the step has no other state.
+    fn reset(&mut self, run: &RunContext) {
+        self.0
+            .set_wheel_speed_limit(run.wheel_speed_limit.map(|l: WheelSpeedLimit| l.to_f32()));
+    }
+
+    /// The scenarios here design in continuous time.
+    fn design_sample_period(&self) -> Option<f64> {
+        None
     }
 }
 

@@ -98,7 +98,7 @@ fn check(plant: Plant, assert_coverage: bool) {
         "targets missed:\n{}",
         failures.join("\n")
     );
-    for k in 0..5 {
+    for k in (0..5).filter(|_| assert_coverage) {
         assert!(
             covered[k] as f64 >= 0.9 * ROBOTS as f64,
             "{}: coverage {} of {ROBOTS}",

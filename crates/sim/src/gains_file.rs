@@ -238,12 +238,14 @@ fn expected(key: &str) -> &'static str {
 pub fn read_gains_file(path: &Path) -> Result<Gains, GainsFileError> {
     use std::io::Read as _;
     let name = path.display().to_string();
-    let cannot_read = |e: std::io::Error| {
-        GainsFileError(format!("{name}: cannot read the gains file: {e}"))
-    };
+    let cannot_read =
+        |e: std::io::Error| GainsFileError(format!("{name}: cannot read the gains file: {e}"));
     let mut text = String::new();
     std::fs::File::open(path)
-        .and_then(|file| file.take(MAX_GAINS_FILE_BYTES + 1).read_to_string(&mut text))
+        .and_then(|file| {
+            file.take(MAX_GAINS_FILE_BYTES + 1)
+                .read_to_string(&mut text)
+        })
         .map_err(cannot_read)?;
     if text.len() as u64 > MAX_GAINS_FILE_BYTES {
         return Err(GainsFileError(format!(
