@@ -150,7 +150,17 @@ fn bad_arguments_exit_2_naming_them_and_write_nothing() {
             stderr.contains(expected),
             "{args:?}: `{expected}` not in {stderr}"
         );
-        assert!(!out.exists(), "{args:?} wrote {}", out.display());
+        // Runs never remove a directory (a concurrent run may be using it), so a refused run
+        // may leave `out` behind with its lock file (never unlinked), but no output in it.
+        let files = fs::read_dir(&out).map_or(0, |entries| {
+            entries
+                .filter(|e| {
+                    e.as_ref()
+                        .map_or(true, |e| e.file_name() != ".mecanum.lock")
+                })
+                .count()
+        });
+        assert_eq!(files, 0, "{args:?} wrote into {}", out.display());
     }
     // No scenario at all, and a budget that is not a number: clap's usage errors.
     for args in [vec![], vec![circle.as_str(), "--budget", "many"]] {

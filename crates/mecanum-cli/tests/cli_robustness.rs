@@ -221,7 +221,17 @@ fn bad_input_exits_2_naming_the_key_and_writes_nothing() {
         assert_eq!(output.status.code(), Some(2), "{}", stderr(&output));
         let err = stderr(&output);
         assert!(err.contains(expected), "{err}");
-        assert!(!out.exists(), "output written for bad input {i}");
+        // Runs never remove a directory (a concurrent run may be using it), so a refused run
+        // may leave `out` behind with its lock file (never unlinked), but no output in it.
+        let files = fs::read_dir(&out).map_or(0, |entries| {
+            entries
+                .filter(|e| {
+                    e.as_ref()
+                        .map_or(true, |e| e.file_name() != ".mecanum.lock")
+                })
+                .count()
+        });
+        assert_eq!(files, 0, "output written for bad input {i}");
     }
     let study_path = dir.path().join("bad0.toml");
     assert!(

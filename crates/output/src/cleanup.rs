@@ -71,10 +71,9 @@ pub(super) fn forget(registry: &mut Vec<Pending>, id: u64) {
 /// staging directory, which the next run into that directory removes, as after SIGKILL).
 ///
 /// ```no_run
-/// fn main() {
-///     mecanum_output::install_signal_handler();
-///     // ... the command's work, writing through `OutputSet`s ...
-/// }
+/// // First thing in a binary's `main`:
+/// mecanum_output::install_signal_handler();
+/// // ... then the command's work, writing through `OutputSet`s ...
 /// ```
 pub fn install_signal_handler() {
     static ONCE: Once = Once::new();

@@ -263,8 +263,8 @@ pub const MAX_GAINS_FILE_BYTES: u64 = 64 * 1024 * 1024;
 
 /// Parses the text of a gains file; `source` names it in messages. The metadata is checked
 /// where a wrong value would mislead (`format`, `wheel_order`, `units`), the gains are
-/// validated as [`crate::FixedGainLqr::from_gains`] does (finite entries, K_p ≥ 0, a period
-/// > 0, a valid design model). The design model's variant is the key `model`, as in a
+/// validated as [`crate::FixedGainLqr::from_gains`] does (finite entries, K_p ≥ 0, a
+/// positive period, a valid design model). The design model's variant is the key `model`, as in a
 /// scenario's `[robot]` (files written before it was named so say `variant`, which is read
 /// the same).
 ///
@@ -356,20 +356,23 @@ fn shape_error(
         .rsplit_once(" at line ")
         .map_or(message.as_str(), |(head, _)| head);
     let at = format!("line {}, column {}", inner.line(), inner.column());
+    // An unknown key: serde_path_to_error's path ends with it (`extra`,
+    // `design_model.extra`).
+    if let Some(key) = quoted_after(message, "unknown field ") {
+        let name = if path == "." { key } else { path.as_str() };
+        let key_names = if path.contains('.') || key == "variant" || key == "model" {
+            String::new()
+        } else {
+            format!(" (expected {})", GAINS_KEYS.join(", "))
+        };
+        return GainsFileError(format!("{source}: unknown key `{name}`{key_names}"));
+    }
     if path == "." {
         if let Some(key) = quoted_after(message, "missing field ") {
             return GainsFileError(format!(
                 "{source}: missing key `{key}` (expected {})",
                 expected(key)
             ));
-        }
-        if let Some(key) = quoted_after(message, "unknown field ") {
-            let key_names = if key == "variant" || key == "model" {
-                String::new()
-            } else {
-                format!(" (expected {})", GAINS_KEYS.join(", "))
-            };
-            return GainsFileError(format!("{source}: unknown key `{key}`{key_names}"));
         }
         let found = message.replace(", expected struct RawGainsFile", "");
         return GainsFileError(format!(

@@ -132,7 +132,8 @@ pub fn wheels_report(robot: &Robot, wheels: &Vector4<f64>) -> String {
         format!(
             "{:.1} % of the largest wheel speed is in the null space: check the wheel order, \
              the signs of the motors and encoders, and slip",
-            100.0 * null.abs() / scale
+            // The ratio first: 100 |n·φ̇| would overflow for speeds near f64::MAX.
+            100.0 * (null.abs() / scale)
         )
     };
     format!(
@@ -170,6 +171,14 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         params.wheel_radius,
         params.half_length + params.half_width
     )?;
+    // clap's `requires` is not enforced inside the twist/wheels group: checked here.
+    if args.center.is_some() && args.twist.is_none() {
+        return Err(CliError::input(
+            "--center needs --twist: a centre of rotation belongs to a twist, not to measured \
+             wheel speeds"
+                .to_owned(),
+        ));
+    }
     let report = match (&args.twist, &args.wheels) {
         (Some(text), _) => {
             let twist = numbers::<3>("twist", text, "v_x, v_y in m/s and omega in rad/s")?;

@@ -152,7 +152,7 @@ impl Excitation {
             return [0.0; 3];
         };
         let index = ((t - first.start) / first.length).floor();
-        if !(index >= 0.0) {
+        if index.is_nan() || index < 0.0 {
             return [0.0; 3];
         }
         let Some(pulse) = self.pulses.get(index as usize) else {

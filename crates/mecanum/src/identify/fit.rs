@@ -245,7 +245,7 @@ fn solve(rows: &Rows, set: &Affine) -> Result<Fit, IdentifyError> {
     let s_max = (0..q).map(|i| s[i]).fold(0.0, f64::max);
     let s_min = (0..q).map(|i| s[i]).fold(f64::INFINITY, f64::min);
     let condition = s_max / s_min;
-    if !(condition <= CONDITION_BOUND) {
+    if condition.is_nan() || condition > CONDITION_BOUND {
         let weakest = (0..q).min_by(|&i, &j| s[i].total_cmp(&s[j])).unwrap_or(0);
         let direction: Vec<f64> = (0..q).map(|j| v[(j, weakest)] / scale[j]).collect();
         return Err(weak(

@@ -299,7 +299,7 @@ fn identified_robot(
             "m − m_p (translate while rotating, both signs)",
         ),
     ] {
-        if !(user[index].value > 0.0) {
+        if user[index].value.is_nan() || user[index].value <= 0.0 {
             return Err(IdentifyError::OutOfDomain {
                 parameter: name,
                 value: user[index].value,

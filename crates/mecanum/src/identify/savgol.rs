@@ -219,8 +219,7 @@ mod tests {
         let gain = |hz: f64| {
             let w = 2.0 * std::f64::consts::PI * hz;
             let s = smooth(&log_of(&t, |s| (w * s).sin()), 0..t.len()).expect("dense");
-            let peak = s.tau.iter().map(|q| q[0].abs()).fold(0.0, f64::max);
-            peak
+            s.tau.iter().map(|q| q[0].abs()).fold(0.0, f64::max)
         };
         assert!((gain(4.0) - 1.0).abs() < 0.01, "4 Hz: {}", gain(4.0));
         let at_cutoff = gain(25.0);

@@ -62,7 +62,7 @@ fn check_drawable(log: &[LogRow]) -> Result<(), String> {
         .chain(row.wheel_speeds.iter().map(|&w| ("a wheel speed", w)))
         .chain(row.torques.iter().map(|&t| ("a wheel torque", t)));
         for (name, value) in quantities {
-            if !(value.abs() <= MAX_PLOTTED_MAGNITUDE) {
+            if value.is_nan() || value.abs() > MAX_PLOTTED_MAGNITUDE {
                 return Err(format!(
                     "cannot draw the run's figures: {name} = {value:e} at t = {} s; the figures \
                      draw values up to {MAX_PLOTTED_MAGNITUDE:e} in magnitude (run without \

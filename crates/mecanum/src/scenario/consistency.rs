@@ -42,9 +42,10 @@ pub(crate) fn check_initial_state(
     let error = (desired_pose.xy() - initial.q.xy()).amax();
     // A start near the origin and a path far from it: the path's parameters are at fault
     // (`trajectory.center = 1e308`), not the start.
-    if !(error <= MAX_POSITION_ERROR)
+    let far_desired = desired_pose.xy().amax();
+    if (error.is_nan() || error > MAX_POSITION_ERROR)
         && initial.q.xy().amax() <= MAX_POSITION_ERROR
-        && !(desired_pose.xy().amax() <= MAX_POSITION_ERROR)
+        && (far_desired.is_nan() || far_desired > MAX_POSITION_ERROR)
     {
         return Err(check.invalid(
             "trajectory",
