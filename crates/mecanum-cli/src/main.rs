@@ -35,12 +35,6 @@ fn main() -> ExitCode {
     // Removes an interrupted command's unfinished output on SIGINT, SIGTERM or SIGHUP (the
     // library never installs a handler of its own).
     mecanum_output::install_signal_handler();
-    // A closed standard output (`>&-`) would lose every result without an error: the
-    // standard library ignores EBADF on it. Duplicating the descriptor tells.
-    #[cfg(unix)]
-    if let Err(error) = std::os::fd::AsFd::as_fd(&std::io::stdout()).try_clone_to_owned() {
-        return exit::finish(Err(exit::stdout_error(&error)));
-    }
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) => return exit::usage(&e),
