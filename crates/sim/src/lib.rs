@@ -67,6 +67,8 @@ pub mod gains_file;
 #[cfg(feature = "std")]
 mod metrics;
 #[cfg(feature = "std")]
+mod plant;
+#[cfg(feature = "std")]
 mod rk4;
 #[cfg(feature = "std")]
 mod settings;
@@ -92,6 +94,8 @@ pub use dopri::{Dopri5Step, IntegrationStats, OdeVector, dopri5_integrate, dopri
 pub use error::SimError;
 #[cfg(feature = "std")]
 pub use metrics::{Metrics, MetricsAccumulator};
+#[cfg(feature = "std")]
+pub use plant::{AppliedTorques, Plant};
 #[cfg(feature = "std")]
 pub use rk4::{OdeState, rk4_integrate, rk4_step};
 #[cfg(feature = "std")]

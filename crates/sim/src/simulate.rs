@@ -2,7 +2,7 @@
 //! zero-order hold — or integrated by adaptive Dormand–Prince with a continuous-time
 //! controller —, optional saturation, metrics on the fly, optional full log.
 
-use mecanum_model::{BodyMotion, Robot};
+use mecanum_model::Robot;
 use mecanum_trajectories::{Reference, Trajectory};
 use nalgebra::{Vector3, Vector4};
 
@@ -13,6 +13,7 @@ use crate::divergence::{At, check_error, check_reference, check_state, check_tor
 use crate::dopri::{Adaptive, IntegrationStats};
 use crate::error::SimError;
 use crate::metrics::{Metrics, MetricsAccumulator};
+use crate::plant::{Plant, validate_initial};
 use crate::settings::{DormandPrinceSettings, Integrator, SimulationSettings};
 use crate::state::PlantState;
 use crate::time_grid::TimeGrid;
@@ -92,7 +93,7 @@ pub struct SimulationOutput {
 /// - with Dormand–Prince, [`SimError::TooManySteps`] and [`SimError::StepSizeTooSmall`].
 ///
 /// ```
-/// use mecanum_model::{BodyMotion, Robot};
+/// use mecanum_model::Robot;
 /// use mecanum_sim::{HybridLqr, HybridLqrSettings, PlantState, Recording, SimulationSettings, simulate};
 /// use mecanum_trajectories::{Circle, Trajectory};
 /// // The paper's circle, one lap from rest at the paper's initial pose (1, 0, π/2).
@@ -142,9 +143,10 @@ pub fn simulate(
     }
 }
 
-/// The fixed-step RK4 loop with a zero-order hold (validated settings and initial state).
+/// The fixed-step RK4 loop with a zero-order hold (validated settings and initial state), on a
+/// [`Plant`]: the torques are limited at each control instant and held until the next.
 fn simulate_rk4(
-    plant: &Robot,
+    robot: &Robot,
     controller: &mut dyn Controller,
     trajectory: &dyn Trajectory,
     initial: PlantState,
@@ -154,7 +156,7 @@ fn simulate_rk4(
     let grid = TimeGrid::new(settings);
     let steps = grid.steps();
     let steps_per_sample = settings.steps_per_sample();
-    let limit = settings.actuator;
+    let mut plant = Plant::new(robot.clone(), initial)?.with_validated_limits(settings.actuator);
 
     // A controller that is its control step is evaluated inline, without a call through the
     // trait: the same torques (a copy, taken after the wheel-speed limit was set).
@@ -164,9 +166,7 @@ fn simulate_rk4(
         Recording::FullLog => Vec::with_capacity(steps + 1),
         Recording::MetricsOnly => Vec::new(),
     };
-    let mut state = initial;
-    let mut torques = Vector4::zeros();
-    let mut saturated = [false; 4];
+    let mut applied = plant.apply_limits(&Vector4::zeros());
     // Rows until the next control instant (k % steps_per_sample == 0, without a division).
     let mut until_sample = 0usize;
 
@@ -182,12 +182,12 @@ fn simulate_rk4(
             &reference.acceleration,
             at,
         )?;
-        // sin θ and cos θ of the row's state, evaluated once: for the measurement, the
-        // controller and the first RK4 stage; so are ν = R(θ) q̇ and φ̇ = J ν, for the
-        // measurement and the first stage.
-        let heading = state.q.z.sin_cos();
-        let motion = plant.body_motion(heading, &state.q_dot);
-        let wheel_speeds = motion.wheel_speeds();
+        // sin θ, cos θ and the wheel speeds φ̇ = J R(θ) q̇ of the row's state, which the plant
+        // evaluated once: for the measurement, the controller, the limits and the first RK4
+        // stage.
+        let state = plant.state();
+        let heading = plant.heading_sin_cos();
+        let wheel_speeds = plant.wheel_speeds();
         if until_sample == 0 {
             until_sample = steps_per_sample;
             let commanded = match &inline_step {
@@ -203,22 +203,20 @@ fn simulate_rk4(
                     ),
                 ),
                 None => {
-                    controller.torques_with_heading(t, &state, heading, &wheel_speeds, &reference)
+                    controller.torques_with_heading(t, state, heading, &wheel_speeds, &reference)
                 }
             };
             check_torques(&commanded, at)?;
-            (torques, saturated) = match &limit {
-                Some(l) => l.apply_with_saturation(&commanded, &wheel_speeds),
-                None => (commanded, [false; 4]),
-            };
+            applied = plant.apply_limits(&commanded);
         }
+        let torques = *applied.torques();
         let error = pose_error(&reference.pose, &state.q);
         check_error(&error, at)?;
-        metrics.push_with_saturation(t, &error, &torques, &wheel_speeds, saturated);
+        metrics.push_with_saturation(t, &error, &torques, &wheel_speeds, applied.saturated());
         if recording == Recording::FullLog {
             log.push(LogRow {
                 t,
-                state,
+                state: *state,
                 reference,
                 error,
                 wheel_speeds,
@@ -229,14 +227,7 @@ fn simulate_rk4(
         if k == steps {
             break;
         }
-        state = plant_rk4_step(
-            plant,
-            &state,
-            (heading, &motion),
-            &torques,
-            grid.step_length(k),
-        );
-        check_state(&state, || At {
+        plant.advance(&applied, grid.step_length(k), || At {
             time: grid.time(k + 1),
             step: k + 1,
         })?;
@@ -250,64 +241,6 @@ fn simulate_rk4(
             evaluations: 4 * steps,
         },
     })
-}
-
-/// One RK4 step of the plant under held `torques`: [`rk4_step`] on
-/// ẏ = (q̇, forward_dynamics(q, q̇, τ)), written out so that sin and cos of each stage's heading
-/// are evaluated one stage ahead, with `heading = state.q.z.sin_cos()` and
-/// `motion = plant.body_motion(heading, &state.q_dot)` for the first stage (the loop has
-/// already evaluated them).
-///
-/// The heading of stage s + 1 depends only on the velocity of stage s (θ₂ = θ + h/2 θ̇,
-/// θ₃ = θ + h/2 θ̇₂, θ₄ = θ + h θ̇₃ with θ̇_s the stage's own velocity, known before its
-/// dynamics), so issuing its sin_cos before the dynamics of stage s takes the libm call off the
-/// chain of dependent stages: the processor evaluates both at once. Every value is computed
-/// by the same operations as `rk4_step` (`y + h·k` componentwise, the same combination), so
-/// the result is bit for bit the generic step's (tests/hot_path_bits.rs checks a lap).
-#[inline(always)]
-fn plant_rk4_step(
-    plant: &Robot,
-    y: &PlantState,
-    (heading, motion): ((f64, f64), &BodyMotion),
-    torques: &Vector4<f64>,
-    h: f64,
-) -> PlantState {
-    // Each stage's ν and φ̇ = J ν, then its dynamics: `forward_dynamics_with_heading` is
-    // exactly these two calls, and φ̇ is the wheel angles' rate.
-    let f = |heading, q_dot: &Vector3<f64>| {
-        let motion = plant.body_motion(heading, q_dot);
-        (
-            plant.forward_dynamics_of_motion(heading, q_dot, &motion, torques),
-            motion.wheel_speeds(),
-        )
-    };
-    let half = 0.5 * h;
-    // k₁ = (q̇, a₁, φ̇₁); y₂ = y + h/2 k₁, so θ₂ = θ + h/2 θ̇.
-    let k1_q = y.q_dot;
-    let k1_phi = motion.wheel_speeds();
-    let y2_q = y.q + k1_q * half;
-    let heading2 = y2_q.z.sin_cos();
-    let k1_q_dot = plant.forward_dynamics_of_motion(heading, &y.q_dot, motion, torques);
-    // k₂ = (q̇₂, a₂, φ̇₂) with q̇₂ = q̇ + h/2 a₁; y₃ = y + h/2 k₂.
-    let k2_q = y.q_dot + k1_q_dot * half;
-    let y3_q = y.q + k2_q * half;
-    let heading3 = y3_q.z.sin_cos();
-    let (k2_q_dot, k2_phi) = f(heading2, &k2_q);
-    // k₃ = (q̇₃, a₃, φ̇₃) with q̇₃ = q̇ + h/2 a₂; y₄ = y + h k₃.
-    let k3_q = y.q_dot + k2_q_dot * half;
-    let y4_q = y.q + k3_q * h;
-    let heading4 = y4_q.z.sin_cos();
-    let (k3_q_dot, k3_phi) = f(heading3, &k3_q);
-    // k₄ = (q̇₄, a₄, φ̇₄) with q̇₄ = q̇ + h a₃.
-    let k4_q = y.q_dot + k3_q_dot * h;
-    let (k4_q_dot, k4_phi) = f(heading4, &k4_q);
-    let sixth = h / 6.0;
-    let third = h / 3.0;
-    PlantState {
-        q: y.q + k1_q * sixth + k2_q * third + k3_q * third + k4_q * sixth,
-        q_dot: y.q_dot + k1_q_dot * sixth + k2_q_dot * third + k3_q_dot * third + k4_q_dot * sixth,
-        phi: y.phi + k1_phi * sixth + k2_phi * third + k3_phi * third + k4_phi * sixth,
-    }
 }
 
 /// The closed loop as the right-hand side of the adaptive integrator: every evaluation asks the
@@ -448,33 +381,4 @@ fn simulate_dormand_prince(
         log,
         stats: driver.stats(),
     })
-}
-
-/// The initial state must be finite (a setting, not a divergence).
-fn validate_initial(initial: &PlantState) -> Result<(), SimError> {
-    const NAMES: [&str; 10] = [
-        "initial.x",
-        "initial.y",
-        "initial.theta",
-        "initial.x_dot",
-        "initial.y_dot",
-        "initial.theta_dot",
-        "initial.phi_1",
-        "initial.phi_2",
-        "initial.phi_3",
-        "initial.phi_4",
-    ];
-    let values = initial
-        .q
-        .iter()
-        .chain(initial.q_dot.iter())
-        .chain(initial.phi.iter());
-    match NAMES.iter().zip(values).find(|(_, v)| !v.is_finite()) {
-        Some((name, value)) => Err(SimError::InvalidSetting {
-            name,
-            value: *value,
-            expected: "a finite initial state",
-        }),
-        None => Ok(()),
-    }
 }
