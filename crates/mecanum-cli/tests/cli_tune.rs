@@ -636,3 +636,146 @@ fn bad_new_options_exit_2_naming_the_option() {
     );
     fails(&["--tune-kinematic-gain=yes"], &["--tune-kinematic-gain"]);
 }
+
+/// `SHORT` with comments on the keys `--write-scenarios` replaces and on others.
+const COMMENTED: &str = "# A short run from rest.\nname = \"rest\"\n[robot]\n\
+preset = \"paper\"   # the paper's robot\n[trajectory]\n\
+[controller]\nq = [1.0, 1.0, 1.0, 1.0]   # diag(Q), to be tuned\nfeedforward = false   # the paper's law\n\
+[simulation]\nduration = 1.0\nstep = 0.002\nsettling_time = 0.5\n";
+
+#[test]
+fn tuned_scenarios_keep_comments_and_run_to_the_tuned_objective() {
+    let dir = tempfile::tempdir().expect("temporary directory");
+    let scenario = write_scenario(dir.path(), "rest.toml", COMMENTED);
+    let (out, tuned_dir) = (dir.path().join("out"), dir.path().join("tuned"));
+    let best = tune_ok(
+        &[
+            path_str(&scenario),
+            "--tune-kinematic-gain",
+            "--ants",
+            "6",
+            "--iterations",
+            "3",
+            "--write-scenarios",
+            path_str(&tuned_dir),
+        ],
+        &out,
+    );
+    let text = fs::read_to_string(tuned_dir.join("rest.toml")).expect("the tuned scenario");
+    for kept in [
+        "# A short run from rest.",
+        "preset = \"paper\"   # the paper's robot",
+        "# diag(Q), to be tuned",
+        "feedforward = false   # the paper's law",
+    ] {
+        assert!(text.contains(kept), "{kept:?} lost from:\n{text}");
+    }
+    // The weights as written: simulated, they give best.json's objective bit for bit.
+    let tuned = mecanum::scenario::Scenario::from_toml_str(&text, "rest.toml", Path::new(""))
+        .expect("the tuned scenario reads");
+    let settings = tuned.hybrid_lqr().expect("hybrid LQR");
+    let list = |key: &str| -> Vec<f64> {
+        serde_json::from_value(best[key].clone()).expect("a list of numbers")
+    };
+    assert_eq!(settings.q.to_vec(), list("q"));
+    assert_eq!(settings.r.to_vec(), list("r"));
+    let kp = best["kinematic_gain"].as_f64().expect("K_p tuned");
+    assert_eq!(settings.kinematic_gain, [kp; 3]);
+    let simulated = Command::new(env!("CARGO_BIN_EXE_mecanum"))
+        .args(["simulate", path_str(&tuned_dir.join("rest.toml")), "--out"])
+        .arg(dir.path().join("sim"))
+        .output()
+        .expect("the binary runs");
+    assert!(simulated.status.success(), "{}", stderr(&simulated));
+    let summary: serde_json::Value = serde_json::from_str(
+        &fs::read_to_string(dir.path().join("sim/summary.json")).expect("summary"),
+    )
+    .expect("valid JSON");
+    assert_eq!(summary["objective"].as_f64(), best["objective"].as_f64());
+    // `mecanum design` takes it as any scenario.
+    let designed = Command::new(env!("CARGO_BIN_EXE_mecanum"))
+        .args(["design", path_str(&tuned_dir.join("rest.toml")), "--out"])
+        .arg(dir.path().join("gains.json"))
+        .output()
+        .expect("the binary runs");
+    assert!(designed.status.success(), "{}", stderr(&designed));
+}
+
+#[test]
+fn tuned_scenarios_in_out_join_its_set_and_keep_their_trajectory_file() {
+    let dir = tempfile::tempdir().expect("temporary directory");
+    let fixtures = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/scenarios");
+    let scenarios = dir.path().join("scenarios");
+    fs::create_dir(&scenarios).expect("scenario directory");
+    fs::copy(
+        fixtures.join("waypoints.csv"),
+        scenarios.join("waypoints.csv"),
+    )
+    .expect("copy");
+    let scenario = scenarios.join("waypoints.toml");
+    fs::copy(fixtures.join("waypoints.toml"), &scenario).expect("copy");
+    let out = dir.path().join("out");
+    tune_ok(
+        &[
+            path_str(&scenario),
+            "--ants",
+            "2",
+            "--iterations",
+            "1",
+            "--horizon",
+            "0.5",
+            "--write-scenarios",
+            path_str(&out),
+        ],
+        &out,
+    );
+    let manifest = fs::read_to_string(out.join(".mecanum-tune.files")).expect("manifest");
+    for name in ["best.json", "history.csv", "waypoints.toml"] {
+        assert!(
+            manifest.contains(name),
+            "{name} not in the set:\n{manifest}"
+        );
+    }
+    // The relative `file = "waypoints.csv"` now names the copy the scenario read, so the tuned
+    // file simulates from its own directory.
+    let text = fs::read_to_string(out.join("waypoints.toml")).expect("tuned scenario");
+    let absolute = fs::canonicalize(scenarios.join("waypoints.csv")).expect("csv");
+    assert!(
+        text.contains(&format!("file = {:?}", absolute.display().to_string())),
+        "{text}"
+    );
+    let simulated = Command::new(env!("CARGO_BIN_EXE_mecanum"))
+        .args(["design", path_str(&out.join("waypoints.toml")), "--out"])
+        .arg(dir.path().join("gains.json"))
+        .output()
+        .expect("the binary runs");
+    assert!(simulated.status.success(), "{}", stderr(&simulated));
+}
+
+#[test]
+fn tuned_scenario_names_that_are_no_file_names_or_twice_exit_2() {
+    let dir = tempfile::tempdir().expect("temporary directory");
+    let first = write_scenario(dir.path(), "a.toml", SHORT);
+    let second = write_scenario(dir.path(), "b.toml", SHORT);
+    let slashed = write_scenario(
+        dir.path(),
+        "c.toml",
+        &SHORT.replace("name = \"rest\"", "name = \"../up\""),
+    );
+    let tuned = dir.path().join("tuned");
+    let out = dir.path().join("out");
+    let cases: [(&[&str], &str); 2] = [
+        (
+            &[path_str(&first), path_str(&second)],
+            "are both named \"rest\"",
+        ),
+        (&[path_str(&slashed)], "key `name` = \"../up\""),
+    ];
+    for (scenarios, needle) in cases {
+        let mut args = scenarios.to_vec();
+        args.extend(["--write-scenarios", path_str(&tuned), "--ants", "2"]);
+        args.extend(["--out", path_str(&out)]);
+        assert_fails(&args, &out, 2, &["--write-scenarios", needle]);
+        assert!(!tuned.join("rest.toml").exists());
+    }
+}

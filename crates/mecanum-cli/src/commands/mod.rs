@@ -11,3 +11,4 @@ pub mod output_options;
 pub mod robustness;
 pub mod simulate;
 pub mod tune;
+pub mod tuned_scenarios;

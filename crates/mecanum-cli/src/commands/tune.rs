@@ -20,10 +20,12 @@ use clap::builder::RangedU64ValueParser;
 use mecanum_aco::{IterationRecord, Method};
 
 use super::output_options::set_options;
+use super::tuned_scenarios::ScenarioFiles;
 use crate::CliError;
 use crate::progress::progress_bar;
 use mecanum::scenario::Scenario;
 use mecanum::tuning::report::{best_json, history_csv};
+use mecanum::tuning::tuned_scenario::TunedWeights;
 use mecanum::tuning::{
     DEFAULT_EFFORT_WEIGHT, DEFAULT_SEED, OBJECTIVE_NAMES, Objective, TuningError, TuningResult,
     TuningSettings, tune,
@@ -79,6 +81,11 @@ pub struct Args {
     /// simulation.duration), for the search and the reported runs.
     #[arg(long, value_name = "SECONDS", value_parser = parse_positive)]
     pub horizon: Option<f64>,
+    /// Also write each scenario, with the tuned q, r (and kinematic_gain with
+    /// --tune-kinematic-gain) filled in and its comments kept, to DIR/<name>.toml (DIR may
+    /// be --out).
+    #[arg(long, value_name = "DIR")]
+    pub write_scenarios: Option<PathBuf>,
 }
 
 /// Most `--ants`: an iteration's candidates are held (and evaluated) together, about 100
@@ -177,11 +184,13 @@ fn option_error(error: TuningError) -> CliError {
 /// an output file cannot be written.
 pub fn run(args: &Args) -> Result<(), CliError> {
     check_budget(args)?;
-    let scenarios = args
+    let (scenarios, texts): (Vec<_>, Vec<_>) = args
         .scenarios
         .iter()
-        .map(|path| Scenario::from_toml_path(path))
-        .collect::<Result<Vec<_>, _>>()?;
+        .map(|path| Scenario::from_toml_path_with_text(path))
+        .collect::<Result<Vec<_>, _>>()?
+        .into_iter()
+        .unzip();
     let settings = TuningSettings {
         method: args.method,
         ants: args.ants,
@@ -208,6 +217,10 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         .collect();
     let options = set_options(args.force, &inputs, &[]);
     let mut files = OutputSet::begin(&args.out, "tune", &options)?;
+    let mut scenario_files = match &args.write_scenarios {
+        Some(dir) => Some(ScenarioFiles::begin(dir, &args.out, &scenarios, &options)?),
+        None => None,
+    };
     let bar = progress_bar(budget as u64, "runs", Some("best"));
     let mut update = |record: &IterationRecord| {
         bar.set_position(record.evaluations as u64);
@@ -223,9 +236,23 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let history = history_csv(&result.optimization.history);
     files.write("best.json", best.as_bytes())?;
     files.write("history.csv", history.as_bytes())?;
+    let weights = TunedWeights {
+        q: result.q,
+        r: result.r,
+        kinematic_gain: result.kinematic_gain,
+    };
+    let mut written = String::new();
+    if let Some(scenario_files) = &mut scenario_files {
+        let paths = scenario_files.write(&mut files, &scenarios, &texts, &weights)?;
+        let names: Vec<String> = paths.iter().map(|p| p.display().to_string()).collect();
+        written = format!(", and the tuned scenarios {}", names.join(", "));
+    }
     files.commit()?;
+    if let Some(scenario_files) = scenario_files {
+        scenario_files.commit()?;
+    }
     crate::outln!(
-        "{}; wrote {} and {}",
+        "{}; wrote {} and {}{written}",
         summary(&result),
         best_path.display(),
         history_path.display()

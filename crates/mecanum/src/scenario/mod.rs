@@ -104,6 +104,15 @@ impl Scenario {
     /// [`ScenarioError::Read`] when the file cannot be read (or standard input is empty or a
     /// terminal), otherwise as [`Scenario::from_toml_str`].
     pub fn from_toml_path(path: &Path) -> Result<Scenario, ScenarioError> {
+        Scenario::from_toml_path_with_text(path).map(|(scenario, _)| scenario)
+    }
+
+    /// [`Scenario::from_toml_path`], and the text it was read from (standard input can be
+    /// read only once; `mecanum tune --write-scenarios` edits the text).
+    ///
+    /// # Errors
+    /// As [`Scenario::from_toml_path`].
+    pub fn from_toml_path_with_text(path: &Path) -> Result<(Scenario, String), ScenarioError> {
         let source = source_text::source_name(path);
         let text = source_text::read(path, "a TOML scenario").map_err(|e| ScenarioError::Read {
             file: source.clone(),
@@ -117,7 +126,8 @@ impl Scenario {
         } else {
             path.parent().unwrap_or(Path::new(""))
         };
-        Scenario::from_toml_str(&text, &source, base_dir)
+        let scenario = Scenario::from_toml_str(&text, &source, base_dir)?;
+        Ok((scenario, text))
     }
 
     /// Parses and validates scenario text. `source` names the file in messages (and gives the

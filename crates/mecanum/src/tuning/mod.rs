@@ -51,6 +51,7 @@ mod objective;
 pub mod report;
 mod result;
 mod settings;
+pub mod tuned_scenario;
 
 use mecanum_aco::{IterationRecord, Memoized};
 use mecanum_sim::Recording;
