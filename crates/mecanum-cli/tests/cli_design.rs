@@ -86,3 +86,35 @@ fn open_loop_scenario_is_bad_input() {
     );
     assert!(!out.exists());
 }
+
+/// The gains file the downstream example reads is what `mecanum design` writes for its
+/// scenario today, byte for byte (run from the repository's root, as the file's regeneration
+/// command says, so that `scenario.file` is the same relative path).
+#[test]
+fn the_shipped_gains_fixture_is_what_design_writes() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let dir = tempfile::tempdir().expect("temporary directory");
+    let out = dir.path().join("gains.json");
+    let output = Command::new(env!("CARGO_BIN_EXE_mecanum"))
+        .current_dir(&root)
+        .args([
+            "design",
+            "fixtures/gains/paper-circle-feedforward.toml",
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .expect("the binary runs");
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let written = fs::read_to_string(&out).expect("written");
+    let shipped = fs::read_to_string(root.join("fixtures/gains/paper-circle-feedforward.json"))
+        .expect("shipped");
+    assert_eq!(
+        written, shipped,
+        "regenerate fixtures/gains/paper-circle-feedforward.json (see its .toml)"
+    );
+}
