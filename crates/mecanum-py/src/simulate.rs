@@ -169,12 +169,21 @@ impl Simulation {
             .cast_into::<PyDict>()?
             .unbind();
         let log = &output.log;
+        // One pass over the log (about 250 bytes a row, 4 MB for a lap of the paper's circle):
+        // each row is read once, while it is in cache, into all 25 columns.
+        let mut values: Vec<Vec<f64>> = COLUMNS
+            .iter()
+            .map(|_| Vec::with_capacity(log.len()))
+            .collect();
+        for row in log {
+            for (column, (_, value)) in values.iter_mut().zip(&COLUMNS) {
+                column.push(value(row));
+            }
+        }
         let columns = COLUMNS
             .iter()
-            .map(|(name, value)| {
-                let column: Vec<f64> = log.iter().map(value).collect();
-                (*name, column.into_pyarray(py).unbind())
-            })
+            .zip(values)
+            .map(|((name, _), column)| (*name, column.into_pyarray(py).unbind()))
             .collect();
         Ok(Self {
             columns,
