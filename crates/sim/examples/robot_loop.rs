@@ -1,17 +1,20 @@
 //! The shape of a robot's control loop with stored gains: read the encoders, update the
 //! odometry, compute the torques with `FixedGainLqr`, and time one step.
 //!
-//! The "robot" here is simulated (the encoder angles are integrated from the commanded
-//! motion), so the example runs anywhere: `cargo run -p mecanum-sim --example robot_loop`.
+//! The "robot" here is simulated by `Plant` (its wheel angles are the encoders, its wheel
+//! speeds the measured speeds, its RK4 step the motors), so the closed loop runs anywhere:
+//! `cargo run -p mecanum-sim --example robot_loop`.
 //! On a robot, the gains come from `mecanum design SCENARIO.toml --out gains.json`, read with
-//! `mecanum::design::read_gains_file`; here they are designed in place.
+//! `mecanum_sim::gains_file::read_gains_file` (feature `gains-file`); here they are designed
+//! in place.
 
 use std::time::Instant;
 
 use mecanum_model::{Odometry, Robot};
-use mecanum_sim::{Controller, FixedGainLqr, Gains, HybridLqrSettings, PlantState, SimError};
+use mecanum_sim::{
+    Controller, FixedGainLqr, Gains, HybridLqrSettings, Plant, PlantState, SimError,
+};
 use mecanum_trajectories::{Circle, Trajectory};
-use nalgebra::Vector4;
 
 fn main() -> Result<(), SimError> {
     let robot = Robot::paper();
@@ -29,19 +32,17 @@ fn main() -> Result<(), SimError> {
 
     let start = circle.reference(0.0);
     let mut odometry = Odometry::new(controller.model(), start.pose);
-    // Stand-in for the encoders: wheel angles (rad, paper order FL, FR, RL, RR).
-    let mut encoder_angles = Vector4::zeros();
-    odometry.update_angles(&encoder_angles);
-    let mut wheel_speeds = controller
-        .model()
-        .wheel_speeds_from_global(start.pose.z, &start.velocity);
+    // The simulated robot, started on the reference at its speed; its wheel angles (rad, paper
+    // order FL, FR, RL, RR) stand in for the encoders.
+    let mut plant = Plant::new(robot, PlantState::new(start.pose, start.velocity))?;
+    odometry.update_angles(plant.wheel_angles());
 
     let mut slowest = 0.0_f64;
     for step in 0..1000 {
         let t = f64::from(step) * period;
         let began = Instant::now();
-        // 1. Read the encoders (here: integrate the wheel speeds of the last period).
-        encoder_angles += wheel_speeds * period;
+        // 1. Read the encoders and the wheel speeds.
+        let (encoder_angles, wheel_speeds) = (*plant.wheel_angles(), plant.wheel_speeds());
         // 2. Update the odometry: pose from the angle increments.
         let pose = odometry.update_angles(&encoder_angles);
         // The velocity estimate from the wheel speeds (forward kinematics).
@@ -53,10 +54,8 @@ fn main() -> Result<(), SimError> {
         let reference = circle.reference(t);
         let torques = controller.torques(t, &state, &wheel_speeds, &reference);
         slowest = slowest.max(began.elapsed().as_secs_f64());
-        // Stand-in for the motors: the robot follows the reference's wheel speeds.
-        wheel_speeds = controller
-            .model()
-            .wheel_speeds_from_global(reference.pose.z, &reference.velocity);
+        // 4. The motors: one period of the plant under the torques.
+        plant.step(&torques, period)?;
         if step % 250 == 0 {
             println!(
                 "t = {t:.3} s: pose ({:.4}, {:.4}, {:.4}), torques {:.4?}",
@@ -67,10 +66,14 @@ fn main() -> Result<(), SimError> {
             );
         }
     }
+    // The encoders after the last period: the odometry against the true pose.
+    odometry.update_angles(plant.wheel_angles());
     println!(
-        "slowest step (encoders, odometry, torques): {:.1} µs; null-space angle {:.2e} rad",
+        "slowest step (encoders, odometry, torques): {:.1} µs; null-space angle {:.2e} rad; \
+         odometry off the true pose by {:.2e} m",
         slowest * 1e6,
-        odometry.null_space_angle()
+        odometry.null_space_angle(),
+        (odometry.pose() - plant.state().q).xy().norm()
     );
     Ok(())
 }
