@@ -4,8 +4,10 @@
 //!
 //! * [`rk4_step`] / [`rk4_integrate`]: fixed-step classical Runge–Kutta, generic over the state
 //!   ([`OdeState`]).
-//! * The plant: `mecanum_model::Robot::forward_dynamics` (equation 11), either model variant,
-//!   with state [`PlantState`] y = (q, q̇).
+//! * The plant: `mecanum_model::Robot::forward_dynamics` (equation 11), any model variant,
+//!   with state [`PlantState`] y = (q, q̇, φ) (φ the wheel angles, what encoders count);
+//!   [`Plant`] is the plant as a value you step, one RK4 step per call with the actuator
+//!   limits applied.
 //! * [`Controller`]: state in, four torques out, no allocation. [`HybridLqr`] is the paper's
 //!   controller (kinematic outer loop, LQR inner loop on the wheel speeds designed through
 //!   `mecanum_lqr`, optional dynamic feed-forward; see `docs/controller.md`); [`OpenLoop`]
