@@ -610,7 +610,10 @@ fn bad_new_options_exit_2_naming_the_option() {
     );
     fails(
         &["--objective", "torque-bound"],
-        &["--objective torque-bound", "requires --torque-bound"],
+        &[
+            "--objective torque-bound",
+            "requires --torque-bound B, the peak wheel torque in N m above",
+        ],
     );
     fails(
         &["--objective", "torque-bound", "--torque-bound", "0"],
@@ -736,7 +739,7 @@ fn tuned_scenarios_in_out_join_its_set_and_keep_their_trajectory_file() {
             "{name} not in the set:\n{manifest}"
         );
     }
-    // The relative `file = "waypoints.csv"` now names the copy the scenario read, so the tuned
+    // The relative `file = "waypoints.csv"` names the copy the scenario read, so the tuned
     // file simulates from its own directory.
     let text = fs::read_to_string(out.join("waypoints.toml")).expect("tuned scenario");
     let absolute = fs::canonicalize(scenarios.join("waypoints.csv")).expect("csv");

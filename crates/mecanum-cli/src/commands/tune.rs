@@ -155,7 +155,8 @@ fn objective(args: &Args) -> Result<Objective, CliError> {
         "torque-bound" => match args.torque_bound {
             Some(bound) => Ok(Objective::TorqueBound { bound }),
             None => Err(CliError::input(
-                "--objective torque-bound: requires --torque-bound B, the peak wheel torque in                  N m above which the cost grows",
+                "--objective torque-bound: requires --torque-bound B, the peak wheel torque in \
+                 N m above which the cost grows",
             )),
         },
         _ => Ok(Objective::Paper),
