@@ -106,6 +106,8 @@ pub use settings::{
     SimulationSettings,
 };
 #[cfg(feature = "std")]
-pub use simulate::{LogRow, Recording, SimulationOutput, simulate};
+pub use simulate::{
+    LogRow, Recording, SimulationOutput, StreamError, simulate, simulate_streaming,
+};
 #[cfg(feature = "std")]
 pub use state::PlantState;

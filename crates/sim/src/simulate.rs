@@ -18,6 +18,8 @@ use crate::settings::{DormandPrinceSettings, Integrator, SimulationSettings};
 use crate::state::PlantState;
 use crate::time_grid::TimeGrid;
 
+use core::convert::Infallible;
+
 /// What a run keeps besides the metrics.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Recording {
@@ -117,44 +119,168 @@ pub fn simulate(
     settings: &SimulationSettings,
     recording: Recording,
 ) -> Result<SimulationOutput, SimError> {
+    let mut log = Vec::new();
+    let rows: Option<&mut dyn Rows<Infallible>> = match recording {
+        Recording::MetricsOnly => None,
+        Recording::FullLog => Some(&mut log),
+    };
+    match run_with_rows(plant, controller, trajectory, initial, settings, rows) {
+        Ok((metrics, stats)) => Ok(SimulationOutput {
+            metrics,
+            log,
+            stats,
+        }),
+        Err(Stop::Simulation(error)) => Err(error),
+        Err(Stop::Rows(never)) => match never {},
+    }
+}
+
+/// Where the log's rows go: kept ([`Recording::FullLog`]) or handed to a caller's sink
+/// ([`simulate_streaming`]).
+trait Rows<E> {
+    /// The run will make `rows` rows (known before the first with RK4).
+    fn expect(&mut self, rows: usize);
+    /// The next row.
+    fn push(&mut self, row: &LogRow) -> Result<(), E>;
+}
+
+impl Rows<Infallible> for Vec<LogRow> {
+    fn expect(&mut self, rows: usize) {
+        self.reserve_exact(rows);
+    }
+
+    #[inline]
+    fn push(&mut self, row: &LogRow) -> Result<(), Infallible> {
+        Vec::push(self, *row);
+        Ok(())
+    }
+}
+
+/// A caller's sink.
+struct Sink<'a, E>(&'a mut dyn FnMut(&LogRow) -> Result<(), E>);
+
+impl<E> Rows<E> for Sink<'_, E> {
+    fn expect(&mut self, _rows: usize) {}
+
+    fn push(&mut self, row: &LogRow) -> Result<(), E> {
+        (self.0)(row)
+    }
+}
+
+/// Why a run with a row sink stopped early: the simulation failed, or the sink did.
+#[derive(Debug)]
+pub enum StreamError<E> {
+    /// The simulation's own error, as [`simulate`] returns it.
+    Simulation(SimError),
+    /// The sink's error (for example, writing the row to a file failed); the run stopped at
+    /// the row it refused.
+    Rows(E),
+}
+
+/// Internal name of the same two outcomes.
+type Stop<E> = StreamError<E>;
+
+impl<E> From<SimError> for StreamError<E> {
+    fn from(error: SimError) -> Self {
+        Self::Simulation(error)
+    }
+}
+
+/// [`simulate`], handing every row of the log to `rows` as it is made instead of keeping
+/// them: the memory of a run does not grow with its length. The rows are those of
+/// [`Recording::FullLog`], in order, and the returned output's `log` is empty.
+///
+/// # Errors
+/// [`StreamError::Simulation`] for every error of [`simulate`]; [`StreamError::Rows`] with
+/// the sink's error when `rows` fails, which stops the run.
+///
+/// ```
+/// use mecanum_model::Robot;
+/// use mecanum_sim::{HybridLqr, HybridLqrSettings, PlantState, SimulationSettings, StreamError, simulate_streaming};
+/// use mecanum_trajectories::{Circle, Trajectory};
+/// let robot = Robot::paper();
+/// let mut controller = HybridLqr::design(&robot, &HybridLqrSettings::paper())?;
+/// let circle = Circle::paper();
+/// let start = PlantState::at_rest(circle.reference(0.0).pose);
+/// let mut largest = 0.0_f64;
+/// let out = simulate_streaming(&robot, &mut controller, &circle, start,
+///     &SimulationSettings::paper_circle(),
+///     &mut |row| { largest = largest.max(row.error.x.abs()); Ok::<(), std::io::Error>(()) })
+///     .map_err(|e| match e { StreamError::Simulation(e) => e, StreamError::Rows(e) => panic!("{e}") })?;
+/// assert_eq!(largest, out.metrics.max_abs_error[0]);
+/// # Ok::<(), mecanum_sim::SimError>(())
+/// ```
+pub fn simulate_streaming<E>(
+    plant: &Robot,
+    controller: &mut dyn Controller,
+    trajectory: &dyn Trajectory,
+    initial: PlantState,
+    settings: &SimulationSettings,
+    rows: &mut dyn FnMut(&LogRow) -> Result<(), E>,
+) -> Result<SimulationOutput, StreamError<E>> {
+    let mut sink = Sink(rows);
+    let (metrics, stats) = run_with_rows(
+        plant,
+        controller,
+        trajectory,
+        initial,
+        settings,
+        Some(&mut sink),
+    )?;
+    Ok(SimulationOutput {
+        metrics,
+        log: Vec::new(),
+        stats,
+    })
+}
+
+/// The validation, the controller's reset and the integrator's loop, with the log's rows
+/// handed to `rows` when there is a sink.
+fn run_with_rows<E>(
+    plant: &Robot,
+    controller: &mut dyn Controller,
+    trajectory: &dyn Trajectory,
+    initial: PlantState,
+    settings: &SimulationSettings,
+    rows: Option<&mut dyn Rows<E>>,
+) -> Result<(Metrics, IntegrationStats), Stop<E>> {
     settings.validate()?;
     validate_initial(&initial)?;
     // The run's limits and period reach the controller through its one required preparation
     // call (a limit an earlier run set is replaced, so that runs do not depend on each other).
     controller.reset(&settings.run_context());
     match settings.integrator {
-        Integrator::Rk4 => {
-            simulate_rk4(plant, controller, trajectory, initial, settings, recording)
-        }
+        Integrator::Rk4 => simulate_rk4(plant, controller, trajectory, initial, settings, rows),
         Integrator::DormandPrince(dp) => {
             if let Some(period) = controller.design_sample_period() {
-                return Err(SimError::InvalidSetting {
+                return Err(Stop::Simulation(SimError::InvalidSetting {
                     name: "design.period",
                     value: period,
                     expected: "a continuous-time controller design: the Dormand-Prince \
                                integrator evaluates the controller at every stage, without the \
                                zero-order hold a discrete design assumes",
-                });
+                }));
             }
-            simulate_dormand_prince(
-                plant, controller, trajectory, initial, settings, &dp, recording,
-            )
+            simulate_dormand_prince(plant, controller, trajectory, initial, settings, &dp, rows)
         }
     }
 }
 
 /// The fixed-step RK4 loop with a zero-order hold (validated settings and initial state), on a
 /// [`Plant`]: the torques are limited at each control instant and held until the next.
-fn simulate_rk4(
+fn simulate_rk4<E>(
     robot: &Robot,
     controller: &mut dyn Controller,
     trajectory: &dyn Trajectory,
     initial: PlantState,
     settings: &SimulationSettings,
-    recording: Recording,
-) -> Result<SimulationOutput, SimError> {
+    mut rows: Option<&mut dyn Rows<E>>,
+) -> Result<(Metrics, IntegrationStats), Stop<E>> {
     let grid = TimeGrid::new(settings);
     let steps = grid.steps();
+    if let Some(rows) = &mut rows {
+        rows.expect(steps + 1);
+    }
     let steps_per_sample = settings.steps_per_sample();
     let mut plant = Plant::new(robot.clone(), initial)?.with_validated_limits(settings.actuator);
 
@@ -162,10 +288,6 @@ fn simulate_rk4(
     // trait: the same torques (a copy, taken after the wheel-speed limit was set).
     let inline_step = controller.as_control_step().cloned();
     let mut metrics = MetricsAccumulator::new(settings.settling_time);
-    let mut log = match recording {
-        Recording::FullLog => Vec::with_capacity(steps + 1),
-        Recording::MetricsOnly => Vec::new(),
-    };
     let mut applied = plant.apply_limits(&Vector4::zeros());
     // Rows until the next control instant (k % steps_per_sample == 0, without a division).
     let mut until_sample = 0usize;
@@ -213,15 +335,16 @@ fn simulate_rk4(
         let error = pose_error(&reference.pose, &state.q);
         check_error(&error, at)?;
         metrics.push_with_saturation(t, &error, &torques, &wheel_speeds, applied.saturated());
-        if recording == Recording::FullLog {
-            log.push(LogRow {
+        if let Some(rows) = &mut rows {
+            rows.push(&LogRow {
                 t,
                 state: *state,
                 reference,
                 error,
                 wheel_speeds,
                 torques,
-            });
+            })
+            .map_err(Stop::Rows)?;
         }
         until_sample -= 1;
         if k == steps {
@@ -232,15 +355,12 @@ fn simulate_rk4(
             step: k + 1,
         })?;
     }
-    Ok(SimulationOutput {
-        metrics: metrics.finish(),
-        log,
-        stats: IntegrationStats {
-            accepted_steps: steps,
-            rejected_steps: 0,
-            evaluations: 4 * steps,
-        },
-    })
+    let stats = IntegrationStats {
+        accepted_steps: steps,
+        rejected_steps: 0,
+        evaluations: 4 * steps,
+    };
+    Ok((metrics.finish(), stats))
 }
 
 /// The closed loop as the right-hand side of the adaptive integrator: every evaluation asks the
@@ -309,17 +429,16 @@ impl ClosedLoop<'_> {
 
 /// The adaptive Dormand–Prince loop with continuous-time control (validated settings and
 /// initial state, continuous-time controller).
-fn simulate_dormand_prince(
+fn simulate_dormand_prince<E>(
     plant: &Robot,
     controller: &mut dyn Controller,
     trajectory: &dyn Trajectory,
     initial: PlantState,
     settings: &SimulationSettings,
     dp: &DormandPrinceSettings,
-    recording: Recording,
-) -> Result<SimulationOutput, SimError> {
+    mut rows: Option<&mut dyn Rows<E>>,
+) -> Result<(Metrics, IntegrationStats), Stop<E>> {
     let mut metrics = MetricsAccumulator::time_weighted(settings.settling_time);
-    let mut log = Vec::new();
     let mut closed = ClosedLoop {
         plant,
         controller,
@@ -341,17 +460,18 @@ fn simulate_dormand_prince(
             &closed.wheel_speeds,
             closed.saturated,
         );
-        if recording == Recording::FullLog {
-            log.push(LogRow {
+        if let Some(rows) = &mut rows {
+            rows.push(&LogRow {
                 t,
                 state,
                 reference: closed.reference,
                 error,
                 wheel_speeds: closed.wheel_speeds,
                 torques: closed.torques,
-            });
+            })
+            .map_err(Stop::Rows)?;
         }
-        Ok::<(), SimError>(())
+        Ok::<(), Stop<E>>(())
     };
     let f0 = closed.rate(0.0, &initial)?;
     record(&closed, 0.0, initial, 0)?;
@@ -376,9 +496,6 @@ fn simulate_dormand_prince(
         // speeds and torques.
         record(&closed, t, state, row + 1)?;
     }
-    Ok(SimulationOutput {
-        metrics: metrics.finish(),
-        log,
-        stats: driver.stats(),
-    })
+    let stats = driver.stats();
+    Ok((metrics.finish(), stats))
 }

@@ -551,3 +551,82 @@ fn wheel_angles_of_free_motions_are_the_wheel_speeds_times_t() {
         }
     }
 }
+
+/// `simulate_streaming` hands over exactly the rows `simulate` keeps with a full log, in order,
+/// under RK4 with a zero-order hold and under Dormand–Prince, and the same metrics.
+#[test]
+fn streamed_rows_are_the_full_log_bit_for_bit() {
+    use mecanum_sim::{
+        DormandPrinceSettings, HybridLqr, HybridLqrSettings, Integrator, simulate_streaming,
+    };
+    let plant = Robot::paper();
+    let circle = Circle::paper();
+    let rk4 = SimulationSettings {
+        duration: 3.0,
+        control_period: Some(0.005),
+        settling_time: 1.0,
+        ..SimulationSettings::paper_circle()
+    };
+    let dp = SimulationSettings {
+        integrator: Integrator::DormandPrince(DormandPrinceSettings::ode45()),
+        control_period: None,
+        ..rk4
+    };
+    for settings in [rk4, dp] {
+        let design = HybridLqrSettings::paper();
+        let mut controller = HybridLqr::design(&plant, &design).unwrap();
+        let kept = simulate(
+            &plant,
+            &mut controller,
+            &circle,
+            start(&circle, false),
+            &settings,
+            Recording::FullLog,
+        )
+        .unwrap();
+        let mut streamed = Vec::new();
+        let out = simulate_streaming(
+            &plant,
+            &mut controller,
+            &circle,
+            start(&circle, false),
+            &settings,
+            &mut |row| {
+                streamed.push(*row);
+                Ok::<(), ()>(())
+            },
+        )
+        .unwrap();
+        assert!(kept.log.len() > 10, "{} rows", kept.log.len());
+        assert_eq!(streamed, kept.log);
+        assert!(out.log.is_empty());
+        assert_eq!(out.metrics, kept.metrics);
+        assert_eq!(out.stats, kept.stats);
+    }
+}
+
+/// A sink that fails stops the run at the row it refused, and its error comes back as such.
+#[test]
+fn a_failing_row_sink_stops_the_run_with_its_error() {
+    use mecanum_sim::{StreamError, simulate_streaming};
+    let plant = Robot::paper();
+    let circle = Circle::paper();
+    let mut controller = mecanum_sim::OpenLoop::zero();
+    let mut calls = 0;
+    let result = simulate_streaming(
+        &plant,
+        &mut controller,
+        &circle,
+        start(&circle, false),
+        &settings(1.0, 1e-3),
+        &mut |_row| {
+            calls += 1;
+            if calls == 251 { Err(calls) } else { Ok(()) }
+        },
+    );
+    match result {
+        Err(StreamError::Rows(at)) => assert_eq!(at, 251),
+        other => panic!("expected the sink's error, got {other:?}"),
+    }
+    assert_eq!(calls, 251);
+}

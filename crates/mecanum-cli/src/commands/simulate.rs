@@ -10,15 +10,15 @@
 
 use std::path::PathBuf;
 
-use mecanum_sim::{Integrator, Metrics, Recording};
+use mecanum_sim::{Integrator, Metrics};
 
 use super::gates::Gates;
 use super::output_options::set_options;
 use super::tune::parse_non_negative;
 use crate::CliError;
-use mecanum::run_plots::run_figures;
+use mecanum::run_plots::{FigureRows, run_figures};
 use mecanum::scenario::Scenario;
-use mecanum::scenario::report::{summary_json, write_thinned_log_csv};
+use mecanum::scenario::report::{LogCsvWriter, summary_json};
 use mecanum_output::OutputSet;
 
 /// Most integration steps `mecanum simulate` logs: 5·10⁶ rows (5000 s at 1 ms) hold about
@@ -71,23 +71,36 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     // Refuse an unusable or busy output directory before the run, not after.
     let options = set_options(args.force, &[(&args.scenario, &scenario)], &[]);
     let mut files = OutputSet::begin(&args.out, "simulate", &options)?;
-    let output = scenario.run(Recording::FullLog)?;
+    // The log is written row by row as the run makes it: memory does not grow with the run.
+    // A run that fails leaves a partial staged log.csv, which the dropped set removes.
+    let every = usize::try_from(args.log_every).unwrap_or(usize::MAX);
+    let mut figure_rows = args.plot.then(|| FigureRows::new(scenario.simulation()));
+    let mut run = None;
+    files.write_with("log.csv", |file| {
+        let mut writer = LogCsvWriter::new(file, every)?;
+        let result = scenario.run_streaming(&mut |row| {
+            if let Some(figure_rows) = &mut figure_rows {
+                figure_rows.push(row);
+            }
+            writer.push(row)
+        })?;
+        if result.is_ok() {
+            writer.finish()?;
+        }
+        run = Some(result);
+        Ok(())
+    })?;
+    let output = run.ok_or_else(|| CliError::runtime("log.csv: the run did not start"))??;
     let summary = summary_json(&scenario, &output.metrics)
         .map_err(|e| CliError::runtime(format!("cannot encode summary.json: {e}")))?;
     let mut written = vec![files.path("log.csv"), files.path("summary.json")];
-    // Streamed row by row from the in-memory log: no second, text copy of it.
-    let every = usize::try_from(args.log_every).unwrap_or(usize::MAX);
-    files.write_with("log.csv", |file| {
-        write_thinned_log_csv(&output.log, every, file)
-    })?;
-    if args.plot {
-        let figures = run_figures(&scenario, &output.log).map_err(CliError::runtime)?;
+    if let Some(figure_rows) = figure_rows {
+        let figures = run_figures(&scenario, &figure_rows.finish()).map_err(CliError::runtime)?;
         for (name, svg) in figures {
             files.write(name, svg.as_bytes())?;
             written.push(files.path(name));
         }
     }
-    drop(output.log);
     files.write("summary.json", summary.as_bytes())?;
     files.commit()?;
     for warning in saturation_warnings(&scenario, &output.metrics) {

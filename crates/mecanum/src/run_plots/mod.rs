@@ -6,8 +6,11 @@
 //! deterministic: the same run gives the same bytes.
 
 mod errors;
+mod figure_rows;
 mod path;
 mod wheels;
+
+pub use figure_rows::{FigureRows, MAX_FIGURE_ROWS};
 
 use mecanum_sim::LogRow;
 

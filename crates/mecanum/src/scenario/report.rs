@@ -59,15 +59,77 @@ pub fn write_thinned_log_csv(
     every: usize,
     out: &mut impl std::io::Write,
 ) -> std::io::Result<()> {
-    out.write_all(LOG_HEADER.as_bytes())?;
-    out.write_all(b"\n")?;
-    let mut line = String::with_capacity(ROW_CAPACITY);
-    for row in thinned_log(log, every) {
-        line.clear();
-        push_row(&mut line, row);
-        out.write_all(line.as_bytes())?;
+    let mut writer = LogCsvWriter::new(out, every)?;
+    for row in log {
+        writer.push(row)?;
     }
-    Ok(())
+    writer.finish()
+}
+
+/// `log.csv` written row by row as a run makes them ([`mecanum_sim::simulate_streaming`]),
+/// keeping the rows [`thinned_log`] keeps: rows 0, `every`, 2·`every`, … and the last, which
+/// is known only at [`LogCsvWriter::finish`]. The bytes are those of
+/// [`write_thinned_log_csv`] on the whole log.
+#[derive(Debug)]
+pub struct LogCsvWriter<'w, W: std::io::Write> {
+    out: &'w mut W,
+    every: usize,
+    /// Rows pushed so far.
+    rows: usize,
+    /// The last row pushed, when it was not written (it is written at the end).
+    held: Option<LogRow>,
+    line: String,
+}
+
+impl<'w, W: std::io::Write> LogCsvWriter<'w, W> {
+    /// Writes the header; `every` = 0 is taken as 1.
+    ///
+    /// # Errors
+    /// Whatever writing to `out` returns.
+    pub fn new(out: &'w mut W, every: usize) -> std::io::Result<Self> {
+        out.write_all(LOG_HEADER.as_bytes())?;
+        out.write_all(b"\n")?;
+        Ok(Self {
+            out,
+            every: every.max(1),
+            rows: 0,
+            held: None,
+            line: String::with_capacity(ROW_CAPACITY),
+        })
+    }
+
+    /// The next row of the run.
+    ///
+    /// # Errors
+    /// Whatever writing to `out` returns.
+    pub fn push(&mut self, row: &LogRow) -> std::io::Result<()> {
+        let index = self.rows;
+        self.rows += 1;
+        if index.is_multiple_of(self.every) {
+            self.held = None;
+            self.write(row)
+        } else {
+            self.held = Some(*row);
+            Ok(())
+        }
+    }
+
+    /// Writes the last row if the thinning skipped it.
+    ///
+    /// # Errors
+    /// Whatever writing to `out` returns.
+    pub fn finish(mut self) -> std::io::Result<()> {
+        match self.held.take() {
+            Some(last) => self.write(&last),
+            None => Ok(()),
+        }
+    }
+
+    fn write(&mut self, row: &LogRow) -> std::io::Result<()> {
+        self.line.clear();
+        push_row(&mut self.line, row);
+        self.out.write_all(self.line.as_bytes())
+    }
 }
 
 /// One row of the log, with its newline.

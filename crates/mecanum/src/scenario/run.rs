@@ -4,8 +4,8 @@
 
 use mecanum_model::{Robot, RobotParams};
 use mecanum_sim::{
-    Controller, HybridLqr, HybridLqrSettings, OpenLoop, Recording, SimError, SimulationOutput,
-    simulate,
+    Controller, HybridLqr, HybridLqrSettings, LogRow, OpenLoop, Recording, SimError,
+    SimulationOutput, StreamError, simulate, simulate_streaming,
 };
 use nalgebra::Vector4;
 
@@ -55,6 +55,53 @@ impl Scenario {
     pub fn design(&self, settings: &HybridLqrSettings) -> Result<HybridLqr, ScenarioRunError> {
         let robot = Robot::new(self.robot).map_err(|e| self.run_error(e.into()))?;
         HybridLqr::design(&robot, settings).map_err(|e| self.run_error(e))
+    }
+
+    /// [`Scenario::run`], handing each row of the log to `rows` as the run makes it
+    /// ([`mecanum_sim::simulate_streaming`]) instead of keeping the log: `mecanum simulate`
+    /// writes log.csv this way, in memory that does not grow with the run.
+    ///
+    /// # Errors
+    /// The outer `Err` is the sink's own error (the run stopped at the row it refused); the
+    /// inner one the run's, as [`Scenario::run`].
+    pub fn run_streaming<E>(
+        &self,
+        rows: &mut dyn FnMut(&LogRow) -> Result<(), E>,
+    ) -> Result<Result<SimulationOutput, ScenarioRunError>, E> {
+        let plant = match Robot::new(self.robot) {
+            Ok(plant) => plant,
+            Err(e) => return Ok(Err(self.run_error(e.into()))),
+        };
+        let mut hybrid;
+        let mut open_loop;
+        let controller: &mut dyn Controller = match &self.controller {
+            ControllerSpec::HybridLqr(settings) => match self.design(settings) {
+                Ok(designed) => {
+                    hybrid = designed;
+                    &mut hybrid
+                }
+                Err(e) => return Ok(Err(e)),
+            },
+            ControllerSpec::OpenLoop(torques) => {
+                open_loop = OpenLoop {
+                    torques: Vector4::from(*torques),
+                };
+                &mut open_loop
+            }
+        };
+        let streamed = simulate_streaming(
+            &plant,
+            controller,
+            self.trajectory.trajectory(),
+            self.initial,
+            &self.simulation,
+            rows,
+        );
+        match streamed {
+            Ok(output) => Ok(Ok(output)),
+            Err(StreamError::Simulation(e)) => Ok(Err(self.run_error(e))),
+            Err(StreamError::Rows(e)) => Err(e),
+        }
     }
 
     /// Simulates `controller` (for example the design of [`Scenario::design`] wrapped in noise

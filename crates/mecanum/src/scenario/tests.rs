@@ -1086,3 +1086,31 @@ fn a_preset_is_overridden_key_by_key_and_a_full_robot_needs_none() {
     assert_eq!(robot.gravity, RobotParams::paper().gravity);
     assert_eq!(robot.variant, RobotParams::paper().variant);
 }
+
+/// The streaming CSV writer keeps the rows `thinned_log` keeps (the last one included, known
+/// only at the end), with the bytes `log_csv` gives for them.
+#[test]
+fn streamed_log_csv_is_the_thinned_log_csv() {
+    use super::report::{LogCsvWriter, log_csv, thinned_log};
+    let scenario = parse("[simulation]\nduration = 0.05\nstep = 0.001\nsettling_time = 0.01\n")
+        .expect("valid");
+    let log = scenario
+        .run(mecanum_sim::Recording::FullLog)
+        .expect("runs")
+        .log;
+    assert_eq!(log.len(), 51);
+    for every in [1, 2, 7, 50, 51, 1000] {
+        let mut bytes = Vec::new();
+        let mut writer = LogCsvWriter::new(&mut bytes, every).expect("header");
+        for row in &log {
+            writer.push(row).expect("row");
+        }
+        writer.finish().expect("last row");
+        let kept: Vec<_> = thinned_log(&log, every).copied().collect();
+        assert_eq!(
+            String::from_utf8(bytes).expect("UTF-8"),
+            log_csv(&kept),
+            "every {every}"
+        );
+    }
+}
