@@ -1,0 +1,90 @@
+//! Status codes, the thread's last error message, and the guard every exported function runs
+//! its body in (a panic is caught there and becomes [`MecanumStatus::Internal`]: none crosses
+//! the boundary).
+
+use std::cell::RefCell;
+use std::ffi::CString;
+use std::panic::{AssertUnwindSafe, catch_unwind};
+
+/// What a call did. Every function that can fail returns one; on anything but
+/// `MECANUM_STATUS_OK` it has written nothing to its outputs and `mecanum_last_error()` says
+/// why.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MecanumStatus {
+    /// Success.
+    Ok = 0,
+    /// A pointer argument was null (the message names it).
+    NullPointer = 1,
+    /// An argument is out of its domain: a non-finite number, a limit ≤ 0, an unknown enum
+    /// value, robot parameters that the model refuses (the message names the argument and,
+    /// for arrays, the index).
+    InvalidArgument = 2,
+    /// The gains are unusable: malformed JSON, a missing or unknown key, a wrong
+    /// `wheel_order` or `format`, a non-finite gain (the message names the key).
+    InvalidGains = 3,
+    /// The gains have the feed-forward on, which runs in double precision only: there is no
+    /// single-precision controller for them.
+    FeedforwardNeedsF64 = 4,
+    /// A bug in this library, caught at the boundary (the message says where).
+    Internal = 5,
+}
+
+/// A failed call: its status and message.
+#[derive(Debug)]
+pub(crate) struct Failure {
+    pub(crate) status: MecanumStatus,
+    pub(crate) message: String,
+}
+
+impl Failure {
+    pub(crate) fn new(status: MecanumStatus, message: impl Into<String>) -> Self {
+        Self {
+            status,
+            message: message.into(),
+        }
+    }
+
+    pub(crate) fn invalid(message: impl Into<String>) -> Self {
+        Self::new(MecanumStatus::InvalidArgument, message)
+    }
+}
+
+thread_local! {
+    static LAST_ERROR: RefCell<CString> = RefCell::new(CString::default());
+}
+
+pub(crate) fn set_last_error(message: &str) {
+    // A message with an interior NUL (from a key in the caller's JSON) is cut there.
+    let text = message.split('\0').next().unwrap_or_default();
+    let text = CString::new(text).unwrap_or_default();
+    LAST_ERROR.with(|cell| *cell.borrow_mut() = text);
+}
+
+/// The thread's last error message, as a pointer that stays valid until the next failing
+/// call on the same thread.
+pub(crate) fn last_error_ptr() -> *const std::ffi::c_char {
+    LAST_ERROR.with(|cell| cell.borrow().as_ptr())
+}
+
+/// Runs `body`, turning its failure or its panic into a status and the thread's message.
+pub(crate) fn guard(body: impl FnOnce() -> Result<(), Failure>) -> MecanumStatus {
+    match catch_unwind(AssertUnwindSafe(body)) {
+        Ok(Ok(())) => MecanumStatus::Ok,
+        Ok(Err(failure)) => {
+            set_last_error(&failure.message);
+            failure.status
+        }
+        Err(panic) => {
+            let what = panic
+                .downcast_ref::<&str>()
+                .map(|s| (*s).to_owned())
+                .or_else(|| panic.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "a panic without a message".to_owned());
+            set_last_error(&format!(
+                "internal error in mecanum-ffi (caught at the boundary; please report it): {what}"
+            ));
+            MecanumStatus::Internal
+        }
+    }
+}
