@@ -9,8 +9,9 @@
 
 use std::ffi::c_char;
 
+use mecanum_model::ModelError;
 use mecanum_sim::gains_file::read_gains_str;
-use mecanum_sim::{ControlStep, FeedbackStep, FixedGainLqr, Gains};
+use mecanum_sim::{ControlStep, FeedbackStep, FixedGainLqr, Gains, SimError};
 use nalgebra::{Vector3, Vector4};
 
 use crate::pointers::{
@@ -35,9 +36,24 @@ pub struct MecanumControllerF32 {
     step: FeedbackStep<f32>,
 }
 
+/// The controller of `gains` (checked: finite entries, K_p ≥ 0, a valid design model).
 fn controller_of(gains: &Gains) -> Result<MecanumController, Failure> {
-    let fixed = FixedGainLqr::from_gains(gains)
-        .map_err(|e| Failure::new(MecanumStatus::InvalidGains, format!("gains: {e}")))?;
+    let fixed = FixedGainLqr::from_gains(gains).map_err(|e| {
+        let message = match e {
+            SimError::InvalidSetting {
+                name,
+                value,
+                expected,
+            } => format!("`{name}` = {value}: expected {expected}"),
+            SimError::Model(ModelError::InvalidParameter {
+                name,
+                value,
+                expected,
+            }) => format!("`design_model.{name}` = {value}: expected {expected}"),
+            other => format!("the gains: {other}"),
+        };
+        Failure::new(MecanumStatus::InvalidGains, message)
+    })?;
     Ok(MecanumController {
         step: fixed.control_step().clone(),
         sample_period: gains.sample_period,
@@ -70,9 +86,12 @@ pub unsafe extern "C" fn mecanum_controller_from_json(
     })
 }
 
-/// Makes a controller from the gains' arrays: `k` and `v` 16 doubles each, row-major (rows:
-/// torques FL, FR, RL, RR; columns: wheel speeds), N m s/rad; `kinematic_gain` 3 doubles (x,
-/// y, θ; 1/s, ≥ 0); `feedforward`; the design model's parameters.
+/// Makes a controller from the gains' arrays, the keys of gains.json: `k` and `v` 16 doubles
+/// each, row-major (rows: torques FL, FR, RL, RR; columns: wheel speeds), N m s/rad;
+/// `kinematic_gain` 3 doubles (x, y, θ; 1/s, ≥ 0); `feedforward`; the design model's
+/// parameters; `sample_period` (s, > 0, or 0 for a continuous design; informational, the
+/// step does not use it). The checks are the gains file's: every entry finite, K_p ≥ 0, a
+/// valid design model (`MECANUM_STATUS_INVALID_GAINS` naming the entry).
 ///
 /// # Safety
 /// Each pointer is null or points to the stated number of values; `out` to room for a
@@ -84,6 +103,7 @@ pub unsafe extern "C" fn mecanum_controller_from_arrays(
     kinematic_gain: *const f64,
     feedforward: bool,
     design_model: *const MecanumRobotParams,
+    sample_period: f64,
     out: *mut *mut MecanumController,
 ) -> MecanumStatus {
     guard(|| {
@@ -103,13 +123,15 @@ pub unsafe extern "C" fn mecanum_controller_from_arrays(
             )
         };
         let rows = |m: [f64; 16]| std::array::from_fn(|i| std::array::from_fn(|j| m[4 * i + j]));
+        // 0 is a continuous design; anything else is checked as the file's `sample_period`.
+        let sample_period = (sample_period != 0.0).then_some(sample_period);
         let gains = Gains {
             k: rows(k),
             v: rows(v),
             kinematic_gain: kp,
             feedforward,
             design_model: robot_params(&model[0], "design_model")?,
-            sample_period: None,
+            sample_period,
         };
         let controller = controller_of(&gains)?;
         // SAFETY: the caller's guarantee.
@@ -123,9 +145,9 @@ pub unsafe extern "C" fn mecanum_controller_from_arrays(
 /// `controller` is null or a live handle, not used afterwards.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn mecanum_controller_free(controller: *mut MecanumController) {
-    // A panic cannot happen in a drop of plain data; the guard keeps that promise anyway.
-    // SAFETY: the caller's guarantee.
+    // A drop of plain data does not panic; the guard keeps that promise anyway.
     let _ = guard(|| {
+        // SAFETY: the caller's guarantee.
         unsafe { free_handle(controller) };
         Ok(())
     });
@@ -198,6 +220,47 @@ pub unsafe extern "C" fn mecanum_controller_info(
             if !design_model.is_null() {
                 let params = MecanumRobotParams::from(controller.step.model().params());
                 write_one(design_model, params, "design_model")?;
+            }
+        }
+        Ok(())
+    })
+}
+
+/// The controller's gains: `k` and `v` (16 doubles each, row-major, as
+/// `mecanum_controller_from_arrays` takes them) and `kinematic_gain` (3 doubles), for a log
+/// or a check of what was loaded. Any output pointer may be null (that output is skipped).
+///
+/// # Safety
+/// `controller` is null or a live handle; each output null or room for its values.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn mecanum_controller_gains(
+    controller: *const MecanumController,
+    k: *mut f64,
+    v: *mut f64,
+    kinematic_gain: *mut f64,
+) -> MecanumStatus {
+    guard(|| {
+        // SAFETY: the caller's guarantee.
+        let controller = unsafe { handle(controller, "controller") }?;
+        let step = &controller.step;
+        // Row-major: entry n is row n / 4, column n % 4.
+        let rows = |m: &nalgebra::Matrix4<f64>| -> [f64; 16] {
+            std::array::from_fn(|n| m[(n / 4, n % 4)])
+        };
+        // SAFETY: the caller's guarantee for each non-null output.
+        unsafe {
+            if !k.is_null() {
+                write(k, rows(step.gain()), "k")?;
+            }
+            if !v.is_null() {
+                write(v, rows(step.steady_state_gain()), "v")?;
+            }
+            if !kinematic_gain.is_null() {
+                write(
+                    kinematic_gain,
+                    (*step.kinematic_gain()).into(),
+                    "kinematic_gain",
+                )?;
             }
         }
         Ok(())
@@ -301,8 +364,8 @@ pub unsafe extern "C" fn mecanum_controller_to_f32(
 /// `controller` is null or a live handle, not used afterwards.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn mecanum_controller_f32_free(controller: *mut MecanumControllerF32) {
-    // SAFETY: the caller's guarantee.
     let _ = guard(|| {
+        // SAFETY: the caller's guarantee.
         unsafe { free_handle(controller) };
         Ok(())
     });
@@ -323,6 +386,22 @@ pub unsafe extern "C" fn mecanum_controller_f32_set_wheel_speed_limit(
         // SAFETY: the caller's guarantee.
         let controller = unsafe { handle_mut(controller, "controller") }?;
         controller.step.set_wheel_speed_limit(Some(limit));
+        Ok(())
+    })
+}
+
+/// Removes the single-precision controller's wheel-speed limit.
+///
+/// # Safety
+/// `controller` is null or a live handle.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn mecanum_controller_f32_clear_wheel_speed_limit(
+    controller: *mut MecanumControllerF32,
+) -> MecanumStatus {
+    guard(|| {
+        // SAFETY: the caller's guarantee.
+        let controller = unsafe { handle_mut(controller, "controller") }?;
+        controller.step.set_wheel_speed_limit(None);
         Ok(())
     })
 }

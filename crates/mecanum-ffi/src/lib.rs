@@ -36,11 +36,11 @@ mod values;
 
 pub use controller::{
     MecanumController, MecanumControllerF32, mecanum_controller_clear_wheel_speed_limit,
-    mecanum_controller_f32_free, mecanum_controller_f32_set_wheel_speed_limit,
-    mecanum_controller_f32_torques, mecanum_controller_free, mecanum_controller_from_arrays,
-    mecanum_controller_from_json, mecanum_controller_info,
-    mecanum_controller_set_wheel_speed_limit, mecanum_controller_to_f32,
-    mecanum_controller_torques,
+    mecanum_controller_f32_clear_wheel_speed_limit, mecanum_controller_f32_free,
+    mecanum_controller_f32_set_wheel_speed_limit, mecanum_controller_f32_torques,
+    mecanum_controller_free, mecanum_controller_from_arrays, mecanum_controller_from_json,
+    mecanum_controller_gains, mecanum_controller_info, mecanum_controller_set_wheel_speed_limit,
+    mecanum_controller_to_f32, mecanum_controller_torques,
 };
 pub use kinematics::{
     mecanum_body_twist, mecanum_discretize, mecanum_robot_params_paper, mecanum_wheel_speed_limit,

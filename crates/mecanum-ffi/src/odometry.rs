@@ -48,8 +48,8 @@ pub unsafe extern "C" fn mecanum_odometry_new(
 /// `odometry` is null or a live handle, not used afterwards.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn mecanum_odometry_free(odometry: *mut MecanumOdometry) {
-    // SAFETY: the caller's guarantee.
     let _ = guard(|| {
+        // SAFETY: the caller's guarantee.
         unsafe { free_handle(odometry) };
         Ok(())
     });

@@ -88,3 +88,43 @@ pub(crate) fn guard(body: impl FnOnce() -> Result<(), Failure>) -> MecanumStatus
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn message() -> String {
+        LAST_ERROR.with(|cell| cell.borrow().to_str().unwrap_or_default().to_owned())
+    }
+
+    /// A panic inside an exported function's body becomes `MECANUM_STATUS_INTERNAL` with its
+    /// message, instead of unwinding into C (which aborts the process).
+    #[test]
+    fn a_panic_is_caught_at_the_boundary() {
+        let status = guard(|| {
+            let index = std::hint::black_box(1_usize);
+            if index > 0 {
+                panic!("index {index} out of range");
+            }
+            Ok(())
+        });
+        assert_eq!(status, MecanumStatus::Internal);
+        assert!(message().contains("index 1 out of range"), "{}", message());
+        assert!(
+            message().contains("caught at the boundary"),
+            "{}",
+            message()
+        );
+    }
+
+    #[test]
+    fn failures_set_the_message_and_successes_keep_it() {
+        let status = guard(|| Err(Failure::invalid("`x` = 2: expected 1")));
+        assert_eq!(status, MecanumStatus::InvalidArgument);
+        assert_eq!(guard(|| Ok(())), MecanumStatus::Ok);
+        assert_eq!(message(), "`x` = 2: expected 1");
+        // A NUL inside a message (from the caller's JSON) cuts it there.
+        let _ = guard(|| Err(Failure::invalid("key `a\0b`")));
+        assert_eq!(message(), "key `a");
+    }
+}
