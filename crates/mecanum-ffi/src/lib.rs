@@ -22,6 +22,20 @@
 //! Rust step bit for bit (the C test `tests/c/replay.c` replays the paper's circle and
 //! checks that).
 //!
+//! ```c
+//! #include "mecanum.h"
+//!
+//! MecanumController *controller = NULL;
+//! if (mecanum_controller_from_json(gains_json_text, &controller) != MECANUM_STATUS_OK) {
+//!     fprintf(stderr, "gains: %s\n", mecanum_last_error()); /* names the key at fault */
+//!     return 2;
+//! }
+//! double tau[4]; /* every sample: N m, FL, FR, RL, RR */
+//! if (mecanum_controller_torques(controller, q, q_dot, wheel_speeds, pose_d, velocity_d,
+//!                                acceleration_d, tau) != MECANUM_STATUS_OK) { /* ... */ }
+//! mecanum_controller_free(controller);
+//! ```
+//!
 //! Only the modules that export functions, and `pointers`, use `unsafe` (the crate denies it
 //! elsewhere): exported unmangled symbols and the caller's raw pointers are what a C ABI is.
 
