@@ -87,6 +87,12 @@ typedef struct MecanumControllerF32 MecanumControllerF32;
 // `mecanum_odometry_free`.
 typedef struct MecanumOdometry MecanumOdometry;
 
+// Dead reckoning from the four wheel encoders (and optionally a gyro) in single precision.
+// Opaque; free it with `mecanum_odometry_f32_free`. Absolute encoder angles lose resolution
+// in `float` as they grow (at 1000 rad a `float` step is 6e-5 rad): reset the encoders' count
+// or use the double-precision odometry for long runs.
+typedef struct MecanumOdometryF32 MecanumOdometryF32;
+
 // The robot's physical parameters, SI units: the `[robot]` keys of a scenario file and the
 // `design_model` of gains.json, field for field. `model` is a `MecanumModel` value.
 typedef struct MecanumRobotParams {
@@ -363,6 +369,54 @@ enum MecanumStatus mecanum_odometry_update_with_gyro(struct MecanumOdometry *odo
 enum MecanumStatus mecanum_odometry_state(const struct MecanumOdometry *odometry,
                                           double *pose,
                                           double *null_space);
+
+// `mecanum_odometry_new` in single precision.
+//
+// # Safety
+// `params` null or one `MecanumRobotParams`; `pose` null or 3 floats; `out` null or room
+// for a pointer.
+enum MecanumStatus mecanum_odometry_f32_new(const struct MecanumRobotParams *params,
+                                            const float *pose,
+                                            struct MecanumOdometryF32 **out);
+
+// Frees a single-precision odometry (null is ignored).
+//
+// # Safety
+// `odometry` is null or a live handle, not used afterwards.
+void mecanum_odometry_f32_free(struct MecanumOdometryF32 *odometry);
+
+// `mecanum_odometry_reset` in single precision.
+//
+// # Safety
+// `odometry` null or a live handle; `pose` null or 3 floats.
+enum MecanumStatus mecanum_odometry_f32_reset(struct MecanumOdometryF32 *odometry,
+                                              const float *pose);
+
+// `mecanum_odometry_update_angles` in single precision.
+//
+// # Safety
+// `odometry` null or a live handle; `angles` null or 4 floats; `pose` null or room for 3.
+enum MecanumStatus mecanum_odometry_f32_update_angles(struct MecanumOdometryF32 *odometry,
+                                                      const float *angles,
+                                                      float *pose);
+
+// `mecanum_odometry_update_with_gyro` in single precision.
+//
+// # Safety
+// As `mecanum_odometry_f32_update_angles`.
+enum MecanumStatus mecanum_odometry_f32_update_with_gyro(struct MecanumOdometryF32 *odometry,
+                                                         float gyro_heading,
+                                                         const float *angles,
+                                                         float *pose);
+
+// `mecanum_odometry_state` in single precision.
+//
+// # Safety
+// `odometry` null or a live handle; `pose` null or room for 3 floats; `null_space` null or
+// room for one.
+enum MecanumStatus mecanum_odometry_f32_state(const struct MecanumOdometryF32 *odometry,
+                                              float *pose,
+                                              float *null_space);
 
 #ifdef __cplusplus
 }  // extern "C"

@@ -7,8 +7,8 @@
 //!
 //! The rules of the ABI (`docs/embedding.md`, section "From C"):
 //! * Objects are opaque handles (`MecanumController`, `MecanumControllerF32`,
-//!   `MecanumOdometry`), created by a `_new`/`_from_*` function that writes the handle to an
-//!   out pointer and freed by its `_free` function.
+//!   `MecanumOdometry`, `MecanumOdometryF32`), created by a `_new`/`_from_*`/`_to_f32`
+//!   function that writes the handle to an out pointer and freed by its `_free` function.
 //! * Every function that can fail returns a `MecanumStatus`; on failure it writes no output
 //!   and `mecanum_last_error()` gives a message naming the argument, the index or the key at
 //!   fault (per thread, valid until the next failing call on that thread).
@@ -44,6 +44,7 @@ use std::ffi::c_char;
 mod controller;
 mod kinematics;
 mod odometry;
+mod odometry_f32;
 mod pointers;
 mod status;
 mod values;
@@ -63,6 +64,11 @@ pub use kinematics::{
 pub use odometry::{
     MecanumOdometry, mecanum_odometry_free, mecanum_odometry_new, mecanum_odometry_reset,
     mecanum_odometry_state, mecanum_odometry_update_angles, mecanum_odometry_update_with_gyro,
+};
+pub use odometry_f32::{
+    MecanumOdometryF32, mecanum_odometry_f32_free, mecanum_odometry_f32_new,
+    mecanum_odometry_f32_reset, mecanum_odometry_f32_state, mecanum_odometry_f32_update_angles,
+    mecanum_odometry_f32_update_with_gyro,
 };
 pub use status::MecanumStatus;
 pub use values::{MecanumDesaturate, MecanumModel, MecanumRobotParams};

@@ -407,6 +407,36 @@ fn null_pointers_are_named() {
             mecanum_odometry_state(ptr::null(), out3, ptr::null_mut()),
             "odometry",
         );
+        let f3p = f3.as_ptr();
+        let mut single_odometry = ptr::null_mut();
+        assert_eq!(
+            mecanum_odometry_f32_new(&params, f3p, &mut single_odometry),
+            MecanumStatus::Ok
+        );
+        null(
+            mecanum_odometry_f32_new(ptr::null(), f3p, &mut ptr::null_mut()),
+            "params",
+        );
+        null(
+            mecanum_odometry_f32_update_angles(single_odometry, ptr::null(), g4.as_mut_ptr()),
+            "angles",
+        );
+        null(
+            mecanum_odometry_f32_update_with_gyro(
+                single_odometry,
+                0.0,
+                f4.as_ptr(),
+                ptr::null_mut(),
+            ),
+            "pose",
+        );
+        null(mecanum_odometry_f32_reset(ptr::null_mut(), f3p), "odometry");
+        null(
+            mecanum_odometry_f32_state(ptr::null(), g4.as_mut_ptr(), ptr::null_mut()),
+            "odometry",
+        );
+        mecanum_odometry_f32_free(single_odometry);
+        mecanum_odometry_f32_free(ptr::null_mut());
         // Freeing null is allowed (as free(NULL) is).
         mecanum_controller_free(ptr::null_mut());
         mecanum_controller_f32_free(ptr::null_mut());

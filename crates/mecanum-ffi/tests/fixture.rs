@@ -208,7 +208,7 @@ fn abi_replays_the_fixture_bit_for_bit() {
             assert_eq!(bits32(&torques_f32(single, row)), bits32(&row.f32s[..4]));
             assert_eq!(
                 bits32(&torques_f32(single_limited, row)),
-                bits32(&row.f32s[4..])
+                bits32(&row.f32s[4..8])
             );
         }
         // The columns differ where they should: the feed-forward matters on this run (the
@@ -274,8 +274,25 @@ fn abi_odometry_replays_the_fixture_bit_for_bit() {
             mecanum_odometry_new(&params, start.as_ptr(), &mut gyro),
             MecanumStatus::Ok
         );
-        let mut worst = 0.0_f64;
+        let mut single = ptr::null_mut();
+        let start32 = start.map(|x| x as f32);
+        assert_eq!(
+            mecanum_odometry_f32_new(&params, start32.as_ptr(), &mut single),
+            MecanumStatus::Ok
+        );
+        let (mut worst, mut worst_f32) = (0.0_f64, 0.0_f64);
         for row in &rows {
+            let mut pose32 = [f32::NAN; 3];
+            let phi32 = row.get32::<4>("phi");
+            assert_eq!(
+                mecanum_odometry_f32_update_angles(single, phi32.as_ptr(), pose32.as_mut_ptr()),
+                MecanumStatus::Ok
+            );
+            assert_eq!(bits32(&pose32), bits32(&row.f32s[8..]));
+            let odometry = row.get::<3>("odometry");
+            worst_f32 = (0..3)
+                .map(|i| (f64::from(pose32[i]) - odometry[i]).abs())
+                .fold(worst_f32, f64::max);
             let mut pose = [f64::NAN; 3];
             assert_eq!(
                 mecanum_odometry_update_angles(wheels, row.ptr("phi"), pose.as_mut_ptr()),
@@ -308,6 +325,11 @@ fn abi_odometry_replays_the_fixture_bit_for_bit() {
         // ω ≤ 0.4 rad/s, Δv ≤ 0.04 m/s (the start from rest, ≈ 4 m/s²), ≈ 1.3e-8 m, so
         // ≤ 1.3e-6 m over 100 samples. Bound: 1e-5 m (measured: 1.3e-7 m).
         assert!(worst < 1e-5, "{worst:e}");
+        // f32 against f64: the wheel angles reach 8 rad, where a float step is 9.5e-7 rad, so
+        // each increment errs by ≤ 9.5e-7 rad per wheel, ≤ r · 9.5e-7 = 4.8e-8 m through J⁺,
+        // ≤ 4.8e-6 m over 100 samples; the f32 pose sums (100 samples, ≤ 3 roundings of
+        // ε_f32 · 1.6 m each, 6e-8 · 1.6 · 300 ≈ 2.9e-5 m) add more. Bound: 5e-5 m.
+        assert!(worst_f32 < 5e-5 && worst_f32 > 0.0, "{worst_f32:e}");
         let mut null_space = f64::NAN;
         assert_eq!(
             mecanum_odometry_state(wheels, ptr::null_mut(), &mut null_space),
@@ -316,5 +338,6 @@ fn abi_odometry_replays_the_fixture_bit_for_bit() {
         assert!(null_space.abs() < 1e-9, "{null_space:e}");
         mecanum_odometry_free(wheels);
         mecanum_odometry_free(gyro);
+        mecanum_odometry_f32_free(single);
     }
 }

@@ -7,7 +7,7 @@
  *    tests/fixtures/README.md) and checks that the torques are the Rust step's bit for bit in
  *    double precision (gains from JSON, from arrays, with the feed-forward, with a wheel-speed
  *    limit) and in single precision (without and with the limit), and the odometry's poses
- *    (without and with a gyro) too;
+ *    (without and with a gyro, and in single precision) too;
  * 3. checks bad input: a null pointer, malformed JSON, a wrong wheel order, a non-finite
  *    number, an unknown enum value and an invalid robot parameter each give a status code and
  *    a message, and write nothing;
@@ -51,7 +51,7 @@ static int failures = 0;
               mecanum_last_error());                                                       \
     } while (0)
 
-/* The replay file's layout (tests/fixtures/README.md): 43 doubles, then 8 floats. */
+/* The replay file's layout (tests/fixtures/README.md): 43 doubles, then 11 floats. */
 enum {
     T = 0,
     Q = 1,
@@ -70,7 +70,8 @@ enum {
     F64_WORDS = 43,
     TAU_F32 = 0,
     TAU_F32_LIMITED = 4,
-    F32_WORDS = 8,
+    ODOMETRY_F32 = 8,
+    F32_WORDS = 11,
     ROWS = 101
 };
 
@@ -219,6 +220,7 @@ static int replay(const char *dir) {
     MecanumRobotParams params;
     CHECK(mecanum_robot_params_paper(&params) == MECANUM_STATUS_OK, "%s", mecanum_last_error());
     MecanumOdometry *wheels = NULL, *gyro = NULL;
+    MecanumOdometryF32 *wheels32 = NULL;
 
     int count = 0;
     for (char *line = strtok(rows, "\n"); line; line = strtok(NULL, "\n")) {
@@ -239,6 +241,9 @@ static int replay(const char *dir) {
         if (count == 0) {
             CHECK(mecanum_odometry_new(&params, x + Q, &wheels) == MECANUM_STATUS_OK, "%s", mecanum_last_error());
             CHECK(mecanum_odometry_new(&params, x + Q, &gyro) == MECANUM_STATUS_OK, "%s", mecanum_last_error());
+            float start32[3] = {(float)x[Q], (float)x[Q + 1], (float)x[Q + 2]};
+            CHECK(mecanum_odometry_f32_new(&params, start32, &wheels32) == MECANUM_STATUS_OK, "%s",
+                  mecanum_last_error());
         }
         double tau[4];
         torques(json, x, tau);
@@ -269,10 +274,16 @@ static int replay(const char *dir) {
               mecanum_last_error());
         CHECK(memcmp(pose, x + ODOMETRY_GYRO, sizeof pose) == 0, "row %d: odometry (gyro) x %.17g vs %.17g", count,
               pose[0], x[ODOMETRY_GYRO]);
+        float pose32[3];
+        CHECK(mecanum_odometry_f32_update_angles(wheels32, x32 + PHI, pose32) == MECANUM_STATUS_OK, "%s",
+              mecanum_last_error());
+        CHECK(memcmp(pose32, expected32 + ODOMETRY_F32, sizeof pose32) == 0, "row %d: odometry (f32) x %.9g vs %.9g",
+              count, (double)pose32[0], (double)expected32[ODOMETRY_F32]);
         count++;
     }
     mecanum_odometry_free(wheels);
     mecanum_odometry_free(gyro);
+    mecanum_odometry_f32_free(wheels32);
     mecanum_controller_f32_free(single);
     mecanum_controller_f32_free(single_limited);
     mecanum_controller_free(json);

@@ -9,7 +9,7 @@
 //! * `paper-circle-replay.txt`: one row per sample: what the controller saw (state, wheel
 //!   speeds, reference) and what the Rust step answered (torques in f64 with and without the
 //!   feed-forward and with a wheel-speed limit, in f32 without and with the limit), the wheel
-//!   angles and the Rust odometry's pose from them (without and with a gyro).
+//!   angles and the Rust odometry's pose from them (without and with a gyro, and in f32).
 //!
 //! Every float is written as its bits in hex, so that C reads back exactly what Rust wrote.
 
@@ -65,13 +65,14 @@ pub(crate) const F64_COLUMNS: [(&str, usize); 14] = [
 ];
 
 /// The f32 columns of a replay row, after the f64 ones.
-pub(crate) const F32_COLUMNS: [(&str, usize); 2] = [("tau_f32", 4), ("tau_f32_limited", 4)];
+pub(crate) const F32_COLUMNS: [(&str, usize); 3] =
+    [("tau_f32", 4), ("tau_f32_limited", 4), ("odometry_f32", 3)];
 
 /// The number of f64 values in a row.
 pub(crate) const F64_WORDS: usize = 43;
 
 /// The number of f32 values in a row.
-pub(crate) const F32_WORDS: usize = 8;
+pub(crate) const F32_WORDS: usize = 11;
 
 /// The offset of the f64 column `name` in a row.
 pub(crate) fn offset(name: &str) -> usize {
@@ -222,6 +223,7 @@ fn replay_rows(gains: &Gains, gains_ff: &Gains) -> String {
     let single_limited = limited.to_f32().unwrap();
     let mut odometry = Odometry::new(&robot, initial.q);
     let mut odometry_gyro = Odometry::new(&robot, initial.q);
+    let mut odometry_f32 = Odometry::<f32>::new(&robot, initial.q.map(|x| x as f32));
     let mut text = header();
     for row in out.log.iter().step_by(ROW_EVERY) {
         let (state, reference, phi_dot) = (&row.state, &row.reference, &row.wheel_speeds);
@@ -256,6 +258,7 @@ fn replay_rows(gains: &Gains, gains_ff: &Gains) -> String {
         let gyro = state.q.z.sin().atan2(state.q.z.cos());
         let pose = odometry.update_angles(&state.phi);
         let pose_gyro = odometry_gyro.update_with_gyro(gyro, &state.phi);
+        let pose_f32 = odometry_f32.update_angles(&state.phi.map(|x| x as f32));
         let values: Vec<f64> = std::iter::once(row.t)
             .chain(state.q.iter().copied())
             .chain(state.q_dot.iter().copied())
@@ -275,6 +278,7 @@ fn replay_rows(gains: &Gains, gains_ff: &Gains) -> String {
         let singles: Vec<String> = tau32
             .iter()
             .chain(tau32_limited.iter())
+            .chain(pose_f32.iter())
             .map(|x| format!("{:08x}", x.to_bits()))
             .collect();
         writeln!(text, "{} {}", hex64(values), singles.join(" ")).unwrap();
