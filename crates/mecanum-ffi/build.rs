@@ -1,7 +1,7 @@
 //! Generates the C header `mecanum.h` from this crate's source with cbindgen, into OUT_DIR
 //! (a build never writes into the source tree). `tests/header.rs` and `ci.sh` check that the
-//! checked-in `include/mecanum.h` is this header; `MECANUM_BLESS_HEADER=1 cargo test -p
-//! mecanum-ffi --test header` replaces it.
+//! checked-in `include/mecanum.h` is this header; `MECANUM_BLESS_HEADER=1 cargo test
+//! --workspace --test header` replaces it.
 
 use std::path::PathBuf;
 

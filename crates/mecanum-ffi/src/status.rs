@@ -58,13 +58,16 @@ pub(crate) fn set_last_error(message: &str) {
     // A message with an interior NUL (from a key in the caller's JSON) is cut there.
     let text = message.split('\0').next().unwrap_or_default();
     let text = CString::new(text).unwrap_or_default();
-    LAST_ERROR.with(|cell| *cell.borrow_mut() = text);
+    // `try_with`: during the thread's teardown the slot is gone, and the message with it.
+    let _ = LAST_ERROR.try_with(|cell| *cell.borrow_mut() = text);
 }
 
 /// The thread's last error message, as a pointer that stays valid until the next failing
-/// call on the same thread.
+/// call on the same thread (an empty static string while the thread is being torn down).
 pub(crate) fn last_error_ptr() -> *const std::ffi::c_char {
-    LAST_ERROR.with(|cell| cell.borrow().as_ptr())
+    LAST_ERROR
+        .try_with(|cell| cell.borrow().as_ptr())
+        .unwrap_or(c"".as_ptr())
 }
 
 /// Runs `body`, turning its failure or its panic into a status and the thread's message.

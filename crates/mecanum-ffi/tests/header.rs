@@ -1,5 +1,5 @@
 //! The checked-in header `include/mecanum.h` is the one cbindgen generates from the source
-//! today; `MECANUM_BLESS_HEADER=1 cargo test -p mecanum-ffi --test header` rewrites it.
+//! today; `MECANUM_BLESS_HEADER=1 cargo test --workspace --test header` rewrites it.
 
 use std::path::PathBuf;
 
@@ -14,7 +14,7 @@ fn checked_in_header_is_current() {
     assert!(
         stored == generated,
         "{} differs from the generated header: regenerate it with MECANUM_BLESS_HEADER=1 \
-         cargo test -p mecanum-ffi --test header",
+         cargo test --workspace --test header",
         path.display()
     );
 }
