@@ -14,6 +14,7 @@ use std::process::ExitCode;
 
 use mecanum::comparison::ComparisonError;
 use mecanum::design::GainsFileError;
+use mecanum::identify::{IdentifyError, LogError};
 use mecanum::lqr_problem::LqrProblemError;
 use mecanum::robustness::{RenderError, RobustnessError, StudyError};
 use mecanum::scenario::{ScenarioError, ScenarioRunError};
@@ -107,6 +108,28 @@ macro_rules! outln {
             ::std::writeln!(stdout, $($arg)*).map_err(|e| $crate::exit::stdout_error(&e))
         })
     }};
+}
+
+impl From<LogError> for CliError {
+    /// Every fault of an identification log is bad input.
+    fn from(error: LogError) -> Self {
+        Self::input(error.to_string())
+    }
+}
+
+impl From<IdentifyError> for CliError {
+    /// A bad `--fix`, an unidentifiable model or a log too sparse are bad input; data too weak
+    /// to separate a parameter, or a fit that fails, are failures at run time.
+    fn from(error: IdentifyError) -> Self {
+        match error {
+            IdentifyError::BadFix { .. }
+            | IdentifyError::UnidentifiableModel { .. }
+            | IdentifyError::Log(_) => Self::input(error.to_string()),
+            IdentifyError::WeakData { .. }
+            | IdentifyError::OutOfDomain { .. }
+            | IdentifyError::Numerical(_) => Self::runtime(error.to_string()),
+        }
+    }
 }
 
 impl From<ScenarioError> for CliError {

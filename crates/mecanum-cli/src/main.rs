@@ -1,4 +1,4 @@
-//! The `mecanum` command: `lqr`, `simulate`, `tune`, `robustness`, `compare-tuners`, `design` and `kinematics` (see `docs/interfaces.md`).
+//! The `mecanum` command: `lqr`, `simulate`, `tune`, `robustness`, `compare-tuners`, `design`, `kinematics`, `identify` and `excite` (see `docs/interfaces.md`).
 
 use std::process::ExitCode;
 
@@ -29,6 +29,10 @@ enum Command {
     Design(commands::design::Args),
     /// Wheel speeds of a body twist (both wheel orders), or the twist of four wheel speeds.
     Kinematics(commands::kinematics::Args),
+    /// Fit a robot's dynamic parameters to logged runs (wheel angles and torques).
+    Identify(commands::identify::Args),
+    /// Plan a closed-loop excitation run for identification (a twist program and its scenario).
+    Excite(commands::excite::Args),
 }
 
 fn main() -> ExitCode {
@@ -47,5 +51,7 @@ fn main() -> ExitCode {
         Command::CompareTuners(args) => commands::compare_tuners::run(args),
         Command::Design(args) => commands::design::run(args),
         Command::Kinematics(args) => commands::kinematics::run(args),
+        Command::Identify(args) => commands::identify::run(args),
+        Command::Excite(args) => commands::excite::run(args),
     })
 }

@@ -4,7 +4,9 @@
 
 pub mod compare_tuners;
 pub mod design;
+pub mod excite;
 pub mod gates;
+pub mod identify;
 pub mod kinematics;
 pub mod lqr;
 pub mod output_options;
