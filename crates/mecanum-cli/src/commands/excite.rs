@@ -9,8 +9,9 @@
 use std::path::PathBuf;
 
 use mecanum::excite::plan::{DEFAULT_DURATION, ExciteError, plan};
-use mecanum::output::OutputSet;
 use mecanum::scenario::robot_file::read_robot_and_actuator;
+use mecanum::source_text::is_stdin;
+use mecanum_output::{OutputSet, SetOptions};
 
 use crate::CliError;
 
@@ -29,6 +30,10 @@ pub struct Args {
     /// The floor area, m × m; the robot starts at its centre.
     #[arg(long, value_name = "X,Y", default_value = "3,3", value_parser = parse_space)]
     pub space: [f64; 2],
+    /// Replace or remove files in --out that this command did not write there, or that
+    /// changed since it did (without it such a file is refused, exit 2).
+    #[arg(long)]
+    pub force: bool,
 }
 
 fn parse_space(text: &str) -> Result<[f64; 2], String> {
@@ -50,7 +55,15 @@ fn parse_space(text: &str) -> Result<[f64; 2], String> {
 /// the check run fails or the files cannot be written.
 pub fn run(args: &Args) -> Result<(), CliError> {
     let (robot, actuator, source) = read_robot_and_actuator(&args.robot)?;
-    let mut files = OutputSet::begin(&args.out, "excite")?;
+    let options = SetOptions {
+        force: args.force,
+        inputs: if is_stdin(&args.robot) {
+            Vec::new()
+        } else {
+            vec![args.robot.clone()]
+        },
+    };
+    let mut files = OutputSet::begin(&args.out, "excite", &options)?;
     let planned =
         plan(&robot, actuator.as_ref(), args.space, args.duration).map_err(|e| match e {
             ExciteError::CheckRun(_) => CliError::runtime(e.to_string()),

@@ -11,8 +11,9 @@ use std::path::PathBuf;
 
 use mecanum::identify::report::{identify_json, robot_toml, study_toml};
 use mecanum::identify::{Fixes, IdentificationLog, figure::fit_svg, identify};
-use mecanum::output::OutputSet;
 use mecanum::scenario::robot_file::{RobotKeys, read_robot};
+use mecanum::source_text::is_stdin;
+use mecanum_output::{OutputSet, SetOptions};
 
 use crate::CliError;
 
@@ -34,6 +35,10 @@ pub struct Args {
     /// friction_coefficient (one number) or mass_center_offset (H1,H2). Repeatable.
     #[arg(long = "fix", value_name = "KEY=VALUE")]
     pub fix: Vec<String>,
+    /// Replace or remove files in --out that this command did not write there, or that
+    /// changed since it did (without it such a file is refused, exit 2).
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// Runs `mecanum identify`.
@@ -49,7 +54,19 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         .iter()
         .map(|path| IdentificationLog::from_csv_path(path))
         .collect::<Result<Vec<_>, _>>()?;
-    let mut files = OutputSet::begin(&args.out, "identify")?;
+    // No output may replace an input: the logs and the robot file.
+    let inputs = args
+        .logs
+        .iter()
+        .chain(std::iter::once(&args.robot))
+        .filter(|path| !is_stdin(path))
+        .cloned()
+        .collect();
+    let options = SetOptions {
+        force: args.force,
+        inputs,
+    };
+    let mut files = OutputSet::begin(&args.out, "identify", &options)?;
     let started = std::time::Instant::now();
     let result = identify(&logs, &given, &fixes)?;
     let elapsed = started.elapsed();
