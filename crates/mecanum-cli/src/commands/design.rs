@@ -17,6 +17,7 @@ use mecanum_sim::Gains;
 use super::output_options::set_options;
 use crate::CliError;
 use mecanum::design::GainsFile;
+use mecanum::scenario::robot_file::read_scenario_or_robot;
 use mecanum::scenario::{ControllerSpec, Scenario, ScenarioRunError};
 use mecanum_output::OutputSet;
 
@@ -65,7 +66,9 @@ pub fn design_gains(scenario: &Scenario) -> Result<Gains, CliError> {
 /// As [`design_gains`]; [`CliError::Input`] for an unusable `--out`; [`CliError::Runtime`]
 /// when another run holds the lock of its directory or the file cannot be written.
 pub fn run(args: &Args) -> Result<(), CliError> {
-    let scenario = Scenario::from_toml_path(&args.scenario)?;
+    // A robot-only file (no `[trajectory]`, e.g. `mecanum identify`'s robot.toml) is designed
+    // as well: the design needs no motion.
+    let scenario = read_scenario_or_robot(&args.scenario)?;
     // Refuse an unusable or busy output location before the design, not after.
     let options = set_options(args.force, &[(&args.scenario, &scenario)], &[]);
     let (mut files, name) = OutputSet::begin_file(&args.out, "design", &options)?;

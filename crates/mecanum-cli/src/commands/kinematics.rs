@@ -13,7 +13,7 @@ use nalgebra::{Vector2, Vector3, Vector4};
 
 use crate::CliError;
 use mecanum::design::{PAPER_WHEEL_ORDER, ROS2_WHEEL_ORDER_NAMES};
-use mecanum::scenario::Scenario;
+use mecanum::scenario::robot_file::{RobotKeys, read_robot};
 
 /// Arguments of `mecanum kinematics`.
 #[derive(Debug, clap::Args)]
@@ -158,10 +158,11 @@ pub fn wheels_report(robot: &Robot, wheels: &Vector4<f64>) -> String {
 pub fn run(args: &Args) -> Result<(), CliError> {
     let (robot, label) = match &args.scenario {
         Some(path) => {
-            let scenario = Scenario::from_toml_path(path)?;
-            let robot = Robot::new(*scenario.robot())
-                .map_err(|e| CliError::input(format!("{}: [robot]: {e}", scenario.source())))?;
-            (robot, format!("the robot of {}", scenario.source()))
+            // Only `[robot]` is needed: a robot-only file (no `[trajectory]`) will do.
+            let (params, source) = read_robot(path, RobotKeys::Complete)?;
+            let robot = Robot::new(params)
+                .map_err(|e| CliError::input(format!("{source}: [robot]: {e}")))?;
+            (robot, format!("the robot of {source}"))
         }
         None => (Robot::paper(), "the paper's robot".to_owned()),
     };

@@ -15,8 +15,8 @@ use std::path::Path;
 use mecanum_model::RobotParams;
 use mecanum_sim::ActuatorLimits;
 
-use super::ScenarioError;
 use super::check::Checker;
+use super::{Scenario, ScenarioError};
 use super::raw::{RawRobot, RawScenario};
 use super::{actuator, locate, robot};
 use crate::source_text;
@@ -68,6 +68,53 @@ pub fn read_robot_and_actuator(
         toml::from_str(&text).map_err(|e| locate::toml_error(&source, &text, &e))?;
     let actuator = actuator::build(raw.actuator.as_ref(), Checker { file: &source })?;
     Ok((robot, actuator, source))
+}
+
+/// The trajectory a scenario without `[trajectory]` is given by [`read_scenario_or_robot`]:
+/// the robot at rest at the origin, heading 0. Appended after the file's own text, so that
+/// the line numbers of its messages are those of the file.
+const AT_REST: &str =
+    "\n[trajectory]\nkind = \"line\"\nstart = [0.0, 0.0]\nvelocity = [0.0, 0.0]\nheading = 0.0\n";
+
+/// The scenario of the file at `path` (`-`: standard input) for a command that needs a robot
+/// and a controller but no motion (`mecanum design`): a whole scenario file, or a robot-only
+/// file (no `[trajectory]`, e.g. the `robot.toml` of `mecanum identify`), which is read as a
+/// scenario at rest at the origin. Its `[robot]` must be complete and every other table is
+/// checked as in any scenario file.
+///
+/// # Errors
+/// As [`Scenario::from_toml_path`], except that a missing `[trajectory]` is no error.
+pub fn read_scenario_or_robot(path: &Path) -> Result<Scenario, ScenarioError> {
+    let source = source_text::source_name(path);
+    let text = source_text::read(path, "a TOML scenario").map_err(|e| ScenarioError::Read {
+        file: source.clone(),
+        kind: e.kind(),
+        message: e.to_string(),
+    })?;
+    let base_dir = if source_text::is_stdin(path) {
+        Path::new("")
+    } else {
+        path.parent().unwrap_or(Path::new(""))
+    };
+    scenario_or_robot_from_str(&text, &source, base_dir)
+}
+
+/// As [`read_scenario_or_robot`], from text; `source` names it in messages and `base_dir`
+/// resolves a relative `trajectory.file`.
+///
+/// # Errors
+/// As [`read_scenario_or_robot`].
+pub fn scenario_or_robot_from_str(
+    text: &str,
+    source: &str,
+    base_dir: &Path,
+) -> Result<Scenario, ScenarioError> {
+    let raw: RawScenario =
+        toml::from_str(text).map_err(|e| locate::toml_error(source, text, &e))?;
+    if raw.trajectory.is_some() || raw.robot.is_none() {
+        return Scenario::from_toml_str(text, source, base_dir);
+    }
+    Scenario::from_toml_str(&format!("{text}{AT_REST}"), source, base_dir)
 }
 
 /// As [`read_robot`], from text; `source` names it in messages.
@@ -180,5 +227,34 @@ mod tests {
         )
         .expect_err("unknown key");
         assert!(error.to_string().contains("mass"), "{error}");
+    }
+
+    #[test]
+    fn a_robot_only_file_is_a_scenario_at_rest_for_the_design() {
+        let at_rest = scenario_or_robot_from_str(
+            "[robot]\npreset = \"paper\"\n[controller]\nfeedforward = true\n",
+            "r.toml",
+            Path::new(""),
+        )
+        .expect("a robot-only file");
+        assert_eq!(at_rest.trajectory().kind(), "line");
+        let desired = at_rest.trajectory().trajectory().reference(3.0);
+        assert_eq!(desired.pose, nalgebra::Vector3::zeros());
+        assert_eq!(desired.velocity, nalgebra::Vector3::zeros());
+        // The file's own faults keep their own line numbers.
+        let error = scenario_or_robot_from_str(
+            "[robot]\npreset = \"paper\"\n\n[simulation]\nstep = -1.0\n",
+            "r.toml",
+            Path::new(""),
+        )
+        .expect_err("a bad step");
+        assert!(error.to_string().contains("simulation.step"), "{error}");
+        let error = scenario_or_robot_from_str(
+            "[controller]\nfeedforward = true\n",
+            "r.toml",
+            Path::new(""),
+        )
+        .expect_err("no robot");
+        assert!(error.to_string().contains("[robot]"), "{error}");
     }
 }
