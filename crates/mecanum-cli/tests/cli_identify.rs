@@ -186,7 +186,10 @@ fn succeed(args: &[&str], dir: &Path) -> Output {
 /// `excitation.toml` with its `[robot]` table replaced by the true robot.
 fn on_the_true_robot(scenario: &str) -> String {
     let start = scenario.find("[robot]\n").expect("a [robot] table");
-    let end = start + scenario[start..].find("\n[").expect("a table after [robot]");
+    let end = start
+        + scenario[start..]
+            .find("\n[")
+            .expect("a table after [robot]");
     let mut robot = String::from("[robot]\n");
     for (key, value) in TRUE_DYNAMICS {
         if key != "mass_center_offset" {
@@ -270,7 +273,11 @@ fn excite_simulate_identify_round_trip_meets_the_targets() {
     fs::write(d.join("nominal.toml"), NOMINAL).expect("write");
     fs::write(d.join("measured.toml"), MEASURED).expect("write");
     let planned = succeed(&["excite", "nominal.toml", "--out", "excite"], d);
-    assert!(stdout(&planned).contains("34 pulses over 30 s"), "{}", stdout(&planned));
+    assert!(
+        stdout(&planned).contains("34 pulses over 30 s"),
+        "{}",
+        stdout(&planned)
+    );
     let csv = fs::read_to_string(d.join("excite/excitation.csv")).expect("excitation.csv");
     assert!(csv.contains("t,v_x,v_y,omega\n"));
     assert!(csv.trim_end().ends_with(",0.0,0.0,0.0"), "ends at rest");
@@ -281,18 +288,35 @@ fn excite_simulate_identify_round_trip_meets_the_targets() {
     let log = fs::read_to_string(d.join("run/log.csv")).expect("log.csv");
     fs::write(d.join("robot-log.csv"), as_a_robot_logs_it(&log)).expect("write");
     let output = succeed(
-        &["identify", "robot-log.csv", "--robot", "measured.toml", "--out", "id"],
+        &[
+            "identify",
+            "robot-log.csv",
+            "--robot",
+            "measured.toml",
+            "--out",
+            "id",
+        ],
         d,
     );
-    assert!(stdout(&output).contains("wrote 4 files"), "{}", stdout(&output));
+    assert!(
+        stdout(&output).contains("wrote 4 files"),
+        "{}",
+        stdout(&output)
+    );
     let report = json(&d.join("id/identify.json"));
     let base = &report["base_parameters"];
     let value = |key: &str| base[key]["value"].as_f64().expect(key);
     let pair = |key: &str, i: usize| base[key]["value"][i].as_f64().expect(key);
     let truth = true_base();
     let relative = |fitted: f64, true_value: f64| (fitted - true_value).abs() / true_value.abs();
-    let m_r = report["parameters"]["platform_mass"]["value"].as_f64().expect("m_r");
-    let h = |i: usize| report["parameters"]["mass_center_offset"]["value"][i].as_f64().expect("h");
+    let m_r = report["parameters"]["platform_mass"]["value"]
+        .as_f64()
+        .expect("m_r");
+    let h = |i: usize| {
+        report["parameters"]["mass_center_offset"]["value"][i]
+            .as_f64()
+            .expect("h")
+    };
     let errors = [
         ("m_p", relative(value("momentum_mass"), truth[1]), 0.03),
         ("m", relative(value("translational_mass"), truth[0]), 0.02),
@@ -303,7 +327,10 @@ fn excite_simulate_identify_round_trip_meets_the_targets() {
     ];
     for (name, error, limit) in errors {
         eprintln!("{name}: error {error:.3e} (target {limit})");
-        assert!(error <= limit, "{name}: error {error:.3e} > {limit}: {base}");
+        assert!(
+            error <= limit,
+            "{name}: error {error:.3e} > {limit}: {base}"
+        );
     }
     // The first moments are m_r h: the pair and the offset agree.
     assert!((pair("first_moment", 0) - m_r * h(0)).abs() < 1e-9 * m_r);
@@ -320,37 +347,75 @@ fn excite_simulate_identify_round_trip_meets_the_targets() {
     ];
     let at: Vec<usize> = keys
         .iter()
-        .map(|k| text.find(&format!("\n  \"{k}\": ")).unwrap_or_else(|| panic!("{k}")))
+        .map(|k| {
+            text.find(&format!("\n  \"{k}\": "))
+                .unwrap_or_else(|| panic!("{k}"))
+        })
         .collect();
     assert!(at.windows(2).all(|w| w[0] < w[1]), "{keys:?} at {at:?}");
-    assert_eq!(report.as_object().map(serde_json::Map::len), Some(keys.len()));
-    assert_eq!(report["covariance"]["keys"].as_array().map(Vec::len), Some(6));
+    assert_eq!(
+        report.as_object().map(serde_json::Map::len),
+        Some(keys.len())
+    );
+    assert_eq!(
+        report["covariance"]["keys"].as_array().map(Vec::len),
+        Some(6)
+    );
     let ignored: Vec<&str> = report["ignored_columns"]
         .as_array()
         .expect("ignored_columns")
         .iter()
         .filter_map(|v| v.as_str())
         .collect();
-    assert!(ignored.contains(&"x") && ignored.contains(&"phi_dot_1"), "{ignored:?}");
-    assert!(!ignored.iter().any(|c| c.starts_with("tau_") || c.starts_with("phi_") && !c.starts_with("phi_dot")));
-    let all = report["validation"]["rms_wheel_speed_error_all"].as_f64().expect("validation");
+    assert!(
+        ignored.contains(&"x") && ignored.contains(&"phi_dot_1"),
+        "{ignored:?}"
+    );
+    assert!(
+        !ignored
+            .iter()
+            .any(|c| c.starts_with("tau_") || c.starts_with("phi_") && !c.starts_with("phi_dot"))
+    );
+    let all = report["validation"]["rms_wheel_speed_error_all"]
+        .as_f64()
+        .expect("validation");
     assert!(all.is_finite() && all >= 0.0);
     assert!(report["fit"]["condition_number"].as_f64().expect("κ") < 1e3);
     // Every fitted value of robot.toml has its 95 % interval as a comment.
     let robot = fs::read_to_string(d.join("id/robot.toml")).expect("robot.toml");
-    for key in ["platform_mass", "platform_inertia", "wheel_inertia", "friction_coefficient"] {
+    for key in [
+        "platform_mass",
+        "platform_inertia",
+        "wheel_inertia",
+        "friction_coefficient",
+    ] {
         let line = robot
             .lines()
             .find(|l| l.starts_with(&format!("{key} =")))
             .unwrap_or_else(|| panic!("{key} in {robot}"));
-        assert!(line.contains("# ") && line.contains("95 % interval ["), "{line}");
+        assert!(
+            line.contains("# ") && line.contains("95 % interval ["),
+            "{line}"
+        );
     }
-    assert!(fs::read_to_string(d.join("id/fit.svg")).expect("fit.svg").starts_with("<svg"));
+    assert!(
+        fs::read_to_string(d.join("id/fit.svg"))
+            .expect("fit.svg")
+            .starts_with("<svg")
+    );
     // robot.toml is a robot-only file that design and kinematics take as it is.
     let designed = succeed(&["design", "id/robot.toml", "--out", "gains.json"], d);
-    assert!(stdout(&designed).contains("K diagonal"), "{}", stdout(&designed));
+    assert!(
+        stdout(&designed).contains("K diagonal"),
+        "{}",
+        stdout(&designed)
+    );
     let kinematics = succeed(&["kinematics", "--twist", "0.1,0,0", "id/robot.toml"], d);
-    assert!(stdout(&kinematics).contains("r = 0.07 m"), "{}", stdout(&kinematics));
+    assert!(
+        stdout(&kinematics).contains("r = 0.07 m"),
+        "{}",
+        stdout(&kinematics)
+    );
     // study.toml is a robustness study: the identified robot on a short circle.
     fs::write(
         d.join("circle.toml"),
@@ -358,7 +423,14 @@ fn excite_simulate_identify_round_trip_meets_the_targets() {
     )
     .expect("write");
     let study = succeed(
-        &["robustness", "circle.toml", "--study", "id/study.toml", "--out", "robust"],
+        &[
+            "robustness",
+            "circle.toml",
+            "--study",
+            "id/study.toml",
+            "--out",
+            "robust",
+        ],
         d,
     );
     assert!(stdout(&study).contains("identified"), "{}", stdout(&study));
@@ -389,8 +461,17 @@ fn excite_refuses_bad_options_and_incomplete_robots_with_status_2() {
         ),
     ] {
         let output = mecanum(&args, d);
-        assert_eq!(output.status.code(), Some(2), "{args:?}: {}", stderr(&output));
-        assert!(stderr(&output).contains(wanted), "{args:?}: {}", stderr(&output));
+        assert_eq!(
+            output.status.code(),
+            Some(2),
+            "{args:?}: {}",
+            stderr(&output)
+        );
+        assert!(
+            stderr(&output).contains(wanted),
+            "{args:?}: {}",
+            stderr(&output)
+        );
         assert!(!d.join("o/excitation.csv").exists());
     }
 }

@@ -85,8 +85,8 @@ fn a_controller_designed_from_the_identified_robot_tracks_ten_times_better() {
             })
         })
         .collect();
-    let log = IdentificationLog::from_samples("excitation", &t, &phi, &tau, None)
-        .expect("a valid log");
+    let log =
+        IdentificationLog::from_samples("excitation", &t, &phi, &tau, None).expect("a valid log");
     // identify reads only r, a, b, m_w, g, ε and the model of the robot it is given.
     let measured = RobotParams {
         wheel_mass: truth.wheel_mass,

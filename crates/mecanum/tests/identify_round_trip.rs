@@ -118,13 +118,11 @@ fn fifty_robots_on_an_independent_plant_are_identified_within_the_targets() {
     check(Plant::Independent, false);
 }
 
-/// The coverage requirement. It does not hold yet: measured over the 50 robots (both plants
-/// alike) platform_mass 47, platform_inertia 40, wheel_inertia 30–31, mass_center_offset 44 and
-/// friction_coefficient 3 of 50. The friction estimate carries a bias (up to 3.6 %, from the
-/// tanh friction model evaluated on smoothed speeds near rest) that no standard error covers,
-/// and the batch-means intervals of I_r and I_w are too narrow.
+/// The coverage requirement, on both plants: each user-facing parameter's 95 % interval (for
+/// the offset, both components' intervals at once) covers the truth in at least 45 of the 50
+/// robots.
 #[test]
-#[ignore = "the 95 % intervals cover the truth in fewer than 90 % of the robots (see the doc comment)"]
 fn the_intervals_cover_the_truth_in_ninety_percent_of_the_robots() {
     check(Plant::Model, true);
+    check(Plant::Independent, true);
 }

@@ -55,7 +55,7 @@ use parameters::{Known, USER_COUNT};
 use regressor::{BASE_COUNT, Geometry};
 
 /// The covariance is estimated from about this many blocks of the fitted data.
-pub const TARGET_BLOCKS: usize = 20;
+pub const TARGET_BLOCKS: usize = 60;
 
 /// The shortest block, s (several differentiator windows, so that blocks are nearly
 /// independent).
@@ -152,8 +152,12 @@ pub fn identify(
     for log in logs {
         let n = log.len();
         let split = n - held_out_count(n);
-        fitted.push(savgol::smooth(log, 0..split).map_err(IdentifyError::Log)?);
-        held_out.push(savgol::smooth(log, split..n).map_err(IdentifyError::Log)?);
+        fitted.push(
+            savgol::smooth(log, 0..split, given.friction_smoothing).map_err(IdentifyError::Log)?,
+        );
+        held_out.push(
+            savgol::smooth(log, split..n, given.friction_smoothing).map_err(IdentifyError::Log)?,
+        );
     }
     let total: f64 = fitted
         .iter()
@@ -170,7 +174,11 @@ pub fn identify(
         for k in 0..smoothed.t.len() {
             let block = first_block + ((smoothed.t[k] - start) / block_length) as usize;
             last_block = block;
-            let x = geometry.rows(&smoothed.phi_dot[k], &smoothed.phi_ddot[k]);
+            let x = geometry.smoothed_rows(
+                &smoothed.phi_ddot[k],
+                &smoothed.friction_sign[k],
+                &smoothed.speed_products[k],
+            );
             let y = geometry.torque_rows(&smoothed.tau[k]);
             for e in 0..3 {
                 rows.x.push(x[e]);
@@ -230,7 +238,11 @@ pub fn identify(
         .map(|s| {
             (0..s.t.len())
                 .map(|k| {
-                    let x = geometry.rows(&s.phi_dot[k], &s.phi_ddot[k]);
+                    let x = geometry.smoothed_rows(
+                        &s.phi_ddot[k],
+                        &s.friction_sign[k],
+                        &s.speed_products[k],
+                    );
                     let predicted =
                         x.map(|row| row.iter().zip(&fit.beta).map(|(a, b)| a * b).sum());
                     FitSample {

@@ -101,37 +101,62 @@ impl Geometry {
         ]
     }
 
-    /// The three regressor rows at wheel speeds `phi_dot` and accelerations `phi_ddot`.
+    /// The three regressor rows at wheel speeds `phi_dot` and accelerations `phi_ddot`, the
+    /// friction sign tanh(φ̇_i/ε) taken at `phi_dot`.
     pub fn rows(&self, phi_dot: &[f64; 4], phi_ddot: &[f64; 4]) -> [[f64; BASE_COUNT]; 3] {
-        let nu = self.body(phi_dot);
-        let nu_dot = self.body(phi_ddot);
-        let (vx, vy, w) = (nu[0], nu[1], nu[2]);
-        let (ax, ay, aw) = (nu_dot[0], nu_dot[1], nu_dot[2]);
-        let s = Vector4::from_fn(|i, _| (phi_dot[i] / self.friction_smoothing).tanh());
-        let g4 = self.gravity / 4.0;
+        let sign = phi_dot.map(|v| (v / self.friction_smoothing).tanh());
+        self.rows_with_sign(phi_dot, phi_ddot, &sign)
+    }
+
+    /// The three regressor rows at wheel speeds `phi_dot` and accelerations `phi_ddot`, with
+    /// the friction sign `sign` given.
+    pub fn rows_with_sign(
+        &self,
+        phi_dot: &[f64; 4],
+        phi_ddot: &[f64; 4],
+        sign: &[f64; 4],
+    ) -> [[f64; BASE_COUNT]; 3] {
+        let products = std::array::from_fn(|i| std::array::from_fn(|j| phi_dot[i] * phi_dot[j]));
+        self.smoothed_rows(phi_ddot, sign, &products)
+    }
+
+    /// The three regressor rows of one smoothed sample: the wheel accelerations `phi_ddot`,
+    /// the friction sign `sign` and the wheel-speed products `products` (φ̇_i φ̇_j), each
+    /// smoothed as the torques are ([`super::savgol::Smoothed`]).
+    pub fn smoothed_rows(
+        &self,
+        phi_ddot: &[f64; 4],
+        sign: &[f64; 4],
+        products: &[[f64; 4]; 4],
+    ) -> [[f64; BASE_COUNT]; 3] {
+        let r = self.wheel_radius;
         let l = self.half_sum;
+        // ν = J⁺ φ̇ row by row: v_x = e_x · φ̇, v_y = e_y · φ̇, ω = e_ω · φ̇.
+        let e_x = [r / 4.0; 4];
+        let e_y = [-r / 4.0, r / 4.0, r / 4.0, -r / 4.0];
+        let e_w = [-r / (4.0 * l), r / (4.0 * l), -r / (4.0 * l), r / (4.0 * l)];
+        let bilinear = |a: &[f64; 4], b: &[f64; 4]| -> f64 {
+            (0..4)
+                .map(|i| (0..4).map(|j| a[i] * products[i][j] * b[j]).sum::<f64>())
+                .sum()
+        };
+        let (w_vx, w_vy, w_w) = (
+            bilinear(&e_w, &e_x),
+            bilinear(&e_w, &e_y),
+            bilinear(&e_w, &e_w),
+        );
+        let nu_dot = self.body(phi_ddot);
+        let (ax, ay, aw) = (nu_dot[0], nu_dot[1], nu_dot[2]);
+        let s = Vector4::from(*sign);
+        let g4 = self.gravity / 4.0;
         [
-            [
-                ax,
-                -w * vy,
-                -w * w,
-                -aw,
-                0.0,
-                g4 * (s[0] + s[1] + s[2] + s[3]),
-            ],
-            [
-                ay,
-                w * vx,
-                aw,
-                -w * w,
-                0.0,
-                g4 * (-s[0] + s[1] + s[2] - s[3]),
-            ],
+            [ax, -w_vy, -w_w, -aw, 0.0, g4 * (s[0] + s[1] + s[2] + s[3])],
+            [ay, w_vx, aw, -w_w, 0.0, g4 * (-s[0] + s[1] + s[2] - s[3])],
             [
                 0.0,
                 0.0,
-                (ay + w * vx) / l,
-                (w * vy - ax) / l,
+                (ay + w_vx) / l,
+                (w_vy - ax) / l,
                 aw / l,
                 g4 * (-s[0] + s[1] - s[2] + s[3]),
             ],

@@ -16,8 +16,8 @@ use mecanum_model::RobotParams;
 use mecanum_sim::ActuatorLimits;
 
 use super::check::Checker;
-use super::{Scenario, ScenarioError};
 use super::raw::{RawRobot, RawScenario};
+use super::{Scenario, ScenarioError};
 use super::{actuator, locate, robot};
 use crate::source_text;
 
