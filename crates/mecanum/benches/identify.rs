@@ -7,8 +7,9 @@
 //!
 //! Run: `cargo bench --workspace --bench identify -- --warm-up-time 1 --measurement-time 5`.
 //!
-//! Measured on the 2-core development machine (medians, shared with other builds): see the
-//! numbers in `docs/identification.md` ("Speed"). Target: ≤ 100 ms after reading.
+//! Measured on the 2-core development machine while two other agents' builds shared it
+//! (medians of 20 samples): `fit` 38.3 ms (95 % interval of criterion's estimate 36.4–40.6 ms),
+//! `read` 20.7 ms. Target: ≤ 100 ms after reading, the intervals' cost included.
 
 // Setup errors in a benchmark should abort it loudly.
 #![allow(clippy::unwrap_used)]

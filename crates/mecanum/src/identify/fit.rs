@@ -2,10 +2,11 @@
 //! as constraints, the weak-data refusal and the covariance of the estimate from block sums of
 //! the scores (batch means: a heteroskedasticity- and autocorrelation-consistent estimate).
 //!
-//! **Why not the textbook covariance.** σ² (XᵀX)⁻¹ assumes independent residuals; here they
-//! are coloured by the smoother (neighbouring rows share most of their window) and by the
-//! regressors' own noise, and the textbook standard errors come out several times too small.
-//! The batch-means estimate sums the scores xᵢ eᵢ over blocks much longer than the smoother's
+//! **Why not the textbook covariance.** σ² (XᵀX)⁻¹ assumes independent residuals of equal
+//! variance; here they are coloured by the smoother (neighbouring rows share most of their
+//! window) and largest where the wheels reverse, and the textbook intervals are not
+//! calibrated (in the round-trip test they come out two to four times wider than the
+//! batch-means ones, which cover the truth at the stated rate). The batch-means estimate sums the scores xᵢ eᵢ over blocks much longer than the smoother's
 //! window, so each block sum carries its own correlations, and uses
 //! Ω = B/(B − 1) Σ_b S_b S_bᵀ in the sandwich (XᵀX)⁻¹ Ω (XᵀX)⁻¹; intervals take Student's t
 //! with B − 1 degrees of freedom (the few blocks make Ω itself uncertain).

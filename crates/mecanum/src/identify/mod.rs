@@ -5,8 +5,9 @@
 //! six base parameters β = (m, m_p, m_r h1, m_r h2, I_C, μ m_p) ([`regressor`]). The fit:
 //!
 //! 1. [`log`]: read the CSV logs (any column order, checked, 64 MiB at most);
-//! 2. [`savgol`]: wheel speeds and accelerations by a zero-lag Savitzky–Golay differentiator,
-//!    the torques through the same smoother;
+//! 2. [`savgol`]: one zero-lag smoothing kernel for both sides of the equations: the torques,
+//!    the accelerations (exactly the kernel's second derivative on the angles), the friction
+//!    sign and the speed products;
 //! 3. [`regressor`]: three rows per smoothed sample (the body-frame equations of motion);
 //! 4. [`fit`]: column-scaled least squares by faer's SVD, with the `--fix` constraints
 //!    ([`fix`]), refused when the data are weak, and a batch-means covariance;
@@ -54,7 +55,9 @@ use fit::{Fit, Rows};
 use parameters::{Known, USER_COUNT};
 use regressor::{BASE_COUNT, Geometry};
 
-/// The covariance is estimated from about this many blocks of the fitted data.
+/// The covariance is estimated from about this many blocks of the fitted data (fewer when
+/// [`MIN_BLOCK`] binds: 53 in a 16 s fit). With 20 blocks the batch-means estimate was noisy
+/// enough to undercover I_r in the round-trip test; see `docs/identification.md`.
 pub const TARGET_BLOCKS: usize = 60;
 
 /// The shortest block, s (several differentiator windows, so that blocks are nearly
@@ -96,7 +99,7 @@ pub struct Identification {
     pub user: [Estimate; USER_COUNT],
     /// Their covariance.
     pub user_covariance: [[f64; USER_COUNT]; USER_COUNT],
-    /// Their textbook covariance (from σ² (XᵀX)⁻¹), which undercovers: for comparison only.
+    /// Their textbook covariance (from σ² (XᵀX)⁻¹), not calibrated here: for comparison only.
     pub user_ols_covariance: [[f64; USER_COUNT]; USER_COUNT],
     /// The fixed parameters.
     pub fixed: Vec<FixKey>,
