@@ -169,11 +169,11 @@ impl Kernel {
         let h = HALF_WINDOW;
         let norm = h * BUMP_INTEGRAL;
         let last = t.len() - 1;
+        // The trapezoid rule's weight of sample k: half the span to its neighbours (one-sided
+        // at the log's ends).
         let spacing = |k: usize| {
-            let before = t[k.saturating_sub(1).max(0)];
-            let after = t[(k + 1).min(last)];
-            let span = (k + 1).min(last) - k.saturating_sub(1);
-            (after - before) / span.max(1) as f64
+            let (before, after) = (k.saturating_sub(1), (k + 1).min(last));
+            (t[after] - t[before]) / (after - before).max(1) as f64
         };
         let mut kernel = Kernel {
             value: Vec::with_capacity(samples.len()),
