@@ -5,8 +5,9 @@
 //! six base parameters β = (m, m_p, m_r h1, m_r h2, I_C, μ m_p) ([`regressor`]). The fit:
 //!
 //! 1. [`log`]: read the CSV logs (any column order, checked, 64 MiB at most);
-//! 2. [`savgol`]: wheel speeds and accelerations by a zero-lag Savitzky–Golay differentiator,
-//!    the torques through the same smoother;
+//! 2. [`savgol`]: one zero-lag smoothing kernel for both sides of the equations: the torques,
+//!    the accelerations (exactly the kernel's second derivative on the angles), the friction
+//!    sign and the speed products;
 //! 3. [`regressor`]: three rows per smoothed sample (the body-frame equations of motion);
 //! 4. [`fit`]: column-scaled least squares by faer's SVD, with the `--fix` constraints
 //!    ([`fix`]), refused when the data are weak, and a batch-means covariance;
@@ -54,8 +55,10 @@ use fit::{Fit, Rows};
 use parameters::{Known, USER_COUNT};
 use regressor::{BASE_COUNT, Geometry};
 
-/// The covariance is estimated from about this many blocks of the fitted data.
-pub const TARGET_BLOCKS: usize = 20;
+/// The covariance is estimated from about this many blocks of the fitted data (fewer when
+/// [`MIN_BLOCK`] binds: 53 in a 16 s fit). With 20 blocks the batch-means estimate was noisy
+/// enough to undercover I_r in the round-trip test; see `docs/identification.md`.
+pub const TARGET_BLOCKS: usize = 60;
 
 /// The shortest block, s (several differentiator windows, so that blocks are nearly
 /// independent).
@@ -96,7 +99,7 @@ pub struct Identification {
     pub user: [Estimate; USER_COUNT],
     /// Their covariance.
     pub user_covariance: [[f64; USER_COUNT]; USER_COUNT],
-    /// Their textbook covariance (from σ² (XᵀX)⁻¹), which undercovers: for comparison only.
+    /// Their textbook covariance (from σ² (XᵀX)⁻¹), not calibrated here: for comparison only.
     pub user_ols_covariance: [[f64; USER_COUNT]; USER_COUNT],
     /// The fixed parameters.
     pub fixed: Vec<FixKey>,
@@ -152,8 +155,12 @@ pub fn identify(
     for log in logs {
         let n = log.len();
         let split = n - held_out_count(n);
-        fitted.push(savgol::smooth(log, 0..split).map_err(IdentifyError::Log)?);
-        held_out.push(savgol::smooth(log, split..n).map_err(IdentifyError::Log)?);
+        fitted.push(
+            savgol::smooth(log, 0..split, given.friction_smoothing).map_err(IdentifyError::Log)?,
+        );
+        held_out.push(
+            savgol::smooth(log, split..n, given.friction_smoothing).map_err(IdentifyError::Log)?,
+        );
     }
     let total: f64 = fitted
         .iter()
@@ -170,7 +177,11 @@ pub fn identify(
         for k in 0..smoothed.t.len() {
             let block = first_block + ((smoothed.t[k] - start) / block_length) as usize;
             last_block = block;
-            let x = geometry.rows(&smoothed.phi_dot[k], &smoothed.phi_ddot[k]);
+            let x = geometry.smoothed_rows(
+                &smoothed.phi_ddot[k],
+                &smoothed.friction_sign[k],
+                &smoothed.speed_products[k],
+            );
             let y = geometry.torque_rows(&smoothed.tau[k]);
             for e in 0..3 {
                 rows.x.push(x[e]);
@@ -230,7 +241,11 @@ pub fn identify(
         .map(|s| {
             (0..s.t.len())
                 .map(|k| {
-                    let x = geometry.rows(&s.phi_dot[k], &s.phi_ddot[k]);
+                    let x = geometry.smoothed_rows(
+                        &s.phi_ddot[k],
+                        &s.friction_sign[k],
+                        &s.speed_products[k],
+                    );
                     let predicted =
                         x.map(|row| row.iter().zip(&fit.beta).map(|(a, b)| a * b).sum());
                     FitSample {
