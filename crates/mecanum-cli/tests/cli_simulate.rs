@@ -426,12 +426,17 @@ fn max_error_fails_a_saturated_line_and_passes_the_paper_circle() {
     let failed = simulate_with(&line, &out, &["--max-error", "0.01"]);
     let stderr = String::from_utf8_lossy(&failed.stderr);
     assert_eq!(failed.status.code(), Some(1), "{stderr}");
-    // Behind by 2.3 m at 2 s (measured) over [1 s, 2 s]: the message names the bound and the value.
+    // Behind by 2.3 m at 2 s (measured) over [1 s, 2 s]: the message names the bound and the
+    // value; the warning before it says that the wheel-speed limit decided the motion.
+    let error = stderr.lines().last().unwrap_or_default();
     assert!(
-        stderr.starts_with("error: ")
-            && stderr
-                .contains("line.toml: --max-error 0.01 m exceeded: the settled tracking error")
-            && stderr.contains("over [1 s, 2 s] is 2."),
+        stderr.starts_with("warning: ") && stderr.contains("max_wheel_speed = 26 rad/s"),
+        "{stderr}"
+    );
+    assert!(
+        error.starts_with("error: ")
+            && error.contains("line.toml: --max-error 0.01 m exceeded: the settled tracking error")
+            && error.contains("over [1 s, 2 s] is 2."),
         "{stderr}"
     );
     // A gate, not a crash: the outputs are there to look at.
@@ -458,4 +463,58 @@ fn max_error_fails_a_saturated_line_and_passes_the_paper_circle() {
     let bad = simulate_with(&circle, &dir.path().join("bad"), &["--max-error", "-1"]);
     assert_eq!(bad.status.code(), Some(2), "{bad:?}");
     assert!(!dir.path().join("bad").exists());
+}
+
+/// A line at (2, 1) m/s needs wheel speeds of (v_x ∓ v_y)/r = 20 and 60 rad/s on the paper's
+/// wheels (r = 0.05 m): under `max_wheel_speed = 26` the outer loop's command is beyond the
+/// limit at every sample, so `saturation.wheel_speed` is exactly 1 and a warning says so; under
+/// 1000 rad/s it is 0; an open-loop run, whose outer loop the simulator cannot see, reports
+/// null.
+#[test]
+fn a_binding_wheel_speed_limit_is_reported_and_warned_about() {
+    let dir = tempfile::tempdir().expect("temporary directory");
+    let line = |max_speed: f64| {
+        format!(
+            "[robot]\npreset = \"paper\"\n[trajectory]\nkind = \"line\"\nvelocity = [2.0, 1.0]\n\
+             heading = 0.0\n[actuator]\nmax_torque = 20.0\nmax_wheel_speed = {max_speed:?}\n\
+             [simulation]\nduration = 1.0\nsettling_time = 0.5\n"
+        )
+    };
+    let summary_of = |out: &Path| -> serde_json::Value {
+        serde_json::from_str(&fs::read_to_string(out.join("summary.json")).expect("summary"))
+            .expect("valid JSON")
+    };
+    let bound = write_scenario(dir.path(), "bound.toml", &line(26.0));
+    let output = simulate(&bound, &dir.path().join("bound"));
+    assert!(output.status.success(), "{output:?}");
+    let summary = summary_of(&dir.path().join("bound"));
+    assert_eq!(summary["saturation"]["wheel_speed"].as_f64(), Some(1.0));
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        stderr.contains(
+            "the wheel-speed command is beyond actuator.max_wheel_speed = 26 rad/s in 100.0 % of \
+             the steps"
+        ),
+        "{stderr}"
+    );
+
+    let free = write_scenario(dir.path(), "free.toml", &line(1000.0));
+    let output = simulate(&free, &dir.path().join("free"));
+    assert!(output.status.success(), "{output:?}");
+    assert_eq!(
+        summary_of(&dir.path().join("free"))["saturation"]["wheel_speed"].as_f64(),
+        Some(0.0)
+    );
+    assert!(!String::from_utf8_lossy(&output.stderr).contains("wheel-speed command"));
+
+    let open_loop = write_scenario(
+        dir.path(),
+        "open.toml",
+        "[robot]\npreset = \"paper\"\n[trajectory]\n[controller]\nkind = \"open-loop\"\n\
+         torque = [0, 0, 0, 0]\n[actuator]\nmax_torque = 1.0\nmax_wheel_speed = 5.0\n\
+         [simulation]\nduration = 0.2\nsettling_time = 0.1\n",
+    );
+    let output = simulate(&open_loop, &dir.path().join("open"));
+    assert!(output.status.success(), "{output:?}");
+    assert!(summary_of(&dir.path().join("open"))["saturation"]["wheel_speed"].is_null());
 }

@@ -126,6 +126,25 @@ impl<T: RealField + Copy> FeedbackStep<T> {
         }
     }
 
+    /// Whether the outer loop's wheel-speed command ([`Self::wheel_speed_reference`]) is
+    /// beyond the wheel-speed limit, so that [`Self::limited_wheel_speed_reference`] changes
+    /// it: some |φ̇_ref,i| > `max_speed` (the condition under which both [`crate::Desaturate`]
+    /// rules act). Always false without a limit.
+    pub fn wheel_speed_command_beyond_limit(
+        &self,
+        q: &Vector3<T>,
+        heading: (T, T),
+        reference: (&Vector3<T>, &Vector3<T>),
+    ) -> bool {
+        match &self.wheel_speed_limit {
+            None => false,
+            Some(limit) => self
+                .wheel_speed_reference(q, heading, reference)
+                .iter()
+                .any(|speed| speed.abs() > limit.max_speed),
+        }
+    }
+
     /// The outer (kinematic) loop alone: the wheel-speed command φ̇_ref = J R(θ) (q̇_d + K_p e),
     /// rad/s, from the measured pose, (sin θ, cos θ) and the reference pose and velocity.
     #[inline]

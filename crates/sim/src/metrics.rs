@@ -47,6 +47,13 @@ pub struct Metrics {
     /// Per wheel, the time the command was saturated, s: Σ_{k<N} (t_{k+1} − t_k) over the
     /// saturated rows (the same left-rectangle weights as `effort`).
     pub saturated_time: [f64; 4],
+    /// The number of integration steps whose held (RK4) or row (Dormand–Prince) wheel-speed
+    /// command of the outer loop was beyond the wheel-speed limit, so that the control step
+    /// desaturated it (`actuator.max_wheel_speed`; see [`crate::WheelSpeedLimit`]); the last
+    /// row is not counted. 0 without a limit. `None` when the simulator cannot see the
+    /// controller's outer loop (a controller that is not its control step,
+    /// [`crate::Controller::as_control_step`]), and from [`MetricsAccumulator::finish`] alone.
+    pub wheel_speed_desaturated_steps: Option<usize>,
 }
 
 impl Metrics {
@@ -57,6 +64,18 @@ impl Metrics {
                 0.0
             } else {
                 self.saturated_steps[i] as f64 / self.steps as f64
+            }
+        })
+    }
+
+    /// `wheel_speed_desaturated_steps` / `steps` (0 for a run of no step); `None` when not
+    /// observed.
+    pub fn wheel_speed_desaturated_fraction(&self) -> Option<f64> {
+        self.wheel_speed_desaturated_steps.map(|n| {
+            if self.steps == 0 {
+                0.0
+            } else {
+                n as f64 / self.steps as f64
             }
         })
     }
@@ -252,6 +271,7 @@ impl MetricsAccumulator {
                 effort: 0.0,
                 saturated_steps: [0; 4],
                 saturated_time: [0.0; 4],
+                wheel_speed_desaturated_steps: None,
             };
         }
         let total_weight = self.weight + self.last_step;
@@ -275,6 +295,7 @@ impl MetricsAccumulator {
             effort: self.effort,
             saturated_steps: self.saturated_steps,
             saturated_time: self.saturated_time,
+            wheel_speed_desaturated_steps: None,
         }
     }
 }

@@ -289,6 +289,15 @@ fn simulate_rk4<E>(
     let inline_step = controller.as_control_step().cloned();
     let mut metrics = MetricsAccumulator::new(settings.settling_time);
     let mut applied = plant.apply_limits(&Vector4::zeros());
+    // The outer loop's desaturation, seen through the inline control step: whether the held
+    // command was desaturated, and in how many steps (`None`: a controller the simulator sees
+    // only through the trait).
+    let mut desaturated = false;
+    let mut desaturated_steps = inline_step.as_ref().map(|_| 0usize);
+    // Only a step with a wheel-speed limit can desaturate: the check is skipped without one.
+    let limited_step = inline_step
+        .as_ref()
+        .filter(|step| step.wheel_speed_limit().is_some());
     // Rows until the next control instant (k % steps_per_sample == 0, without a division).
     let mut until_sample = 0usize;
 
@@ -330,6 +339,13 @@ fn simulate_rk4<E>(
             };
             check_torques(&commanded, at)?;
             applied = plant.apply_limits(&commanded);
+            if let Some(step) = limited_step {
+                desaturated = step.feedback().wheel_speed_command_beyond_limit(
+                    &state.q,
+                    heading,
+                    (&reference.pose, &reference.velocity),
+                );
+            }
         }
         let torques = *applied.torques();
         let error = pose_error(&reference.pose, &state.q);
@@ -350,6 +366,9 @@ fn simulate_rk4<E>(
         if k == steps {
             break;
         }
+        if desaturated && let Some(count) = &mut desaturated_steps {
+            *count += 1;
+        }
         plant.advance(&applied, grid.step_length(k), || At {
             time: grid.time(k + 1),
             step: k + 1,
@@ -360,7 +379,9 @@ fn simulate_rk4<E>(
         rejected_steps: 0,
         evaluations: 4 * steps,
     };
-    Ok((metrics.finish(), stats))
+    let mut metrics = metrics.finish();
+    metrics.wheel_speed_desaturated_steps = desaturated_steps;
+    Ok((metrics, stats))
 }
 
 /// The closed loop as the right-hand side of the adaptive integrator: every evaluation asks the
@@ -450,7 +471,21 @@ fn simulate_dormand_prince<E>(
         torques: Vector4::zeros(),
         saturated: [false; 4],
     };
+    // Rows whose wheel-speed command was desaturated (the last row's is taken off at the end:
+    // no step follows it); `None` for a controller seen only through the trait.
+    let mut desaturated_rows = closed.controller.as_control_step().map(|_| 0usize);
+    let mut last_desaturated = false;
     let mut record = |closed: &ClosedLoop<'_>, t: f64, state: PlantState, row: usize| {
+        if let (Some(step), Some(count)) =
+            (closed.controller.as_control_step(), &mut desaturated_rows)
+        {
+            last_desaturated = step.feedback().wheel_speed_command_beyond_limit(
+                &state.q,
+                state.q.z.sin_cos(),
+                (&closed.reference.pose, &closed.reference.velocity),
+            );
+            *count += usize::from(last_desaturated);
+        }
         let error = pose_error(&closed.reference.pose, &state.q);
         check_error(&error, At { time: t, step: row })?;
         metrics.push_with_saturation(
@@ -497,5 +532,8 @@ fn simulate_dormand_prince<E>(
         record(&closed, t, state, row + 1)?;
     }
     let stats = driver.stats();
-    Ok((metrics.finish(), stats))
+    let mut metrics = metrics.finish();
+    metrics.wheel_speed_desaturated_steps =
+        desaturated_rows.map(|count| count - usize::from(last_desaturated));
+    Ok((metrics, stats))
 }

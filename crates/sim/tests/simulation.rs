@@ -68,7 +68,12 @@ fn metrics_only_gives_the_same_metrics_without_a_log() {
     for row in &full.log {
         acc.push(row.t, &row.error, &row.torques, &row.wheel_speeds);
     }
-    assert_eq!(acc.finish(), full.metrics);
+    // The accumulator does not see the controller: the simulator adds the outer loop's count
+    // (zero: the paper's run has no wheel-speed limit).
+    let mut recomputed = acc.finish();
+    assert_eq!(recomputed.wheel_speed_desaturated_steps, None);
+    recomputed.wheel_speed_desaturated_steps = Some(0);
+    assert_eq!(recomputed, full.metrics);
     let sum: f64 = full.log.iter().map(|r| r.error.norm_squared()).sum();
     let objective = (sum / full.log.len() as f64).sqrt();
     assert!((full.metrics.objective - objective).abs() <= 1e-15 * objective);

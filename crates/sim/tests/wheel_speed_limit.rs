@@ -158,3 +158,65 @@ fn each_run_gives_the_controllers_its_own_limit() {
         assert_eq!(limit_of(controller), None);
     }
 }
+
+/// The line's own reference needs 60 rad/s: every sample's command is beyond the 26 rad/s
+/// limit, so the metric counts every step, under RK4 (held commands) and Dormand–Prince (every
+/// row), with either desaturation rule; with the limit far above the line's speeds it counts
+/// none; a controller the simulator sees only through the trait reports `None`.
+#[test]
+fn desaturated_steps_are_counted_under_both_integrators() {
+    use mecanum_sim::{DormandPrinceSettings, Integrator, OpenLoop};
+    for desaturate in [Desaturate::Clamp, Desaturate::Scale] {
+        let out = line_run(desaturate);
+        assert_eq!(
+            out.metrics.wheel_speed_desaturated_steps,
+            Some(out.metrics.steps)
+        );
+        assert_eq!(out.metrics.wheel_speed_desaturated_fraction(), Some(1.0));
+    }
+    let plant = Robot::paper();
+    let line = Line::new([0.0, 0.0], [2.0, 1.0], Heading::Fixed(0.0)).unwrap();
+    let start = PlantState::at_rest(line.reference(0.0).pose);
+    let limited = |max_wheel_speed: f64, integrator: Integrator| SimulationSettings {
+        duration: 2.0,
+        settling_time: 1.0,
+        integrator,
+        actuator: Some(ActuatorLimits {
+            max_torque: 1e3,
+            torque_speed: None,
+            desaturate: Desaturate::Scale,
+            max_wheel_speed: Some(max_wheel_speed),
+        }),
+        ..SimulationSettings::paper_circle()
+    };
+    let dp = Integrator::DormandPrince(DormandPrinceSettings::ode45());
+    for (max_wheel_speed, integrator, all) in [
+        (MAX_WHEEL_SPEED, dp, true),
+        (1e3, dp, false),
+        (1e3, Integrator::Rk4, false),
+    ] {
+        let mut controller = HybridLqr::design(&plant, &HybridLqrSettings::paper()).unwrap();
+        let out = simulate(
+            &plant,
+            &mut controller,
+            &line,
+            start,
+            &limited(max_wheel_speed, integrator),
+            Recording::MetricsOnly,
+        )
+        .unwrap();
+        let expected = if all { out.metrics.steps } else { 0 };
+        assert!(out.metrics.steps > 10);
+        assert_eq!(out.metrics.wheel_speed_desaturated_steps, Some(expected));
+    }
+    let out = simulate(
+        &plant,
+        &mut OpenLoop::zero(),
+        &line,
+        start,
+        &limited(MAX_WHEEL_SPEED, Integrator::Rk4),
+        Recording::MetricsOnly,
+    )
+    .unwrap();
+    assert_eq!(out.metrics.wheel_speed_desaturated_steps, None);
+}

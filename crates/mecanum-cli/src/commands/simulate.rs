@@ -128,9 +128,28 @@ fn enumerate(paths: &[PathBuf]) -> String {
 /// Wheel names in the order of the torques (equation 1).
 const WHEELS: [&str; 4] = ["front-left", "front-right", "rear-left", "rear-right"];
 
-/// One warning per wheel whose command was saturated for more than half of the run's time.
+/// One warning per wheel whose command was saturated for more than half of the run's time,
+/// and one when the outer loop's wheel-speed command was desaturated in more than half of the
+/// steps.
 fn saturation_warnings(scenario: &Scenario, metrics: &Metrics) -> Vec<String> {
     let duration = scenario.simulation().duration;
+    let wheel_speed = match (
+        metrics.wheel_speed_desaturated_fraction(),
+        scenario
+            .simulation()
+            .actuator
+            .and_then(|a| a.max_wheel_speed),
+    ) {
+        (Some(fraction), Some(max_speed)) if fraction > 0.5 => Some(format!(
+            "warning: {}: the wheel-speed command is beyond actuator.max_wheel_speed = {} \
+             rad/s in {:.1} % of the steps, and desaturated to it: the motors, not the \
+             controller, decide the speed; see `saturation.wheel_speed` in summary.json",
+            scenario.source(),
+            max_speed,
+            100.0 * fraction
+        )),
+        _ => None,
+    };
     (0..4)
         .filter(|&i| metrics.saturated_time[i] > 0.5 * duration)
         .map(|i| {
@@ -146,6 +165,7 @@ fn saturation_warnings(scenario: &Scenario, metrics: &Metrics) -> Vec<String> {
                 duration
             )
         })
+        .chain(wheel_speed)
         .collect()
 }
 

@@ -215,11 +215,13 @@ struct ActuatorSummary {
     max_wheel_speed: Option<f64>,
 }
 
-/// Per wheel, how much of the run the command was saturated.
+/// Per wheel, how much of the run the command was saturated; and in which fraction of the
+/// steps the outer loop's wheel-speed command was desaturated (`null` when not observed).
 #[derive(Debug, Serialize)]
 struct SaturationSummary {
     fraction_of_steps: [f64; 4],
     time: [f64; 4],
+    wheel_speed: Option<f64>,
 }
 
 /// The initial state.
@@ -291,6 +293,7 @@ pub fn summary_json(scenario: &Scenario, metrics: &Metrics) -> Result<String, se
         saturation: SaturationSummary {
             fraction_of_steps: metrics.saturated_fraction_of_steps(),
             time: metrics.saturated_time,
+            wheel_speed: metrics.wheel_speed_desaturated_fraction(),
         },
         settings: SettingsSummary {
             duration: sim.duration,
