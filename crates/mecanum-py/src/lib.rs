@@ -18,6 +18,7 @@
 
 mod arrays;
 mod errors;
+mod identify;
 mod interrupt;
 mod riccati;
 mod robot;
@@ -40,6 +41,7 @@ fn _mecanum(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(simulate::simulate_toml, m)?)?;
     m.add_function(wrap_pyfunction!(tune::tune, m)?)?;
     m.add_function(wrap_pyfunction!(tune::design, m)?)?;
+    m.add_function(wrap_pyfunction!(identify::identify, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

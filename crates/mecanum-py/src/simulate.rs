@@ -20,38 +20,49 @@ use pyo3::types::PyDict;
 use crate::errors::{py_err, to_py};
 use crate::interrupt::{Interruptible, on_main_thread};
 
-/// A log column: its name and the value of it in a row.
-type Column = (&'static str, fn(&LogRow) -> f64);
+/// The log's columns, in `log.csv`'s order (`mecanum::scenario::report::LOG_HEADER`): their
+/// names ([`COLUMN_NAMES`]) and the values of a row ([`row_values`]), from one list.
+macro_rules! log_columns {
+    (|$row:ident| $($name:literal => $value:expr,)*) => {
+        /// The column names, in `log.csv`'s order.
+        const COLUMN_NAMES: [&str; 25] = [$($name),*];
 
-/// The log's columns, in `log.csv`'s order (`mecanum::scenario::report::LOG_HEADER`), with
-/// the value of each in a row.
-const COLUMNS: [Column; 25] = [
-    ("t", |r| r.t),
-    ("x", |r| r.state.q.x),
-    ("y", |r| r.state.q.y),
-    ("theta", |r| r.state.q.z),
-    ("x_dot", |r| r.state.q_dot.x),
-    ("y_dot", |r| r.state.q_dot.y),
-    ("theta_dot", |r| r.state.q_dot.z),
-    ("x_d", |r| r.reference.pose.x),
-    ("y_d", |r| r.reference.pose.y),
-    ("theta_d", |r| r.reference.pose.z),
-    ("e_x", |r| r.error.x),
-    ("e_y", |r| r.error.y),
-    ("e_theta", |r| r.error.z),
-    ("phi_dot_1", |r| r.wheel_speeds[0]),
-    ("phi_dot_2", |r| r.wheel_speeds[1]),
-    ("phi_dot_3", |r| r.wheel_speeds[2]),
-    ("phi_dot_4", |r| r.wheel_speeds[3]),
-    ("tau_1", |r| r.torques[0]),
-    ("tau_2", |r| r.torques[1]),
-    ("tau_3", |r| r.torques[2]),
-    ("tau_4", |r| r.torques[3]),
-    ("phi_1", |r| r.state.phi[0]),
-    ("phi_2", |r| r.state.phi[1]),
-    ("phi_3", |r| r.state.phi[2]),
-    ("phi_4", |r| r.state.phi[3]),
-];
+        /// A row's values in the order of [`COLUMN_NAMES`], written out (no call per value).
+        #[inline]
+        fn row_values($row: &LogRow) -> [f64; 25] {
+            [$($value),*]
+        }
+    };
+}
+
+log_columns! {
+    |r|
+    "t" => r.t,
+    "x" => r.state.q.x,
+    "y" => r.state.q.y,
+    "theta" => r.state.q.z,
+    "x_dot" => r.state.q_dot.x,
+    "y_dot" => r.state.q_dot.y,
+    "theta_dot" => r.state.q_dot.z,
+    "x_d" => r.reference.pose.x,
+    "y_d" => r.reference.pose.y,
+    "theta_d" => r.reference.pose.z,
+    "e_x" => r.error.x,
+    "e_y" => r.error.y,
+    "e_theta" => r.error.z,
+    "phi_dot_1" => r.wheel_speeds[0],
+    "phi_dot_2" => r.wheel_speeds[1],
+    "phi_dot_3" => r.wheel_speeds[2],
+    "phi_dot_4" => r.wheel_speeds[3],
+    "tau_1" => r.torques[0],
+    "tau_2" => r.torques[1],
+    "tau_3" => r.torques[2],
+    "tau_4" => r.torques[3],
+    "phi_1" => r.state.phi[0],
+    "phi_2" => r.state.phi[1],
+    "phi_3" => r.state.phi[2],
+    "phi_4" => r.state.phi[3],
+}
 
 /// The result of a run: one numpy array (float64) per column of `log.csv`, one entry per
 /// integration step (t = 0 included), and the summary.
@@ -171,19 +182,19 @@ impl Simulation {
         let log = &output.log;
         // One pass over the log (about 250 bytes a row, 4 MB for a lap of the paper's circle):
         // each row is read once, while it is in cache, into all 25 columns.
-        let mut values: Vec<Vec<f64>> = COLUMNS
+        let mut values: Vec<Vec<f64>> = COLUMN_NAMES
             .iter()
             .map(|_| Vec::with_capacity(log.len()))
             .collect();
         for row in log {
-            for (column, (_, value)) in values.iter_mut().zip(&COLUMNS) {
-                column.push(value(row));
+            for (column, value) in values.iter_mut().zip(row_values(row)) {
+                column.push(value);
             }
         }
-        let columns = COLUMNS
+        let columns = COLUMN_NAMES
             .iter()
             .zip(values)
-            .map(|((name, _), column)| (*name, column.into_pyarray(py).unbind()))
+            .map(|(name, column)| (*name, column.into_pyarray(py).unbind()))
             .collect();
         Ok(Self {
             columns,

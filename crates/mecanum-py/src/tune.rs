@@ -39,7 +39,7 @@ fn from_rows<'py>(py: Python<'py>, rows: &[[f64; 4]; 4]) -> Bound<'py, PyArray2<
 }
 
 /// A text as a Python object parsed by `json.loads`.
-fn json_loads<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyDict>> {
+pub(crate) fn json_loads<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyDict>> {
     Ok(py
         .import("json")?
         .call_method1("loads", (text,))?

@@ -2,7 +2,8 @@
 
 Riccati solvers with python-control's names and return orders (``lqr``, ``dlqr``, ``care``,
 ``dare``), the robot model (``Robot``), scenario runs (``simulate``, ``simulate_toml``), the
-tuner (``tune``) and the gains of a design (``design``), numpy arrays in and out. Bad input
+tuner (``tune``), the gains of a design (``design``) and the fit of a robot's dynamics to its
+logs (``identify``), numpy arrays in and out. Bad input
 raises ``ValueError`` with the message the ``mecanum`` command line prints; a failure at run
 time raises ``RuntimeError``. See docs/python.md in the repository.
 """
@@ -15,6 +16,7 @@ from ._mecanum import (
     dare,
     design,
     dlqr,
+    identify,
     lqr,
     riccati_report,
     simulate,
@@ -35,6 +37,7 @@ __all__ = [
     "dare",
     "design",
     "dlqr",
+    "identify",
     "lqr",
     "riccati_report",
     "simulate",

@@ -290,3 +290,34 @@ def design(scenario: _Path) -> dict[str, Any]:
     Raises:
         ValueError: a bad scenario, a controller that is not ``hybrid-lqr``, a failed design.
     """
+
+def identify(
+    logs: _Path | Sequence[_Path],
+    robot: _Path,
+    *,
+    fix: dict[str, float | Sequence[float]] | None = None,
+) -> dict[str, Any]:
+    """Fits the robot's dynamic parameters to logged runs, as ``mecanum identify`` does.
+
+    Args:
+        logs: one CSV log or several (columns ``t`` in s, ``phi_1`` .. ``phi_4`` in rad,
+            wheel order FL, FR, RL, RR, ``tau_1`` .. ``tau_4`` in N m, optional ``gyro_z`` in
+            rad/s; ``mecanum simulate``'s log.csv is one).
+        robot: a scenario or robot-only file; its measured keys (wheel radius, half length and
+            width in m, wheel mass in kg, gravity, friction smoothing, model) are used.
+        fix: parameters held at known values, e.g. ``{"platform_mass": 10.2}`` (kg) or
+            ``{"mass_center_offset": (0.01, 0.0)}`` (m).
+
+    Returns:
+        ``identify.json`` as a dict (``parameters`` with ``value``, ``std_error`` and
+        ``ci95`` in SI units, ``base_parameters``, ``covariance``, ``fit``, ``validation``,
+        ``ignored_columns``, ``slip``; see docs/interfaces.md), plus ``"robot_toml"`` and
+        ``"study_toml"``: the texts of the ``robot.toml`` and ``study.toml`` the command
+        writes.
+
+    Releases the GIL during the fit.
+
+    Raises:
+        ValueError: a malformed log (naming the file and line), a bad robot file, an unknown
+        ``fix`` key. RuntimeError: data that cannot separate a parameter.
+    """
