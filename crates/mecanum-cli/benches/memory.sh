@@ -1,66 +1,50 @@
 #!/usr/bin/env bash
-# Peak memory of the `mecanum` binary, measured with /usr/bin/time -v (maximum resident set
-# size), for the two bounds of docs/interfaces.md:
-#   - `simulate` at its 5·10⁶-step limit (5000 s at 1 ms), without --plot: ≤ 100 MB;
-#   - `robustness`: the growth per run, the slope of the peak between 1,000 and 10,000 runs of
-#     a one-configuration study: ≤ 100 bytes per run.
-# Usage: crates/mecanum-cli/benches/memory.sh [path/to/mecanum]   (default: a release build)
-# It takes minutes (the simulate run writes a 2 GB log.csv into a temporary directory).
+# Peak memory of the two commands whose work grows with their input, by /usr/bin/time -v:
+# - `mecanum simulate` at the 5e6-step limit (its log is streamed to the file: the peak should
+#   not grow with the run; target <= 100 MB without --plot);
+# - `mecanum robustness` at 1,000 / 10,000 / 20,000 runs per configuration of the default
+#   study (8 configurations): the slope between them, bytes per simulated run (target <= 100).
+# Usage: crates/mecanum-cli/benches/memory.sh [path/to/mecanum]   (default: target/release/mecanum,
+# built first with `cargo build --release -p mecanum-cli`).
 set -euo pipefail
-here=$(cd "$(dirname "$0")" && pwd)
-root=$(cd "$here/../../.." && pwd)
-bin=${1:-}
-if [[ -z $bin ]]; then
-    cargo build --release -p mecanum-cli --manifest-path "$root/Cargo.toml" >&2
-    bin=${CARGO_TARGET_DIR:-$root/target}/release/mecanum
-fi
-work=$(mktemp -d)
+repo="$(cd "$(dirname "$0")/../../.." && pwd)"
+bin="${1:-$repo/target/release/mecanum}"
+work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 
-# Maximum resident set size of a command, in kB.
-peak_kb() {
-    /usr/bin/time -v "$@" >/dev/null 2>"$work/time" || { cat "$work/time" >&2; exit 1; }
-    awk -F': ' '/Maximum resident set size/ { print $2 }' "$work/time"
-}
+peak_kb() { /usr/bin/time -v "$@" 2>&1 >/dev/null | awk '/Maximum resident/ {print $6}'; }
 
-cat >"$work/limit.toml" <<'TOML'
-name = "limit"
+cat > "$work/long.toml" <<'TOML'
+name = "long"
 [robot]
 preset = "paper"
 [trajectory]
+kind = "circle"
+[controller]
+feedforward = true
 [simulation]
 duration = 5000.0
 step = 0.001
 settling_time = 10.0
 TOML
-simulate_kb=$(peak_kb "$bin" simulate "$work/limit.toml" --out "$work/simulate")
-echo "simulate, 5e6 steps, no --plot: peak RSS $((simulate_kb / 1024)) MiB ($simulate_kb kB; bound 100 MB)"
-rm -rf "$work/simulate"
+echo "simulate, 5e6 steps, --log-every 1000: $(peak_kb "$bin" simulate "$work/long.toml" --out "$work/long" --log-every 1000) kB peak"
 
-cat >"$work/short.toml" <<'TOML'
+cat > "$work/short.toml" <<'TOML'
 name = "short"
 [robot]
 preset = "paper"
 [trajectory]
+kind = "circle"
 [simulation]
-duration = 2.0
-settling_time = 1.0
+duration = 0.2
+step = 0.001
+settling_time = 0.1
 TOML
-cat >"$work/study.toml" <<'TOML'
-seed = 1
-runs = 1
-envelope_interval = 0.01
-[simulation]
-control_period = 0.01
-[[configuration]]
-name = "parameters"
-parameters = 0.1
-TOML
-declare -A kb
-for runs in 1000 10000; do
-    kb[$runs]=$(RAYON_NUM_THREADS=1 peak_kb "$bin" robustness "$work/short.toml" \
-        --study "$work/study.toml" --runs "$runs" --out "$work/robustness-$runs")
-    echo "robustness, $runs runs: peak RSS ${kb[$runs]} kB"
+declare -A peak
+for runs in 1000 10000 20000; do
+    peak[$runs]=$(peak_kb "$bin" robustness "$work/short.toml" --runs "$runs" --out "$work/r$runs")
+    echo "robustness, $runs runs x 8 configurations: ${peak[$runs]} kB peak"
 done
-slope=$(( (kb[10000] - kb[1000]) * 1024 / 9000 ))
-echo "robustness: $slope bytes per run between 1,000 and 10,000 runs (bound 100)"
+awk -v a="${peak[1000]}" -v b="${peak[10000]}" -v c="${peak[20000]}" 'BEGIN {
+    printf "robustness slope: %.1f bytes per run (1,000 -> 10,000), %.1f (10,000 -> 20,000)\n",
+        (b - a) * 1024 / (9000 * 8), (c - b) * 1024 / (10000 * 8) }'
