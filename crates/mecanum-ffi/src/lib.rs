@@ -36,14 +36,16 @@
 //! mecanum_controller_free(controller);
 //! ```
 //!
-//! Only the modules that export functions, and `pointers`, use `unsafe` (the crate denies it
-//! elsewhere): exported unmangled symbols and the caller's raw pointers are what a C ABI is.
+//! Only the modules that export functions, `odometry_body` (the odometry functions' bodies,
+//! once for both precisions) and `pointers` use `unsafe` (the crate denies it elsewhere):
+//! exported unmangled symbols and the caller's raw pointers are what a C ABI is.
 
 use std::ffi::c_char;
 
 mod controller;
 mod kinematics;
 mod odometry;
+mod odometry_body;
 mod odometry_f32;
 mod pointers;
 mod status;

@@ -6,16 +6,31 @@
 #![allow(unsafe_code)]
 
 use mecanum_model::Odometry;
-use nalgebra::{Vector3, Vector4};
 
-use crate::pointers::{free_handle, handle, handle_mut, into_handle, read, write, write_one};
+use crate::odometry_body::{self, OdometryHandle};
 use crate::status::{MecanumStatus, guard};
-use crate::values::{MecanumRobotParams, finite, robot};
+use crate::values::MecanumRobotParams;
 
 /// Dead reckoning from the four wheel encoders (and optionally a gyro). Opaque; free it with
 /// `mecanum_odometry_free`.
 #[derive(Debug)]
 pub struct MecanumOdometry(Odometry<f64>);
+
+impl OdometryHandle for MecanumOdometry {
+    type T = f64;
+
+    fn wrap(odometry: Odometry<f64>) -> Self {
+        Self(odometry)
+    }
+
+    fn odometry(&self) -> &Odometry<f64> {
+        &self.0
+    }
+
+    fn odometry_mut(&mut self) -> &mut Odometry<f64> {
+        &mut self.0
+    }
+}
 
 /// Odometry for the robot `params` (it uses r and a + b), starting at `pose` (x, y, θ).
 ///
@@ -29,16 +44,8 @@ pub unsafe extern "C" fn mecanum_odometry_new(
     out: *mut *mut MecanumOdometry,
 ) -> MecanumStatus {
     guard(|| {
-        // SAFETY: the caller's guarantee for each pointer.
-        let (params, pose) = unsafe {
-            (
-                read::<MecanumRobotParams, 1>(params, "params")?,
-                finite(read::<f64, 3>(pose, "pose")?, "pose")?,
-            )
-        };
-        let odometry = Odometry::new(&robot(&params[0], "params")?, Vector3::from(pose));
-        // SAFETY: the caller's guarantee.
-        unsafe { into_handle(out, MecanumOdometry(odometry), "out") }
+        // SAFETY: the caller's guarantee, passed on.
+        unsafe { odometry_body::new(params, pose, out) }
     })
 }
 
@@ -49,8 +56,8 @@ pub unsafe extern "C" fn mecanum_odometry_new(
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn mecanum_odometry_free(odometry: *mut MecanumOdometry) {
     let _ = guard(|| {
-        // SAFETY: the caller's guarantee.
-        unsafe { free_handle(odometry) };
+        // SAFETY: the caller's guarantee, passed on.
+        unsafe { odometry_body::free(odometry) };
         Ok(())
     });
 }
@@ -65,15 +72,8 @@ pub unsafe extern "C" fn mecanum_odometry_reset(
     pose: *const f64,
 ) -> MecanumStatus {
     guard(|| {
-        // SAFETY: the caller's guarantee for each pointer.
-        let (odometry, pose) = unsafe {
-            (
-                handle_mut(odometry, "odometry")?,
-                finite(read::<f64, 3>(pose, "pose")?, "pose")?,
-            )
-        };
-        odometry.0.reset(Vector3::from(pose));
-        Ok(())
+        // SAFETY: the caller's guarantee, passed on.
+        unsafe { odometry_body::reset(odometry, pose) }
     })
 }
 
@@ -90,22 +90,8 @@ pub unsafe extern "C" fn mecanum_odometry_update_angles(
     pose: *mut f64,
 ) -> MecanumStatus {
     guard(|| {
-        // SAFETY: the caller's guarantee for each pointer.
-        let (odometry, angles) = unsafe {
-            (
-                handle_mut(odometry, "odometry")?,
-                finite(read::<f64, 4>(angles, "angles")?, "angles")?,
-            )
-        };
-        if pose.is_null() {
-            return Err(crate::status::Failure::new(
-                MecanumStatus::NullPointer,
-                "`pose` is a null pointer",
-            ));
-        }
-        let new = odometry.0.update_angles(&Vector4::from(angles));
-        // SAFETY: the caller's guarantee.
-        unsafe { write(pose, new.into(), "pose") }
+        // SAFETY: the caller's guarantee, passed on.
+        unsafe { odometry_body::update(odometry, None, angles, pose) }
     })
 }
 
@@ -123,23 +109,8 @@ pub unsafe extern "C" fn mecanum_odometry_update_with_gyro(
     pose: *mut f64,
 ) -> MecanumStatus {
     guard(|| {
-        let [gyro] = finite([gyro_heading], "gyro_heading")?;
-        // SAFETY: the caller's guarantee for each pointer.
-        let (odometry, angles) = unsafe {
-            (
-                handle_mut(odometry, "odometry")?,
-                finite(read::<f64, 4>(angles, "angles")?, "angles")?,
-            )
-        };
-        if pose.is_null() {
-            return Err(crate::status::Failure::new(
-                MecanumStatus::NullPointer,
-                "`pose` is a null pointer",
-            ));
-        }
-        let new = odometry.0.update_with_gyro(gyro, &Vector4::from(angles));
-        // SAFETY: the caller's guarantee.
-        unsafe { write(pose, new.into(), "pose") }
+        // SAFETY: the caller's guarantee, passed on.
+        unsafe { odometry_body::update(odometry, Some(gyro_heading), angles, pose) }
     })
 }
 
@@ -156,16 +127,7 @@ pub unsafe extern "C" fn mecanum_odometry_state(
     null_space: *mut f64,
 ) -> MecanumStatus {
     guard(|| {
-        // SAFETY: the caller's guarantee for each pointer.
-        unsafe {
-            let odometry = handle(odometry, "odometry")?;
-            if !pose.is_null() {
-                write(pose, odometry.0.pose().into(), "pose")?;
-            }
-            if !null_space.is_null() {
-                write_one(null_space, odometry.0.null_space_angle(), "null_space")?;
-            }
-        }
-        Ok(())
+        // SAFETY: the caller's guarantee, passed on.
+        unsafe { odometry_body::state(odometry, pose, null_space) }
     })
 }

@@ -8,11 +8,10 @@
 #![allow(unsafe_code)]
 
 use mecanum_model::Odometry;
-use nalgebra::{Vector3, Vector4};
 
-use crate::pointers::{free_handle, handle, handle_mut, into_handle, read, write, write_one};
-use crate::status::{Failure, MecanumStatus, guard};
-use crate::values::{MecanumRobotParams, finite, robot};
+use crate::odometry_body::{self, OdometryHandle};
+use crate::status::{MecanumStatus, guard};
+use crate::values::MecanumRobotParams;
 
 /// Dead reckoning from the four wheel encoders (and optionally a gyro) in single precision.
 /// Opaque; free it with `mecanum_odometry_f32_free`. Absolute encoder angles lose resolution
@@ -20,6 +19,22 @@ use crate::values::{MecanumRobotParams, finite, robot};
 /// or use the double-precision odometry for long runs.
 #[derive(Debug)]
 pub struct MecanumOdometryF32(Odometry<f32>);
+
+impl OdometryHandle for MecanumOdometryF32 {
+    type T = f32;
+
+    fn wrap(odometry: Odometry<f32>) -> Self {
+        Self(odometry)
+    }
+
+    fn odometry(&self) -> &Odometry<f32> {
+        &self.0
+    }
+
+    fn odometry_mut(&mut self) -> &mut Odometry<f32> {
+        &mut self.0
+    }
+}
 
 /// `mecanum_odometry_new` in single precision.
 ///
@@ -33,16 +48,8 @@ pub unsafe extern "C" fn mecanum_odometry_f32_new(
     out: *mut *mut MecanumOdometryF32,
 ) -> MecanumStatus {
     guard(|| {
-        // SAFETY: the caller's guarantee for each pointer.
-        let (params, pose) = unsafe {
-            (
-                read::<MecanumRobotParams, 1>(params, "params")?,
-                finite(read::<f32, 3>(pose, "pose")?, "pose")?,
-            )
-        };
-        let odometry = Odometry::new(&robot(&params[0], "params")?, Vector3::from(pose));
-        // SAFETY: the caller's guarantee.
-        unsafe { into_handle(out, MecanumOdometryF32(odometry), "out") }
+        // SAFETY: the caller's guarantee, passed on.
+        unsafe { odometry_body::new(params, pose, out) }
     })
 }
 
@@ -53,8 +60,8 @@ pub unsafe extern "C" fn mecanum_odometry_f32_new(
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn mecanum_odometry_f32_free(odometry: *mut MecanumOdometryF32) {
     let _ = guard(|| {
-        // SAFETY: the caller's guarantee.
-        unsafe { free_handle(odometry) };
+        // SAFETY: the caller's guarantee, passed on.
+        unsafe { odometry_body::free(odometry) };
         Ok(())
     });
 }
@@ -69,15 +76,8 @@ pub unsafe extern "C" fn mecanum_odometry_f32_reset(
     pose: *const f32,
 ) -> MecanumStatus {
     guard(|| {
-        // SAFETY: the caller's guarantee for each pointer.
-        let (odometry, pose) = unsafe {
-            (
-                handle_mut(odometry, "odometry")?,
-                finite(read::<f32, 3>(pose, "pose")?, "pose")?,
-            )
-        };
-        odometry.0.reset(Vector3::from(pose));
-        Ok(())
+        // SAFETY: the caller's guarantee, passed on.
+        unsafe { odometry_body::reset(odometry, pose) }
     })
 }
 
@@ -92,22 +92,8 @@ pub unsafe extern "C" fn mecanum_odometry_f32_update_angles(
     pose: *mut f32,
 ) -> MecanumStatus {
     guard(|| {
-        // SAFETY: the caller's guarantee for each pointer.
-        let (odometry, angles) = unsafe {
-            (
-                handle_mut(odometry, "odometry")?,
-                finite(read::<f32, 4>(angles, "angles")?, "angles")?,
-            )
-        };
-        if pose.is_null() {
-            return Err(Failure::new(
-                MecanumStatus::NullPointer,
-                "`pose` is a null pointer",
-            ));
-        }
-        let new = odometry.0.update_angles(&Vector4::from(angles));
-        // SAFETY: the caller's guarantee.
-        unsafe { write(pose, new.into(), "pose") }
+        // SAFETY: the caller's guarantee, passed on.
+        unsafe { odometry_body::update(odometry, None, angles, pose) }
     })
 }
 
@@ -123,23 +109,8 @@ pub unsafe extern "C" fn mecanum_odometry_f32_update_with_gyro(
     pose: *mut f32,
 ) -> MecanumStatus {
     guard(|| {
-        let [gyro] = finite([gyro_heading], "gyro_heading")?;
-        // SAFETY: the caller's guarantee for each pointer.
-        let (odometry, angles) = unsafe {
-            (
-                handle_mut(odometry, "odometry")?,
-                finite(read::<f32, 4>(angles, "angles")?, "angles")?,
-            )
-        };
-        if pose.is_null() {
-            return Err(Failure::new(
-                MecanumStatus::NullPointer,
-                "`pose` is a null pointer",
-            ));
-        }
-        let new = odometry.0.update_with_gyro(gyro, &Vector4::from(angles));
-        // SAFETY: the caller's guarantee.
-        unsafe { write(pose, new.into(), "pose") }
+        // SAFETY: the caller's guarantee, passed on.
+        unsafe { odometry_body::update(odometry, Some(gyro_heading), angles, pose) }
     })
 }
 
@@ -155,16 +126,7 @@ pub unsafe extern "C" fn mecanum_odometry_f32_state(
     null_space: *mut f32,
 ) -> MecanumStatus {
     guard(|| {
-        // SAFETY: the caller's guarantee for each pointer.
-        unsafe {
-            let odometry = handle(odometry, "odometry")?;
-            if !pose.is_null() {
-                write(pose, odometry.0.pose().into(), "pose")?;
-            }
-            if !null_space.is_null() {
-                write_one(null_space, odometry.0.null_space_angle(), "null_space")?;
-            }
-        }
-        Ok(())
+        // SAFETY: the caller's guarantee, passed on.
+        unsafe { odometry_body::state(odometry, pose, null_space) }
     })
 }
