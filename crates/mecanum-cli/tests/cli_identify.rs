@@ -475,3 +475,25 @@ fn excite_refuses_bad_options_and_incomplete_robots_with_status_2() {
         assert!(!d.join("o/excitation.csv").exists());
     }
 }
+
+/// `mecanum excite -` reads the robot from standard input once (it needs both `[robot]` and
+/// `[actuator]` of it) and plans what it plans from the file.
+#[test]
+fn excite_reads_the_robot_from_standard_input() {
+    let dir = tempfile::tempdir().expect("temporary directory");
+    let robot = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/guide/my-robot.toml");
+    let from_file = mecanum(
+        &["excite", robot.to_str().expect("UTF-8"), "--out", "file"],
+        dir.path(),
+    );
+    assert!(from_file.status.success(), "{}", stderr(&from_file));
+    let piped = Command::new(env!("CARGO_BIN_EXE_mecanum"))
+        .args(["excite", "-", "--out", "stdin"])
+        .current_dir(dir.path())
+        .stdin(fs::File::open(&robot).expect("robot file"))
+        .output()
+        .expect("the binary runs");
+    assert!(piped.status.success(), "{}", stderr(&piped));
+    let read = |sub: &str| fs::read(dir.path().join(sub).join("excitation.csv")).expect("csv");
+    assert_eq!(read("stdin"), read("file"));
+}

@@ -94,6 +94,47 @@ pub struct Scenario {
     simulation: SimulationSettings,
 }
 
+/// A scenario file's text as read, with the name messages give it and the directory a relative
+/// trajectory file is resolved against.
+#[derive(Debug)]
+pub(crate) struct ScenarioText<'p> {
+    /// The whole text.
+    pub(crate) text: String,
+    /// The path as given, or `<stdin>`.
+    pub(crate) source: String,
+    /// The file's directory; empty for `x.toml` and for standard input, so that relative
+    /// waypoint files stay relative to the working directory and messages show them as
+    /// written.
+    pub(crate) base_dir: &'p Path,
+}
+
+impl<'p> ScenarioText<'p> {
+    /// Reads the file at `path` (`-`: standard input); `expected` completes the message for
+    /// an empty or interactive standard input (`"a TOML scenario"`).
+    ///
+    /// # Errors
+    /// [`ScenarioError::Read`] naming the file when it cannot be read (or standard input is
+    /// empty or a terminal).
+    pub(crate) fn read(path: &'p Path, expected: &str) -> Result<Self, ScenarioError> {
+        let source = source_text::source_name(path);
+        let text = source_text::read(path, expected).map_err(|e| ScenarioError::Read {
+            file: source.clone(),
+            kind: e.kind(),
+            message: e.to_string(),
+        })?;
+        let base_dir = if source_text::is_stdin(path) {
+            Path::new("")
+        } else {
+            path.parent().unwrap_or(Path::new(""))
+        };
+        Ok(Self {
+            text,
+            source,
+            base_dir,
+        })
+    }
+}
+
 impl Scenario {
     /// Reads and validates a scenario file; a waypoint file is resolved relative to its
     /// directory. `-` reads the scenario from standard input (named `<stdin>` in messages and,
@@ -113,21 +154,9 @@ impl Scenario {
     /// # Errors
     /// As [`Scenario::from_toml_path`].
     pub fn from_toml_path_with_text(path: &Path) -> Result<(Scenario, String), ScenarioError> {
-        let source = source_text::source_name(path);
-        let text = source_text::read(path, "a TOML scenario").map_err(|e| ScenarioError::Read {
-            file: source.clone(),
-            kind: e.kind(),
-            message: e.to_string(),
-        })?;
-        // `x.toml` (and `-`) have the empty parent: relative waypoint files then stay relative
-        // to the working directory, and messages show them as written.
-        let base_dir = if source_text::is_stdin(path) {
-            Path::new("")
-        } else {
-            path.parent().unwrap_or(Path::new(""))
-        };
-        let scenario = Scenario::from_toml_str(&text, &source, base_dir)?;
-        Ok((scenario, text))
+        let read = ScenarioText::read(path, "a TOML scenario")?;
+        let scenario = Scenario::from_toml_str(&read.text, &read.source, read.base_dir)?;
+        Ok((scenario, read.text))
     }
 
     /// Parses and validates scenario text. `source` names the file in messages (and gives the

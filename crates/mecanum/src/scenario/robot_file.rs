@@ -17,9 +17,8 @@ use mecanum_sim::ActuatorLimits;
 
 use super::check::Checker;
 use super::raw::{RawRobot, RawScenario};
-use super::{Scenario, ScenarioError};
+use super::{Scenario, ScenarioError, ScenarioText};
 use super::{actuator, locate, robot};
-use crate::source_text;
 
 /// What a robot-only file must give.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -41,13 +40,8 @@ pub const MEASURABLE_KEYS: [&str; 4] = ["wheel_radius", "half_length", "half_wid
 /// [`ScenarioError::Read`]; invalid TOML or an unknown key anywhere in the file; no `[robot]`;
 /// a missing required key; a value out of its domain.
 pub fn read_robot(path: &Path, keys: RobotKeys) -> Result<(RobotParams, String), ScenarioError> {
-    let source = source_text::source_name(path);
-    let text = source_text::read(path, "a TOML robot file").map_err(|e| ScenarioError::Read {
-        file: source.clone(),
-        kind: e.kind(),
-        message: e.to_string(),
-    })?;
-    Ok((robot_from_str(&text, &source, keys)?, source))
+    let read = ScenarioText::read(path, "a TOML robot file")?;
+    Ok((robot_from_str(&read.text, &read.source, keys)?, read.source))
 }
 
 /// The complete robot of the file at `path` and its `[actuator]` limits (`None` without the
@@ -58,12 +52,9 @@ pub fn read_robot(path: &Path, keys: RobotKeys) -> Result<(RobotParams, String),
 pub fn read_robot_and_actuator(
     path: &Path,
 ) -> Result<(RobotParams, Option<ActuatorLimits>, String), ScenarioError> {
-    let (robot, source) = read_robot(path, RobotKeys::Complete)?;
-    let text = source_text::read(path, "a TOML robot file").map_err(|e| ScenarioError::Read {
-        file: source.clone(),
-        kind: e.kind(),
-        message: e.to_string(),
-    })?;
+    // Read once: standard input cannot be read twice.
+    let ScenarioText { text, source, .. } = ScenarioText::read(path, "a TOML robot file")?;
+    let robot = robot_from_str(&text, &source, RobotKeys::Complete)?;
     let raw: RawScenario =
         toml::from_str(&text).map_err(|e| locate::toml_error(&source, &text, &e))?;
     let actuator = actuator::build(raw.actuator.as_ref(), Checker { file: &source })?;
@@ -85,18 +76,8 @@ const AT_REST: &str =
 /// # Errors
 /// As [`Scenario::from_toml_path`], except that a missing `[trajectory]` is no error.
 pub fn read_scenario_or_robot(path: &Path) -> Result<Scenario, ScenarioError> {
-    let source = source_text::source_name(path);
-    let text = source_text::read(path, "a TOML scenario").map_err(|e| ScenarioError::Read {
-        file: source.clone(),
-        kind: e.kind(),
-        message: e.to_string(),
-    })?;
-    let base_dir = if source_text::is_stdin(path) {
-        Path::new("")
-    } else {
-        path.parent().unwrap_or(Path::new(""))
-    };
-    scenario_or_robot_from_str(&text, &source, base_dir)
+    let read = ScenarioText::read(path, "a TOML scenario")?;
+    scenario_or_robot_from_str(&read.text, &read.source, read.base_dir)
 }
 
 /// As [`read_scenario_or_robot`], from text; `source` names it in messages and `base_dir`
