@@ -15,7 +15,7 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
-use super::output_options::set_options;
+use super::output_options::set_options_for_scenarios;
 use crate::CliError;
 use crate::progress::progress_bar;
 use mecanum::comparison::{
@@ -70,13 +70,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let settings = settings(args)?;
     let scenarios = scenarios(args)?;
     // Refuse an unusable or busy output directory before the study, not after.
-    let inputs: Vec<_> = args
-        .scenarios
-        .iter()
-        .map(PathBuf::as_path)
-        .zip(&scenarios)
-        .collect();
-    let options = set_options(args.force, &inputs, &[]);
+    let options = set_options_for_scenarios(args.force, &args.scenarios, &scenarios);
     let mut out = OutputSet::begin(&args.out, "compare-tuners", &options)?;
     let started = Instant::now();
     let runs = settings.methods.len() * settings.seeds.len();

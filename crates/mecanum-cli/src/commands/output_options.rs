@@ -30,3 +30,15 @@ pub fn set_options(force: bool, scenarios: &[(&Path, &Scenario)], others: &[&Pat
     );
     SetOptions { force, inputs }
 }
+
+/// [`set_options`] of a command given several scenario files (`paths`, in the order they were
+/// read into `scenarios`) and no other input.
+pub fn set_options_for_scenarios(
+    force: bool,
+    paths: &[PathBuf],
+    scenarios: &[Scenario],
+) -> SetOptions {
+    let inputs: Vec<(&Path, &Scenario)> =
+        paths.iter().map(PathBuf::as_path).zip(scenarios).collect();
+    set_options(force, &inputs, &[])
+}

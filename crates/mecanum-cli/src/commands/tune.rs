@@ -19,7 +19,7 @@ use std::path::PathBuf;
 use clap::builder::RangedU64ValueParser;
 use mecanum_aco::{IterationRecord, Method};
 
-use super::output_options::set_options;
+use super::output_options::set_options_for_scenarios;
 use super::tuned_scenarios::ScenarioFiles;
 use crate::CliError;
 use crate::progress::progress_bar;
@@ -210,13 +210,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         }
     }
     // Refuse an unusable or busy output directory before a search that may take minutes.
-    let inputs: Vec<_> = args
-        .scenarios
-        .iter()
-        .map(PathBuf::as_path)
-        .zip(&scenarios)
-        .collect();
-    let options = set_options(args.force, &inputs, &[]);
+    let options = set_options_for_scenarios(args.force, &args.scenarios, &scenarios);
     let mut files = OutputSet::begin(&args.out, "tune", &options)?;
     let mut scenario_files = match &args.write_scenarios {
         Some(dir) => Some(ScenarioFiles::begin(dir, &args.out, &scenarios, &options)?),
