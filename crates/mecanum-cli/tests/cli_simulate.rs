@@ -498,6 +498,26 @@ fn a_binding_wheel_speed_limit_is_reported_and_warned_about() {
         "{stderr}"
     );
 
+    // `max_wheel_speed` alone, without `max_torque`: the same speed limit, no torque bound.
+    let speed_only = write_scenario(
+        dir.path(),
+        "speed-only.toml",
+        &line(26.0).replace("max_torque = 20.0\n", ""),
+    );
+    let output = simulate(&speed_only, &dir.path().join("speed-only"));
+    assert!(output.status.success(), "{output:?}");
+    let summary = summary_of(&dir.path().join("speed-only"));
+    assert_eq!(summary["saturation"]["wheel_speed"].as_f64(), Some(1.0));
+    assert!(summary["settings"]["actuator"]["max_torque"].is_null());
+    assert_eq!(
+        summary["settings"]["actuator"]["max_wheel_speed"].as_f64(),
+        Some(26.0)
+    );
+    assert_eq!(
+        summary["saturation"]["fraction_of_steps"][0].as_f64(),
+        Some(0.0)
+    );
+
     let free = write_scenario(dir.path(), "free.toml", &line(1000.0));
     let output = simulate(&free, &dir.path().join("free"));
     assert!(output.status.success(), "{output:?}");

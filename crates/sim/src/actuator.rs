@@ -35,7 +35,8 @@ impl TorqueSpeedLine {
 /// Per-wheel limits of the actuators.
 ///
 /// The bound of wheel i is `max_torque`, or min(`max_torque`, τ_max(φ̇_i)) with a
-/// [`TorqueSpeedLine`]; a command is *saturated* on wheel i when |τ_i| > bound_i, or when
+/// [`TorqueSpeedLine`] (without `max_torque`: τ_max(φ̇_i) alone, or no bound at all, when only
+/// `max_wheel_speed` limits the motors); a command is *saturated* on wheel i when |τ_i| > bound_i, or when
 /// the speed wall of `max_wheel_speed` removes its torque.
 ///
 /// ```
@@ -49,8 +50,9 @@ impl TorqueSpeedLine {
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ActuatorLimits {
-    /// Largest torque magnitude per wheel, N m (finite, > 0).
-    pub max_torque: f64,
+    /// Largest torque magnitude per wheel, N m (finite, > 0); `None`: no torque limit of its
+    /// own (the torque–speed line's, or none).
+    pub max_torque: Option<f64>,
     /// Optional DC-motor torque–speed line lowering the bound with the wheel's speed.
     pub torque_speed: Option<TorqueSpeedLine>,
     /// What happens to a command beyond its bound (torques, and the wheel-speed command of
@@ -66,7 +68,7 @@ impl ActuatorLimits {
     /// A plain per-wheel clamp to [−limit, limit] N m (no torque–speed line).
     pub const fn clamp(limit: f64) -> Self {
         Self {
-            max_torque: limit,
+            max_torque: Some(limit),
             torque_speed: None,
             desaturate: Desaturate::Clamp,
             max_wheel_speed: None,
@@ -84,8 +86,11 @@ impl ActuatorLimits {
     /// The bound of each wheel at `wheel_speeds` (rad/s), N m, each in [0, `max_torque`].
     pub fn bounds(&self, wheel_speeds: &Vector4<f64>) -> Vector4<f64> {
         match self.torque_speed {
-            None => Vector4::repeat(self.max_torque),
-            Some(line) => wheel_speeds.map(|w| self.max_torque.min(line.bound(w))),
+            None => Vector4::repeat(self.max_torque.unwrap_or(f64::INFINITY)),
+            Some(line) => wheel_speeds.map(|w| match self.max_torque {
+                Some(max) => max.min(line.bound(w)),
+                None => line.bound(w),
+            }),
         }
     }
 
@@ -108,12 +113,13 @@ impl ActuatorLimits {
         torques: &Vector4<f64>,
         wheel_speeds: &Vector4<f64>,
     ) -> (Vector4<f64>, [bool; 4]) {
-        if self.torque_speed.is_none()
-            && self.desaturate == Desaturate::Clamp
-            && self.max_wheel_speed.is_none()
-        {
-            // The plain clamp, exactly as before actuator limits had more than one field.
-            let l = self.max_torque;
+        if let (Some(l), None, Desaturate::Clamp, None) = (
+            self.max_torque,
+            self.torque_speed,
+            self.desaturate,
+            self.max_wheel_speed,
+        ) {
+            // The plain clamp, the paper's saturation, on its own path.
             let flags = core::array::from_fn(|i| torques[i].abs() > l);
             return (torques.map(|tau| tau.clamp(-l, l)), flags);
         }
@@ -149,11 +155,9 @@ impl ActuatorLimits {
                 })
             }
         };
-        positive(
-            "max_torque",
-            self.max_torque,
-            "a finite torque limit > 0 N m",
-        )?;
+        if let Some(max_torque) = self.max_torque {
+            positive("max_torque", max_torque, "a finite torque limit > 0 N m")?;
+        }
         if let Some(max_speed) = self.max_wheel_speed {
             positive(
                 "max_wheel_speed",
@@ -193,7 +197,7 @@ mod tests {
     #[test]
     fn the_line_falls_linearly_to_zero_at_free_speed() {
         let limits = ActuatorLimits {
-            max_torque: 10.0,
+            max_torque: Some(10.0),
             torque_speed: Some(TorqueSpeedLine {
                 stall_torque: 2.0,
                 free_speed: 40.0,
@@ -206,7 +210,7 @@ mod tests {
         // Beyond the free speed the bound stays at zero; max_torque caps it at low speed.
         assert_eq!(limits.bounds(&Vector4::repeat(80.0)), Vector4::zeros());
         let capped = ActuatorLimits {
-            max_torque: 1.2,
+            max_torque: Some(1.2),
             ..limits
         };
         assert_eq!(capped.bounds(&speeds), Vector4::new(1.2, 1.2, 1.0, 0.0));
@@ -217,7 +221,7 @@ mod tests {
     #[test]
     fn scale_keeps_the_ratio_and_every_bound() {
         let limits = ActuatorLimits {
-            max_torque: 1.0,
+            max_torque: Some(1.0),
             torque_speed: None,
             desaturate: Desaturate::Scale,
             max_wheel_speed: None,

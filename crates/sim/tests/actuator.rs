@@ -182,7 +182,7 @@ fn the_torque_speed_line_lowers_the_bound_with_speed() {
     // Stall 3 N m, free speed 20 rad/s: at the paper circle's wheel speeds the bound is below
     // the stall torque, and every applied torque respects its row's bound.
     let limits = ActuatorLimits {
-        max_torque: 10.0,
+        max_torque: Some(10.0),
         torque_speed: Some(TorqueSpeedLine {
             stall_torque: 3.0,
             free_speed: 20.0,

@@ -18,7 +18,7 @@ use nalgebra::{Vector3, Vector4};
 /// wheel-speed wall, so that every branch of the limits is on the compared path.
 fn binding_limits() -> ActuatorLimits {
     ActuatorLimits {
-        max_torque: 1.2,
+        max_torque: Some(1.2),
         torque_speed: Some(TorqueSpeedLine {
             stall_torque: 1.5,
             free_speed: 40.0,

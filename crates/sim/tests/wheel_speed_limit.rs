@@ -23,7 +23,7 @@ fn line_run(desaturate: Desaturate) -> SimulationOutput {
         settling_time: 1.0,
         actuator: Some(ActuatorLimits {
             // Far above the paper controller's torques here: only the speed limit acts.
-            max_torque: 1e3,
+            max_torque: Some(1e3),
             torque_speed: None,
             desaturate,
             max_wheel_speed: Some(MAX_WHEEL_SPEED),
@@ -114,7 +114,7 @@ fn each_run_gives_the_controllers_its_own_limit() {
         duration: 0.01,
         settling_time: 0.0,
         actuator: Some(ActuatorLimits {
-            max_torque: 1e3,
+            max_torque: Some(1e3),
             torque_speed: None,
             desaturate: Desaturate::Scale,
             max_wheel_speed: Some(MAX_WHEEL_SPEED),
@@ -182,7 +182,7 @@ fn desaturated_steps_are_counted_under_both_integrators() {
         settling_time: 1.0,
         integrator,
         actuator: Some(ActuatorLimits {
-            max_torque: 1e3,
+            max_torque: Some(1e3),
             torque_speed: None,
             desaturate: Desaturate::Scale,
             max_wheel_speed: Some(max_wheel_speed),

@@ -65,7 +65,10 @@ pub fn excitation_toml(
          \n[controller]\nkind = \"hybrid-lqr\"\nfeedforward = true\n"
     );
     if let Some(a) = actuator {
-        let _ = write!(out, "\n[actuator]\nmax_torque = {}\n", number(a.max_torque));
+        let _ = write!(out, "\n[actuator]\n");
+        if let Some(max_torque) = a.max_torque {
+            let _ = writeln!(out, "max_torque = {}", number(max_torque));
+        }
         if let Some(line) = a.torque_speed {
             let _ = write!(
                 out,

@@ -152,12 +152,21 @@ pub fn plan(
             settings.max_speed = settings.max_speed.min(LIMIT_SHARE * speed * r);
             settings.max_rate = settings.max_rate.min(LIMIT_SHARE * speed * r / l);
         }
-        // Four wheels push m a = 4 τ / r and turn I_C ω̇ = 4 L τ / r.
-        let torque = LIMIT_SHARE * limits.max_torque;
-        settings.max_acceleration = settings.max_acceleration.min(4.0 * torque / (r * m));
-        settings.max_angular_acceleration = settings
-            .max_angular_acceleration
-            .min(4.0 * l * torque / (r * i_c));
+        // Four wheels push m a = 4 τ / r and turn I_C ω̇ = 4 L τ / r (the stall torque
+        // bounds the torque too; without either, the default accelerations stand).
+        let largest = match (limits.max_torque, limits.torque_speed) {
+            (Some(max), Some(line)) => Some(max.min(line.stall_torque)),
+            (Some(max), None) => Some(max),
+            (None, Some(line)) => Some(line.stall_torque),
+            (None, None) => None,
+        };
+        if let Some(largest) = largest {
+            let torque = LIMIT_SHARE * largest;
+            settings.max_acceleration = settings.max_acceleration.min(4.0 * torque / (r * m));
+            settings.max_angular_acceleration = settings
+                .max_angular_acceleration
+                .min(4.0 * l * torque / (r * i_c));
+        }
     }
     let base = Excitation::plan(&settings);
     let mut amplitude = 1.0;
@@ -166,7 +175,9 @@ pub fn plan(
         let csv = excitation_csv(&excitation, SAMPLE_SPACING);
         let toml = excitation_toml(robot, actuator, duration + SETTLE_TIME, "excitation.csv");
         let (peak_torque, peak_wheel_speed, farthest) = check_run(&toml, &csv)?;
-        let torque_ratio = actuator.map_or(0.0, |a| peak_torque / (0.9 * a.max_torque));
+        let torque_ratio = actuator
+            .and_then(|a| a.max_torque)
+            .map_or(0.0, |max| peak_torque / (0.9 * max));
         let speed_ratio = actuator
             .and_then(|a| a.max_wheel_speed)
             .map_or(0.0, |s| peak_wheel_speed / (0.9 * s));

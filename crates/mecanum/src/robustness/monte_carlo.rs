@@ -224,7 +224,7 @@ fn configuration_scenario(
     let simulation = setup.simulation();
     let actuator = match simulation.actuator {
         Some(actuator) => ActuatorLimits {
-            max_torque: limit,
+            max_torque: Some(limit),
             ..actuator
         },
         None => ActuatorLimits::clamp(limit),

@@ -41,7 +41,7 @@ pub fn study_json(result: &StudyResult) -> Result<String, serde_json::Error> {
             "duration": sim.duration,
             "step": sim.step,
             "control_period": sim.control_period,
-            "torque_limit": sim.actuator.map(|a| a.max_torque),
+            "torque_limit": sim.actuator.and_then(|a| a.max_torque),
             "settling_time": sim.settling_time,
         },
         "configurations": configurations,

@@ -417,7 +417,7 @@ fn every_wrapper_passes_the_run_context_and_design_period_on() {
         duration: 0.05,
         control_period: Some(0.01),
         actuator: Some(ActuatorLimits {
-            max_torque: 2.0,
+            max_torque: Some(2.0),
             torque_speed: None,
             desaturate: Desaturate::Scale,
             max_wheel_speed: Some(12.5),

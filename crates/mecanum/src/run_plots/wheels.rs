@@ -15,9 +15,9 @@ pub(super) fn wheels_svg(scenario: &Scenario, log: &[LogRow]) -> Result<String, 
     let rows = thinned(log);
     let name = &scenario.name();
     let actuator = scenario.simulation().actuator;
-    let torque_limit = actuator.map(|a| Limit {
-        label: format!("±max_torque = {} N m", a.max_torque),
-        level: a.max_torque,
+    let torque_limit = actuator.and_then(|a| a.max_torque).map(|max_torque| Limit {
+        label: format!("±max_torque = {max_torque} N m"),
+        level: max_torque,
     });
     // One dashed bound per panel: the tighter of the speed cap and the motor's free speed
     // (the wheel cannot pass either), named by its key.

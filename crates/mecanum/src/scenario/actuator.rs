@@ -10,9 +10,9 @@ use super::trajectory::quoted_list;
 /// The values of `actuator.desaturate`.
 pub(crate) const DESATURATE_KINDS: [&str; 2] = ["clamp", "scale"];
 
-/// Validates `[actuator]`: `max_torque` (required, > 0), `stall_torque` and `free_speed` (both
-/// or neither, > 0), `max_wheel_speed` (optional, > 0), `desaturate` ("clamp", the default, or
-/// "scale"). No table: no limits.
+/// Validates `[actuator]`: `max_torque` (> 0), `stall_torque` and `free_speed` (both or
+/// neither, > 0), `max_wheel_speed` (> 0), at least one of the three limits, `desaturate`
+/// ("clamp", the default, or "scale"). No table: no limits.
 pub(crate) fn build(
     raw: Option<&RawActuator>,
     check: Checker<'_>,
@@ -20,13 +20,21 @@ pub(crate) fn build(
     let Some(raw) = raw else {
         return Ok(None);
     };
-    let Some(max_torque) = raw.max_torque else {
+    if raw.max_torque.is_none()
+        && raw.stall_torque.is_none()
+        && raw.free_speed.is_none()
+        && raw.max_wheel_speed.is_none()
+    {
         return Err(check.missing(
             "actuator.max_torque",
-            "the largest torque per wheel, N m (> 0)",
+            "the largest torque per wheel, N m (> 0), or a torque-speed line (stall_torque and \
+             free_speed) or max_wheel_speed: an [actuator] table limits something",
         ));
+    }
+    let max_torque = match raw.max_torque {
+        None => None,
+        Some(torque) => Some(check.number("actuator.max_torque", torque, Range::Positive)?),
     };
-    let max_torque = check.number("actuator.max_torque", max_torque, Range::Positive)?;
     let torque_speed = match (raw.stall_torque, raw.free_speed) {
         (None, None) => None,
         (Some(stall), Some(free)) => Some(TorqueSpeedLine {

@@ -208,7 +208,7 @@ struct SettingsSummary {
 /// `[actuator]` as the run used it.
 #[derive(Debug, Serialize)]
 struct ActuatorSummary {
-    max_torque: f64,
+    max_torque: Option<f64>,
     stall_torque: Option<f64>,
     free_speed: Option<f64>,
     desaturate: &'static str,

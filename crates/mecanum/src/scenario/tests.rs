@@ -978,7 +978,7 @@ fn actuator_tables_are_read_and_checked() {
     assert_eq!(
         scenario.simulation.actuator,
         Some(ActuatorLimits {
-            max_torque: 2.0,
+            max_torque: Some(2.0),
             torque_speed: Some(TorqueSpeedLine {
                 stall_torque: 3.0,
                 free_speed: 40.0
@@ -996,7 +996,23 @@ fn actuator_tables_are_read_and_checked() {
     );
     assert_eq!(
         message("[actuator]\ndesaturate = \"scale\"\n"),
-        "x.toml: key `actuator.max_torque` is missing: expected the largest torque per wheel, N m (> 0)"
+        "x.toml: key `actuator.max_torque` is missing: expected the largest torque per wheel, N m \
+         (> 0), or a torque-speed line (stall_torque and free_speed) or max_wheel_speed: an \
+         [actuator] table limits something"
+    );
+    // A speed limit alone, or a torque-speed line alone, is a complete table.
+    let speed_alone = parse("[actuator]\nmax_wheel_speed = 26\n").expect("valid");
+    let limits = speed_alone.simulation.actuator.expect("limits");
+    assert_eq!(
+        (limits.max_torque, limits.max_wheel_speed),
+        (None, Some(26.0))
+    );
+    let line_alone = parse("[actuator]\nstall_torque = 3\nfree_speed = 40\n").expect("valid");
+    let limits = line_alone.simulation.actuator.expect("limits");
+    assert_eq!(limits.max_torque, None);
+    assert_eq!(
+        limits.bounds(&nalgebra::Vector4::new(0.0, 20.0, -40.0, 80.0)),
+        nalgebra::Vector4::new(3.0, 1.5, 0.0, 0.0)
     );
     assert!(
         message("[actuator]\nmax_torque = 1\nstall_torque = 3\n")
