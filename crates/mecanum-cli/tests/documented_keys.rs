@@ -217,6 +217,37 @@ fn comparison_json_keys_are_the_documented_ones() {
 }
 
 #[test]
+fn identify_json_keys_are_the_documented_ones() {
+    let out = tempfile::tempdir().expect("temporary directory");
+    let path = |name: &str| out.path().join(name).to_str().expect("UTF-8").to_owned();
+    // The guide's robot: excite, simulate the excitation, identify from its log.
+    run(&[
+        "excite",
+        "fixtures/guide/my-robot.toml",
+        "--out",
+        &path("excite"),
+    ]);
+    run(&[
+        "simulate",
+        &format!("{}/excitation.toml", path("excite")),
+        "--out",
+        &path("run"),
+    ]);
+    run(&[
+        "identify",
+        &format!("{}/log.csv", path("run")),
+        "--robot",
+        "fixtures/guide/my-robot.toml",
+        "--out",
+        &path("identified"),
+    ]);
+    let text = std::fs::read_to_string(out.path().join("identified/identify.json"))
+        .expect("identify.json");
+    let value: Value = serde_json::from_str(&text).expect("identify.json is JSON");
+    assert_same_keys("identify.json", "### `identify.json` keys", &value);
+}
+
+#[test]
 fn a_key_missing_from_the_documentation_is_found() {
     // The check itself: an extra written key and a documented key not written both show.
     let documented: BTreeSet<String> = ["a", "b.x", "l[].n"].map(String::from).into();
