@@ -1,31 +1,16 @@
-//! Scale-free accuracy (issue 13, items 1 and 2): tiny and huge weights, badly scaled state
-//! coordinates, and agreement with reference solutions computed offline by scipy with
-//! extended-precision Newton refinement (`fixtures/generate_reference.py`).
+//! Scale-free accuracy: tiny and huge weights, badly scaled state coordinates, and agreement
+//! with reference solutions computed offline by scipy with extended-precision Newton
+//! refinement (`fixtures/generate_reference.py`).
 
+mod common;
+
+use common::{care, dare};
 use faer::{Mat, mat};
-use mecanum_lqr::{LqrError, RiccatiSolution, care_residual, solve_care, solve_dare};
+use mecanum_lqr::{LqrError, care_residual};
 use proptest::prelude::*;
 
 fn rel_err(x: &Mat<f64>, y: &Mat<f64>) -> f64 {
     (x - y).norm_l2() / y.norm_l2()
-}
-
-fn care(
-    a: &Mat<f64>,
-    b: &Mat<f64>,
-    q: &Mat<f64>,
-    r: &Mat<f64>,
-) -> Result<RiccatiSolution, LqrError> {
-    solve_care(a.as_ref(), b.as_ref(), q.as_ref(), r.as_ref())
-}
-
-fn dare(
-    a: &Mat<f64>,
-    b: &Mat<f64>,
-    q: &Mat<f64>,
-    r: &Mat<f64>,
-) -> Result<RiccatiSolution, LqrError> {
-    solve_dare(a.as_ref(), b.as_ref(), q.as_ref(), r.as_ref())
 }
 
 fn scaled(m: &Mat<f64>, s: f64) -> Mat<f64> {

@@ -1,27 +1,12 @@
 //! What the solvers solve and what they refuse, at the edges where a check that is not
-//! scale-aware used to refuse a solvable problem or to state a false reason. Each test is
+//! scale-aware would refuse a solvable problem or state a false reason. Each test is
 //! named after the contract it pins.
 
+mod common;
+
+use common::{care, dare};
 use faer::{Mat, mat};
-use mecanum_lqr::{LqrError, RiccatiSolution, solve_care, solve_dare};
-
-fn care(
-    a: &Mat<f64>,
-    b: &Mat<f64>,
-    q: &Mat<f64>,
-    r: &Mat<f64>,
-) -> Result<RiccatiSolution, LqrError> {
-    solve_care(a.as_ref(), b.as_ref(), q.as_ref(), r.as_ref())
-}
-
-fn dare(
-    a: &Mat<f64>,
-    b: &Mat<f64>,
-    q: &Mat<f64>,
-    r: &Mat<f64>,
-) -> Result<RiccatiSolution, LqrError> {
-    solve_dare(a.as_ref(), b.as_ref(), q.as_ref(), r.as_ref())
-}
+use mecanum_lqr::LqrError;
 
 fn relative_error(x: f64, exact: f64) -> f64 {
     ((x - exact) / exact).abs()

@@ -108,7 +108,7 @@ fn check_svg(name: &str, bytes: &[u8]) -> SvgFacts {
 }
 
 /// The share of coordinates that are not whole nominal pixels: a figure drawn at the nominal
-/// size (the staircases of issue 17) has none.
+/// size (no staircases of sub-pixel steps) has none.
 fn sub_pixel_share(coordinates: &[f64]) -> f64 {
     let scale = f64::from(SCALE);
     let off_grid = coordinates.iter().filter(|v| *v % scale != 0.0).count();
