@@ -26,14 +26,7 @@ impl Problem {
         q: &Bound<'_, PyAny>,
         r: &Bound<'_, PyAny>,
     ) -> PyResult<Self> {
-        let b = matrix(b, "B")?;
-        let r = matrix(r, "R")?;
-        Ok(Self {
-            a: matrix(a, "A")?,
-            b,
-            q: matrix(q, "Q")?,
-            r,
-        })
+        Self::read_default_r(a, b, q, Some(r))
     }
 
     /// As [`Problem::read`], R = I (of B's column count) when it is not given, as
@@ -44,19 +37,18 @@ impl Problem {
         q: &Bound<'_, PyAny>,
         r: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
-        match r {
-            Some(r) => Self::read(a, b, q, r),
-            None => {
-                let b = matrix(b, "B")?;
-                let m = b.ncols();
-                Ok(Self {
-                    a: matrix(a, "A")?,
-                    b,
-                    q: matrix(q, "Q")?,
-                    r: Mat::identity(m, m),
-                })
-            }
-        }
+        // B and R first, then A and Q: the order in which several bad arguments are named.
+        let b = matrix(b, "B")?;
+        let r = match r {
+            Some(r) => matrix(r, "R")?,
+            None => Mat::identity(b.ncols(), b.ncols()),
+        };
+        Ok(Self {
+            a: matrix(a, "A")?,
+            b,
+            q: matrix(q, "Q")?,
+            r,
+        })
     }
 
     /// Solves the continuous or the discrete equation, without the GIL.
