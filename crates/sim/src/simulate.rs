@@ -479,11 +479,13 @@ fn simulate_dormand_prince<E>(
         if let (Some(step), Some(count)) =
             (closed.controller.as_control_step(), &mut desaturated_rows)
         {
-            last_desaturated = step.feedback().wheel_speed_command_beyond_limit(
-                &state.q,
-                state.q.z.sin_cos(),
-                (&closed.reference.pose, &closed.reference.velocity),
-            );
+            // Only a step with a wheel-speed limit can desaturate: no heading evaluated without.
+            last_desaturated = step.wheel_speed_limit().is_some()
+                && step.feedback().wheel_speed_command_beyond_limit(
+                    &state.q,
+                    state.q.z.sin_cos(),
+                    (&closed.reference.pose, &closed.reference.velocity),
+                );
             *count += usize::from(last_desaturated);
         }
         let error = pose_error(&closed.reference.pose, &state.q);
