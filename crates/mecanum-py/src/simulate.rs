@@ -7,12 +7,11 @@
 use std::path::{Path, PathBuf};
 
 use mecanum::scenario::report::summary_json;
-use mecanum::scenario::{ControllerSpec, Scenario, ScenarioRunError};
+use mecanum::scenario::{Scenario, ScenarioRunError};
 use mecanum_cli::CliError;
 use mecanum_cli::commands::simulate::MAX_LOGGED_STEPS;
 use mecanum_model::Robot;
-use mecanum_sim::{Controller, LogRow, OpenLoop, Recording, SimulationOutput, simulate};
-use nalgebra::Vector4;
+use mecanum_sim::{LogRow, Recording, SimulationOutput, simulate};
 use numpy::{IntoPyArray, PyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -258,23 +257,10 @@ fn run_through(
         error,
     };
     let plant = Robot::new(*scenario.robot()).map_err(|e| wrap(e.into()))?;
-    let mut open_loop;
-    let mut hybrid;
-    let controller: &mut dyn Controller = match scenario.controller() {
-        ControllerSpec::HybridLqr(settings) => {
-            hybrid = scenario.design(settings)?;
-            &mut hybrid
-        }
-        ControllerSpec::OpenLoop(torques) => {
-            open_loop = OpenLoop {
-                torques: Vector4::from(*torques),
-            };
-            &mut open_loop
-        }
-    };
+    let mut controller = scenario.controller_for_run()?;
     simulate(
         &plant,
-        controller,
+        controller.as_controller(),
         trajectory,
         *scenario.initial(),
         scenario.simulation(),

@@ -33,18 +33,24 @@ impl Scenario {
         recording: Recording,
     ) -> Result<SimulationOutput, ScenarioRunError> {
         let plant = Robot::new(*plant).map_err(|e| self.run_error(e.into()))?;
-        match &self.controller {
+        let mut controller = self.controller_for_run()?;
+        self.simulate(&plant, controller.as_controller(), recording)
+    }
+
+    /// The scenario's controller as [`Scenario::run`] runs it: the hybrid LQR designed on the
+    /// scenario's robot, or the open-loop torques.
+    ///
+    /// # Errors
+    /// As [`Scenario::design`].
+    pub fn controller_for_run(&self) -> Result<ScenarioController, ScenarioRunError> {
+        Ok(match &self.controller {
             ControllerSpec::HybridLqr(settings) => {
-                let mut controller = self.design(settings)?;
-                self.simulate(&plant, &mut controller, recording)
+                ScenarioController::HybridLqr(self.design(settings)?)
             }
-            ControllerSpec::OpenLoop(torques) => {
-                let mut controller = OpenLoop {
-                    torques: Vector4::from(*torques),
-                };
-                self.simulate(&plant, &mut controller, recording)
-            }
-        }
+            ControllerSpec::OpenLoop(torques) => ScenarioController::OpenLoop(OpenLoop {
+                torques: Vector4::from(*torques),
+            }),
+        })
     }
 
     /// The hybrid LQR controller with `settings` (the scenario's own, or a study's variant of
@@ -72,26 +78,13 @@ impl Scenario {
             Ok(plant) => plant,
             Err(e) => return Ok(Err(self.run_error(e.into()))),
         };
-        let mut hybrid;
-        let mut open_loop;
-        let controller: &mut dyn Controller = match &self.controller {
-            ControllerSpec::HybridLqr(settings) => match self.design(settings) {
-                Ok(designed) => {
-                    hybrid = designed;
-                    &mut hybrid
-                }
-                Err(e) => return Ok(Err(e)),
-            },
-            ControllerSpec::OpenLoop(torques) => {
-                open_loop = OpenLoop {
-                    torques: Vector4::from(*torques),
-                };
-                &mut open_loop
-            }
+        let mut controller = match self.controller_for_run() {
+            Ok(controller) => controller,
+            Err(e) => return Ok(Err(e)),
         };
         let streamed = simulate_streaming(
             &plant,
-            controller,
+            controller.as_controller(),
             self.trajectory.trajectory(),
             self.initial,
             &self.simulation,
@@ -132,6 +125,28 @@ impl Scenario {
         ScenarioRunError {
             file: self.source.clone(),
             error,
+        }
+    }
+}
+
+/// The controller of a scenario's run ([`Scenario::controller_for_run`]).
+// One value per run, held on the stack for its length: boxing the large variant would add an
+// allocation to every run (a tuning runs thousands) to save stack space nobody needs.
+#[allow(clippy::large_enum_variant)]
+#[derive(Debug, Clone)]
+pub enum ScenarioController {
+    /// The paper's hybrid LQR, designed on the scenario's robot.
+    HybridLqr(HybridLqr),
+    /// Constant wheel torques.
+    OpenLoop(OpenLoop),
+}
+
+impl ScenarioController {
+    /// The controller, for [`mecanum_sim::simulate`].
+    pub fn as_controller(&mut self) -> &mut dyn Controller {
+        match self {
+            Self::HybridLqr(controller) => controller,
+            Self::OpenLoop(controller) => controller,
         }
     }
 }
