@@ -68,10 +68,13 @@ pub fn stdout_error(error: &std::io::Error) -> CliError {
     CliError::runtime(format!("cannot write to standard output: {error}"))
 }
 
-/// Standard output, locked, once it is known to be open: Rust's standard library drops
-/// writes to a closed standard output (`EBADF`, `mecanum ... >&-`) without an error, so the
-/// descriptor is checked first (duplicating it fails on a closed one), and a closed one is a
-/// failure at run time like any other that loses the output.
+/// Standard output, locked, once it is known to be open: a closed standard output
+/// (`mecanum ... >&-`) loses the output, so it is a failure at run time like any other.
+///
+/// Two ways it shows, both checked: the descriptor is closed (duplicating it fails), or the
+/// standard library's start-up code found it closed and put `/dev/null` there, opened for
+/// reading and writing ([`closed_before_start_up`]); Rust's standard library would otherwise
+/// drop every write to it without an error.
 ///
 /// # Errors
 /// [`CliError::Runtime`] when standard output is closed.
@@ -79,12 +82,35 @@ pub fn stdout() -> Result<std::io::StdoutLock<'static>, CliError> {
     #[cfg(unix)]
     {
         use std::os::fd::AsFd as _;
-        std::io::stdout()
+        let descriptor = std::io::stdout()
             .as_fd()
             .try_clone_to_owned()
             .map_err(|e| stdout_error(&e))?;
+        if closed_before_start_up(descriptor) {
+            return Err(stdout_error(&std::io::Error::from_raw_os_error(
+                rustix::io::Errno::BADF.raw_os_error(),
+            )));
+        }
     }
     Ok(std::io::stdout().lock())
+}
+
+/// Whether `descriptor` (a duplicate of standard output) is the `/dev/null` that Rust's
+/// start-up code opens, read-write, on a standard descriptor that was closed when the
+/// program started. A shell's `> /dev/null` opens it write-only, so the two are told apart
+/// by the access mode; only `1<> /dev/null`, which nobody writes to keep a result, is taken
+/// for a closed output too.
+#[cfg(unix)]
+fn closed_before_start_up(descriptor: std::os::fd::OwnedFd) -> bool {
+    use std::os::unix::fs::{FileTypeExt as _, MetadataExt as _};
+    let read_write = rustix::fs::fcntl_getfl(&descriptor)
+        .is_ok_and(|flags| flags & rustix::fs::OFlags::RWMODE == rustix::fs::OFlags::RDWR);
+    let Ok(metadata) = std::fs::File::from(descriptor).metadata() else {
+        return false;
+    };
+    let null = std::fs::metadata("/dev/null")
+        .is_ok_and(|null| null.file_type().is_char_device() && null.rdev() == metadata.rdev());
+    read_write && metadata.file_type().is_char_device() && null
 }
 
 /// `print!` that returns a [`CliError`] (a failure at run time) instead of panicking when

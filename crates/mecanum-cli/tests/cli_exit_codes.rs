@@ -388,13 +388,11 @@ fn kinematics_that_overflow_are_bad_input() {
     );
 }
 
-/// `>&-` must be a failure at run time. Known open defect: the standard library's start-up
-/// code opens /dev/null on a closed descriptor 0, 1 or 2, so the command cannot tell `>&-`
-/// from `> /dev/null` and exits 0 (seen on this test machine; an earlier run passed, so the
-/// outcome may depend on the environment).
+/// `>&-` must be a failure at run time. The standard library's start-up code puts
+/// `/dev/null`, read-write, on a closed descriptor 1; the command tells it from the shell's
+/// `> /dev/null` (write-only), which stays a success.
 #[cfg(unix)]
 #[test]
-#[ignore = "known defect: `>&-` is indistinguishable from `> /dev/null` after std's start-up"]
 fn a_closed_standard_output_is_a_runtime_failure() {
     // `>&-`: descriptor 1 closed.
     let output = Command::new("sh")
@@ -409,13 +407,25 @@ fn a_closed_standard_output_is_a_runtime_failure() {
         stderr.contains("cannot write to standard output"),
         "{stderr}"
     );
+    // `> /dev/null` is where a user sends what they do not want: a success.
+    let output = Command::new("sh")
+        .arg("-c")
+        .arg("exec \"$0\" kinematics --twist 1,0,0 > /dev/null")
+        .arg(env!("CARGO_BIN_EXE_mecanum"))
+        .output()
+        .expect("sh runs");
+    assert_eq!(
+        output.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
 }
 
 /// EPIPE: a pipe whose reader is gone (SIGPIPE is ignored by Rust programs) must be a
-/// failure at run time too. Known open defect: `kinematics` still exits 0 here.
+/// failure at run time too.
 #[cfg(unix)]
 #[test]
-#[ignore = "known defect: a broken standard output pipe (EPIPE) still exits 0"]
 fn a_broken_standard_output_pipe_is_a_runtime_failure() {
     let (reader, writer) = std::io::pipe().expect("pipe");
     drop(reader);
