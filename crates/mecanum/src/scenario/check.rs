@@ -12,7 +12,13 @@ pub(crate) enum Range {
     Positive,
     /// A finite number ≥ 0.
     NonNegative,
+    /// An angle in rad of magnitude at most [`MAX_ANGLE`]: beyond it, sin and cos of the
+    /// angle keep none of its digits (the spacing of doubles near 1e16 is 2 rad).
+    Angle,
 }
+
+/// The largest angle magnitude a phase may have, rad: there a double still resolves 1e-10 rad.
+pub(crate) const MAX_ANGLE: f64 = 1e6;
 
 impl Range {
     fn admits(self, value: f64) -> bool {
@@ -21,6 +27,7 @@ impl Range {
                 Range::Finite => true,
                 Range::Positive => value > 0.0,
                 Range::NonNegative => value >= 0.0,
+                Range::Angle => value.abs() <= MAX_ANGLE,
             }
     }
 
@@ -29,6 +36,7 @@ impl Range {
             Range::Finite => "a finite number",
             Range::Positive => "a finite number > 0",
             Range::NonNegative => "a finite number >= 0",
+            Range::Angle => "an angle in rad within [-1e6, 1e6]",
         }
     }
 }

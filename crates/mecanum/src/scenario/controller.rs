@@ -162,16 +162,44 @@ pub(crate) fn check_design(
     robot: &mecanum_model::RobotParams,
     settings: &HybridLqrSettings,
 ) -> Result<(), ScenarioError> {
-    let design = |params: &mecanum_model::RobotParams| {
+    let design = |params: &mecanum_model::RobotParams, settings: &HybridLqrSettings| {
         mecanum_model::Robot::new(*params)
             .map_err(mecanum_sim::SimError::from)
             .and_then(|plant| mecanum_sim::HybridLqr::design(&plant, settings))
             .map(|_| ())
     };
-    let Err(error) = design(robot) else {
+    let Err(error) = design(robot, settings) else {
         return Ok(());
     };
-    match super::blame::robot_key_at_fault(raw_robot, robot, |p| design(p).is_err()) {
+    // The weights first: when the paper's weights design on this robot, the robot is not at
+    // fault (a zero Q entry on an undamped wheel is not detectable, whatever the robot).
+    let paper = HybridLqrSettings::paper();
+    let with = |q, r| HybridLqrSettings { q, r, ..*settings };
+    if design(robot, &with(paper.q, paper.r)).is_ok() {
+        let (key, value, other) = if design(robot, &with(paper.q, settings.r)).is_ok() {
+            ("controller.q", settings.q, String::new())
+        } else if design(robot, &with(settings.q, paper.r)).is_ok() {
+            ("controller.r", settings.r, String::new())
+        } else {
+            (
+                "controller.q",
+                settings.q,
+                format!(
+                    " (with controller.r = {})",
+                    super::check::toml_array(&settings.r)
+                ),
+            )
+        };
+        return Err(check.invalid(
+            key,
+            super::check::toml_array(&value),
+            format!(
+                "weights{other} for which the LQR design succeeds on this robot (it does with \
+                 the paper's weights): {error}"
+            ),
+        ));
+    }
+    match super::blame::robot_key_at_fault(raw_robot, robot, |p| design(p, settings).is_err()) {
         Some((key, value)) => Err(check.invalid(
             &key,
             value,

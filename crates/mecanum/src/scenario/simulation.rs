@@ -120,6 +120,24 @@ pub(crate) fn build(
             ),
         ));
     }
+    // Too many steps: the key the file gave is at fault (the duration when it gave both).
+    if matches!(integrator, Integrator::Rk4) && duration / step > mecanum_sim::MAX_STEPS {
+        let (key, value) = if raw.duration.is_none() {
+            ("simulation.step", step)
+        } else {
+            ("simulation.duration", duration)
+        };
+        return Err(check.invalid(
+            key,
+            toml_number(value),
+            format!(
+                "at most 1e9 steps: simulation.duration / simulation.step = {} / {} = {:e}",
+                toml_number(duration),
+                toml_number(step),
+                duration / step
+            ),
+        ));
+    }
     let control_period = match raw.control_period {
         None => None,
         Some(period) => {

@@ -1130,3 +1130,77 @@ fn streamed_log_csv_is_the_thinned_log_csv() {
         );
     }
 }
+
+/// A zero Q entry on a robot the paper's weights design on (the guide's robot: the design
+/// fails, its wheel state not detectable) is blamed on `controller.q`, not on a `[robot]`
+/// key that happens to rescue the design at its paper value (it named `robot.platform_mass`).
+#[test]
+fn a_design_that_fails_by_its_weights_blames_the_weights() {
+    let robot = include_str!("../../../../fixtures/guide/my-robot.toml");
+    for (q, r, key) in [
+        (
+            "[12.59, 27.35, 0.0, 14.87]",
+            "[4.36, 5.88, 7.21, 7.28]",
+            "controller.q",
+        ),
+        (
+            "[12.59, 1e-300, 18.22, 14.87]",
+            "[4.36, 5.88, 7.21, 7.28]",
+            "controller.q",
+        ),
+    ] {
+        let text = robot
+            .replace("q = [12.59, 27.35, 18.22, 14.87]", &format!("q = {q}"))
+            .replace("r = [4.36, 5.88, 7.21, 7.28]", &format!("r = {r}"));
+        let error = parse_exactly(&text)
+            .expect_err("the design fails")
+            .to_string();
+        assert!(
+            error.starts_with(&format!("x.toml: key `{key}` = ")),
+            "{q} {r}: {error}"
+        );
+        assert!(
+            error.contains("it does with the paper's weights"),
+            "{error}"
+        );
+    }
+}
+
+/// Too many steps name the key the file gave: the duration when it gave one, the step when
+/// only the step was given (the check named `simulation.step` for a duration of 1e308).
+#[test]
+fn too_many_steps_blame_the_key_the_file_gave() {
+    let base = "[simulation]\n";
+    let error = message(&format!("{base}duration = 1e308\n"));
+    assert!(
+        error.starts_with("x.toml: key `simulation.duration` = 1e308: expected at most 1e9 steps"),
+        "{error}"
+    );
+    let error = message(&format!("{base}step = 1e-12\n"));
+    assert!(
+        error.starts_with("x.toml: key `simulation.step` = 1e-12: expected at most 1e9 steps"),
+        "{error}"
+    );
+}
+
+/// A phase whose sine keeps no digits (1e308 rad) is refused naming `trajectory.phase`, for
+/// both curves; it was blamed on `trajectory.heading`, claiming the path stops at t = inf.
+#[test]
+fn a_phase_beyond_a_million_radians_names_the_phase() {
+    for trajectory in [
+        "[trajectory]\nkind = \"circle\"\nphase = 1e308\n",
+        "[trajectory]\nkind = \"infinity\"\nphase = [0.0, -1e308]\n",
+    ] {
+        let error = parse_exactly(&format!("[robot]\npreset = \"paper\"\n{trajectory}"))
+            .expect_err("refused")
+            .to_string();
+        assert!(
+            error.starts_with("x.toml: key `trajectory.phase")
+                && error.contains("an angle in rad within [-1e6, 1e6]"),
+            "{error}"
+        );
+    }
+    // A million radians is still a phase.
+    parse_exactly("[robot]\npreset = \"paper\"\n[trajectory]\nkind = \"circle\"\nphase = 1e6\n")
+        .expect("a phase of 1e6 rad is accepted");
+}

@@ -189,7 +189,7 @@ pub(crate) fn build(
                 ));
             }
             let phase = match &raw.phase {
-                Some(value) => check.value_number("trajectory.phase", value, Range::Finite)?,
+                Some(value) => check.value_number("trajectory.phase", value, Range::Angle)?,
                 None => paper.phase,
             };
             TrajectorySpec::Circle(Circle::new(center, radius, rate, phase, heading).map_err(map)?)
@@ -224,7 +224,7 @@ pub(crate) fn build(
                 Range::Finite,
             )?;
             let phase = match &raw.phase {
-                Some(value) => check.value_array("trajectory.phase", value, Range::Finite)?,
+                Some(value) => check.value_array("trajectory.phase", value, Range::Angle)?,
                 None if kind == "infinity" => paper.phase,
                 None => [0.0, 0.0],
             };
