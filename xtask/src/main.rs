@@ -69,8 +69,10 @@ fn main() -> ExitCode {
     mecanum_output::install_signal_handler();
     let cli = Cli::parse();
     let outcome = match cli.command {
-        Command::Reproduce(args) => reproduce(&args),
-        Command::Render(args) => render::render(&args, &workspace_root()).map(|()| true),
+        Command::Reproduce(args) => reproduce(&args).map_err(Failure::Reproduce),
+        Command::Render(args) => render::render(&args, &workspace_root())
+            .map(|()| true)
+            .map_err(Failure::Render),
     };
     match outcome {
         Ok(true) => ExitCode::SUCCESS,
@@ -78,23 +80,35 @@ fn main() -> ExitCode {
         Err(error) => {
             eprintln!("error: {error:#}");
             // Bad input (like clap's own argument errors) is 2; a failure of the run is 1.
-            if error
-                .downcast_ref::<mecanum_reproduction::UnusableOutput>()
-                .is_some()
-            {
-                ExitCode::from(2)
-            } else {
-                ExitCode::FAILURE
+            match error {
+                Failure::Reproduce(mecanum_reproduction::ReproduceError::UnusableOutput(_)) => {
+                    ExitCode::from(2)
+                }
+                Failure::Reproduce(mecanum_reproduction::ReproduceError::Run(_))
+                | Failure::Render(_) => ExitCode::FAILURE,
             }
         }
     }
 }
 
+/// Why a subcommand failed: the reproduction's typed error, or the renderer's.
+#[derive(Debug, thiserror::Error)]
+enum Failure {
+    #[error(transparent)]
+    Reproduce(mecanum_reproduction::ReproduceError),
+    #[error(transparent)]
+    Render(anyhow::Error),
+}
+
 /// Runs the reproduction; `Ok(false)` when `--check` found differences.
-fn reproduce(args: &ReproduceArgs) -> anyhow::Result<bool> {
+fn reproduce(args: &ReproduceArgs) -> Result<bool, mecanum_reproduction::ReproduceError> {
+    let mode = match (args.check, args.bless) {
+        (true, _) => mecanum_reproduction::Mode::Check,
+        (false, true) => mecanum_reproduction::Mode::Bless,
+        (false, false) => mecanum_reproduction::Mode::Write,
+    };
     let options = mecanum_reproduction::Options {
-        check: args.check,
-        bless: args.bless,
+        mode,
         out: args.out.clone(),
     };
     mecanum_reproduction::reproduce(&workspace_root(), &options)

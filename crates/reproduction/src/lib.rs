@@ -33,16 +33,38 @@ use anyhow::{Context, Result};
 
 use crate::timings::{Timings, process_cpu_seconds};
 
+/// What a reproduction does with its numbers besides writing them under the output directory.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum Mode {
+    /// Refresh the README block and the committed figure (`cargo xtask reproduce`).
+    #[default]
+    Write,
+    /// Compare the numbers with `fixtures/golden/` and the README block and committed figure
+    /// with this run's; nothing under version control is written (`--check`).
+    Check,
+    /// Rewrite `fixtures/golden/` with this run's numbers, then as [`Mode::Write`] (`--bless`).
+    Bless,
+}
+
 /// What `cargo xtask reproduce` was asked to do.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
 pub struct Options {
-    /// Compare the numbers with `fixtures/golden/` and the README block and committed figure
-    /// with this run's (nothing under version control is written).
-    pub check: bool,
-    /// Rewrite `fixtures/golden/` with this run's numbers.
-    pub bless: bool,
+    /// What is done with the numbers.
+    pub mode: Mode,
     /// Output directory (default: `target/reproduce` under the workspace root).
     pub out: Option<PathBuf>,
+}
+
+/// Why a reproduction could not be completed.
+#[derive(Debug, thiserror::Error)]
+pub enum ReproduceError {
+    /// The output directory cannot be used: bad input (the command line's `--out`), found
+    /// before anything runs.
+    #[error(transparent)]
+    UnusableOutput(#[from] UnusableOutput),
+    /// A run, a study or a file of the reproduction failed.
+    #[error(transparent)]
+    Run(#[from] anyhow::Error),
 }
 
 /// The output directory cannot be created or written: bad input (the command line's `--out`),
@@ -86,15 +108,25 @@ fn prepare_output(out: &Path) -> Result<(), UnusableOutput> {
     std::fs::remove_file(&probe).map_err(unusable)
 }
 
-/// Runs the reproduction of the workspace at `root`; `Ok(false)` when `--check` found
-/// differences. An output directory that cannot be used is an [`UnusableOutput`] error.
-pub fn reproduce(root: &Path, args: &Options) -> Result<bool> {
-    let total = Instant::now();
+/// Runs the reproduction of the workspace at `root`; `Ok(false)` when [`Mode::Check`] found
+/// differences.
+///
+/// # Errors
+/// [`ReproduceError::UnusableOutput`] for an output directory that cannot be used (before
+/// anything runs), [`ReproduceError::Run`] for a run or a file that failed.
+pub fn reproduce(root: &Path, args: &Options) -> Result<bool, ReproduceError> {
     let out = args
         .out
         .clone()
         .unwrap_or_else(|| root.join("target").join("reproduce"));
     prepare_output(&out)?;
+    Ok(run_and_compare(root, &out, args.mode)?)
+}
+
+/// [`reproduce`] once its output directory is known to be usable.
+fn run_and_compare(root: &Path, out: &Path, mode: Mode) -> Result<bool> {
+    let total = Instant::now();
+    let out = out.to_path_buf();
     println!(
         "cargo xtask reproduce: {} rayon threads",
         rayon::current_num_threads()
@@ -134,7 +166,7 @@ pub fn reproduce(root: &Path, args: &Options) -> Result<bool> {
     let readme_block = readme::block(&results);
     let committed_figure = root.join("docs").join("figures").join(readme::FIGURE_NAME);
     let generated_figure = out.join(readme::FIGURE_NAME);
-    if args.check {
+    if mode == Mode::Check {
         let golden = golden::Golden::read(&golden_path)?;
         let differences = golden.compare(&now);
         if differences.is_empty() {
@@ -157,7 +189,7 @@ pub fn reproduce(root: &Path, args: &Options) -> Result<bool> {
             eprintln!("stale: {problem}");
         }
     } else {
-        if args.bless {
+        if mode == Mode::Bless {
             now.write(&golden_path)?;
             println!("blessed {} ({} numbers)", golden_path.display(), now.len());
         }
@@ -177,11 +209,11 @@ pub fn reproduce(root: &Path, args: &Options) -> Result<bool> {
         .context("writing report.md")?;
     println!("report: {}", out.join("report.md").display());
     println!("output: {}", out.display());
-    if args.check && !ok {
+    if mode == Mode::Check && !ok {
         eprintln!(
             "cargo xtask reproduce --check: FAILED (see the differences above; `cargo xtask reproduce --bless` rewrites the golden file)"
         );
-    } else if args.check {
+    } else if mode == Mode::Check {
         println!("cargo xtask reproduce --check: OK");
     }
     Ok(ok)
