@@ -5,9 +5,8 @@
 use mecanum_sim::{LogRow, Metrics};
 use serde::Serialize;
 
-/// Threshold of the settling time, m for e_x and e_y, rad for e_θ: the paper's "less than
-/// 10⁻³ m" (section 4, last paragraph) is its own yardstick of a small tracking error.
-pub(crate) const SETTLING_THRESHOLD: f64 = 1e-3;
+/// Threshold of the settling time (the one `simulate --plot` draws).
+pub(crate) use mecanum::run_plots::SETTLING_THRESHOLD;
 
 /// Start times (s) of the windows over which the maxima of |e| are taken: the paper quotes
 /// its circle errors "after two seconds", the figure-eight's e_y and e_θ "after three

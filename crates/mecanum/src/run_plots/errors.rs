@@ -13,9 +13,10 @@ const SIZE: (u32, u32) = (800, 780);
 /// Smallest |e| drawn on the logarithmic panel: round-off of a double-precision pose.
 const LOG_FLOOR: f64 = 1e-12;
 
-/// The settling threshold drawn on the logarithmic panel (the project's settling time is the
-/// last time an error exceeds it).
-const SETTLING_THRESHOLD: f64 = 1e-3;
+/// The settling threshold, m for e_x and e_y, rad for e_θ, drawn on the logarithmic panel:
+/// the paper's "less than 10⁻³ m" (section 4, last paragraph), its own yardstick of a small
+/// tracking error. The reproduction's settling times are the last time an error exceeds it.
+pub const SETTLING_THRESHOLD: f64 = 1e-3;
 
 /// The SVG text of `errors.svg`. `log` is not empty.
 pub(super) fn errors_svg(scenario: &Scenario, log: &[LogRow]) -> Result<String, String> {

@@ -10,6 +10,7 @@ mod figure_rows;
 mod path;
 mod wheels;
 
+pub use errors::SETTLING_THRESHOLD;
 pub use figure_rows::{FigureRows, MAX_FIGURE_ROWS};
 
 use mecanum_sim::LogRow;
