@@ -13,7 +13,7 @@ use std::io::Write as _;
 use std::process::ExitCode;
 
 use mecanum::comparison::ComparisonError;
-use mecanum::design::GainsFileError;
+use mecanum::design::{DesignError, GainsFileError};
 use mecanum::identify::{IdentifyError, LogError};
 use mecanum::lqr_problem::LqrProblemError;
 use mecanum::robustness::{RenderError, RobustnessError, StudyError};
@@ -173,6 +173,16 @@ impl From<ScenarioRunError> for CliError {
             Self::runtime(error.to_string())
         } else {
             Self::input(error.to_string())
+        }
+    }
+}
+
+impl From<DesignError> for CliError {
+    /// A scenario without gains is bad input; a refused design is as [`ScenarioRunError`].
+    fn from(error: DesignError) -> Self {
+        match error {
+            DesignError::NotHybridLqr { .. } => Self::input(error.to_string()),
+            DesignError::Failed(error) => Self::from(error),
         }
     }
 }

@@ -13,7 +13,7 @@ use mecanum::tuning::{
 };
 use mecanum_aco::Method;
 use mecanum_cli::CliError;
-use mecanum_cli::commands::design::design_gains;
+use mecanum::design::design_gains;
 use mecanum_cli::commands::tune::{MAX_ANTS, MAX_EVALUATIONS, MAX_ITERATIONS};
 use nalgebra::Vector3;
 use numpy::ndarray::{Array1, Array2};
@@ -220,7 +220,7 @@ pub(crate) fn tune<'py>(
 #[pyo3(signature = (scenario))]
 pub(crate) fn design<'py>(py: Python<'py>, scenario: PathBuf) -> PyResult<Bound<'py, PyDict>> {
     let scenario = Scenario::from_toml_path(&scenario).map_err(py_err)?;
-    let gains = py.detach(|| design_gains(&scenario)).map_err(to_py)?;
+    let gains = py.detach(|| design_gains(&scenario)).map_err(|e| to_py(e.into()))?;
     let text = GainsFile::new(gains, scenario.source(), scenario.name())
         .to_json()
         .map_err(|e| to_py(CliError::runtime(format!("cannot encode the gains: {e}"))))?;

@@ -11,14 +11,10 @@
 
 use std::path::PathBuf;
 
-use mecanum_model::Robot;
-use mecanum_sim::Gains;
-
 use super::output_options::set_options;
 use crate::CliError;
-use mecanum::design::GainsFile;
+use mecanum::design::{GainsFile, design_gains};
 use mecanum::scenario::robot_file::read_scenario_or_robot;
-use mecanum::scenario::{ControllerSpec, Scenario, ScenarioRunError};
 use mecanum_output::OutputSet;
 
 /// Arguments of `mecanum design`.
@@ -37,33 +33,11 @@ pub struct Args {
     pub force: bool,
 }
 
-/// Designs the gains of a scenario's controller, on the scenario's robot.
-///
-/// # Errors
-/// [`CliError::Input`] when the controller is not `hybrid-lqr` or cannot be designed.
-pub fn design_gains(scenario: &Scenario) -> Result<Gains, CliError> {
-    let ControllerSpec::HybridLqr(settings) = &scenario.controller() else {
-        return Err(CliError::input(format!(
-            "{}: key `controller.kind` = {:?}: expected \"hybrid-lqr\" (only the hybrid LQR \
-             controller has gains to design)",
-            scenario.source(),
-            scenario.controller().kind()
-        )));
-    };
-    let wrap = |error| {
-        CliError::from(ScenarioRunError {
-            file: scenario.source().to_owned(),
-            error,
-        })
-    };
-    let robot = Robot::new(*scenario.robot()).map_err(|e| wrap(e.into()))?;
-    Gains::design(&robot, settings).map_err(wrap)
-}
-
 /// Runs `mecanum design`.
 ///
 /// # Errors
-/// As [`design_gains`]; [`CliError::Input`] for an unusable `--out`; [`CliError::Runtime`]
+/// Those of [`design_gains`] (bad input, or a failure at run time for what the design
+/// reports as one); [`CliError::Input`] for an unusable `--out`; [`CliError::Runtime`]
 /// when another run holds the lock of its directory or the file cannot be written.
 pub fn run(args: &Args) -> Result<(), CliError> {
     // A robot-only file (no `[trajectory]`, e.g. `mecanum identify`'s robot.toml) is designed
