@@ -43,6 +43,36 @@ impl BodyMotion {
     }
 }
 
+/// The constants of the body-frame forward dynamics as plain numbers, for an evaluator outside
+/// this crate that repeats [`Robot::forward_dynamics_of_motion`](crate::Robot::forward_dynamics_of_motion)'s
+/// operations in the same order on other data layouts (the simulator's batched engine runs
+/// four robots at once on SIMD lanes): [`Robot::body_dynamics_constants`](crate::Robot::body_dynamics_constants).
+///
+/// The evaluation they feed, written out per component (a − b is a + (−b) in IEEE arithmetic):
+/// ν = ((c ẋ + s ẏ) + 0 θ̇, (c ẏ + (−s) ẋ) + 0 θ̇, (0 ẋ + 0 ẏ) + θ̇); φ̇ = J ν with J's rows
+/// (k, −k, −kl), (k, k, kl), (k, k, −kl), (k, −k, kl); the friction r μ N tanh(φ̇ᵢ/ε) (±r μ N
+/// from |φ̇ᵢ| ≥ `friction_saturation_speed` on); ν̇ = M_b⁻¹ (Jᵀ (τ − τ_f) − c(ν)) and
+/// q̈ = R(θ)ᵀ ν̇ + θ̇ (−ẏ, ẋ, 0), each row's dot product left to right.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BodyDynamicsConstants {
+    /// k = J₀₀ = 1/r, 1/m.
+    pub wheel_factor: f64,
+    /// kl = J₁₂ = (a + b)/r.
+    pub turn_factor: f64,
+    /// The friction amplitude r μ N, N m.
+    pub friction_amplitude: f64,
+    /// The friction width ε, rad/s.
+    pub friction_width: f64,
+    /// The smallest |φ̇| with |φ̇ / ε| ≥ 22, where tanh is ±1 exactly (+∞ if none).
+    pub friction_saturation_speed: f64,
+    /// m_p, the mass whose momentum turns with the body frame, kg.
+    pub momentum_mass: f64,
+    /// (−m_r h2, m_r h1), kg m: p = m_p (v_x, v_y) + ω (−m_r h2, m_r h1).
+    pub momentum_offset: [f64; 2],
+    /// M_b⁻¹ by rows.
+    pub mass_inverse: [[f64; 3]; 3],
+}
+
 /// The constants of the body-frame dynamics, in the lanes they are used in.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct BodyDynamics {
@@ -66,6 +96,25 @@ pub(crate) struct BodyDynamics {
 }
 
 impl BodyDynamics {
+    /// The constants as plain numbers.
+    pub(crate) fn constants(&self) -> BodyDynamicsConstants {
+        let [c0, c1, c2] = self.inverse_top;
+        BodyDynamicsConstants {
+            wheel_factor: self.k.lo(),
+            turn_factor: self.kl,
+            friction_amplitude: self.friction.amplitude(),
+            friction_width: self.friction.width(),
+            friction_saturation_speed: self.friction.saturation_speed(),
+            momentum_mass: self.momentum_mass.lo(),
+            momentum_offset: [self.momentum_offset.lo(), self.momentum_offset.hi()],
+            mass_inverse: [
+                [c0.lo(), c1.lo(), c2.lo()],
+                [c0.hi(), c1.hi(), c2.hi()],
+                self.inverse_bottom,
+            ],
+        }
+    }
+
     /// The constants of a robot with Jacobian `jacobian` and its pseudo-inverse, inertia
     /// scalars `inertia`, M_b⁻¹ `mass_inverse` and friction amplitude and width.
     pub(crate) fn new(

@@ -35,6 +35,21 @@ impl PairedFriction {
         }
     }
 
+    /// r μ N.
+    pub(crate) fn amplitude(&self) -> f64 {
+        self.amplitude.lo()
+    }
+
+    /// ε.
+    pub(crate) fn width(&self) -> f64 {
+        self.width.lo()
+    }
+
+    /// The speed from which the friction is saturated (see [`saturation_speed`]).
+    pub(crate) fn saturation_speed(&self) -> f64 {
+        self.saturation_speed.lo()
+    }
+
     /// The torques of the wheel speeds (φ̇₁, φ̇₂) and (φ̇₃, φ̇₄). When all four are saturated
     /// (|φ̇ᵢ / ε| ≥ 22, the common case for a moving robot: tanh is ±1 there) each torque is the
     /// amplitude with the sign of φ̇ᵢ, with neither a division nor a library call; otherwise

@@ -66,7 +66,7 @@ mod params;
 mod robot;
 pub mod ros2;
 
-pub use body_dynamics::BodyMotion;
+pub use body_dynamics::{BodyDynamicsConstants, BodyMotion};
 pub use error::ModelError;
 pub use kinematics::{NULL_DIRECTION, null_direction, rotation};
 pub use kinematics_about::body_velocity_about;

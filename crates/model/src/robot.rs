@@ -5,7 +5,7 @@
 use nalgebra::ComplexField;
 use nalgebra::{Cholesky, Matrix3, Matrix3x4, Matrix4, Matrix4x3, Vector3, Vector4};
 
-use crate::body_dynamics::{BodyDynamics, BodyMotion};
+use crate::body_dynamics::{BodyDynamics, BodyDynamicsConstants, BodyMotion};
 use crate::error::ModelError;
 use crate::friction;
 use crate::inertia::InertiaTerms;
@@ -176,6 +176,18 @@ impl Robot {
     #[inline(always)]
     pub fn body_motion(&self, heading: (f64, f64), global_velocity: &Vector3<f64>) -> BodyMotion {
         self.body.motion(heading, global_velocity)
+    }
+
+    /// The constants of the body-frame forward dynamics, for an evaluator that repeats
+    /// [`forward_dynamics_of_motion`](Self::forward_dynamics_of_motion)'s operations on
+    /// another data layout; `None` for the as-printed model, which has no body-frame form.
+    pub fn body_dynamics_constants(&self) -> Option<BodyDynamicsConstants> {
+        match self.params.variant {
+            ModelVariant::Nonholonomic | ModelVariant::PaperLagrangian => {
+                Some(self.body.constants())
+            }
+            ModelVariant::AsPrinted => None,
+        }
     }
 
     /// Forward kinematics in the body frame (equation 5): ν = J⁺ φ̇, the least-squares body

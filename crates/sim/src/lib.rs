@@ -54,6 +54,8 @@
 #[cfg(feature = "std")]
 mod actuator;
 mod angle;
+#[cfg(feature = "std")]
+pub mod batch;
 mod control_step;
 #[cfg(feature = "std")]
 mod controller;
@@ -84,6 +86,8 @@ mod time_grid;
 #[cfg(feature = "std")]
 pub use actuator::{ActuatorLimits, TorqueSpeedLine};
 pub use angle::{pose_error, wrap_angle};
+#[cfg(feature = "std")]
+pub use batch::{BatchLane, simulate_batch};
 pub use control_step::{ControlStep, FeedbackStep, FeedforwardNeedsF64};
 #[cfg(feature = "std")]
 pub use controller::{Controller, FixedGainLqr, Gains, OpenLoop, RunContext};
