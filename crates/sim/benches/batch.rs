@@ -1,7 +1,7 @@
 //! Scalar against batched, side by side, in nanoseconds per robot-step at the paper's settings
 //! (the circle, RK4 at 1 ms, the controller every step, the paper's hybrid LQR without
 //! feed-forward): 32 robots with platform masses spread ±20 % around the paper's, one design
-//! for all, over 2 s (2 000 steps each), simulated one at a time by `simulate` and four at a
+//! for all, over the tuner's 5 s horizon (5 000 steps each), simulated one at a time by `simulate` and four at a
 //! time by `simulate_batch`. The throughput is robot-steps, so criterion's element rate is the
 //! figure to compare.
 //!
@@ -35,14 +35,14 @@ fn scalar_vs_batched(c: &mut Criterion) {
     let robots = family();
     let circle = Circle::paper();
     let settings = SimulationSettings {
-        duration: 2.0,
+        duration: 5.0,
         ..SimulationSettings::paper_circle()
     };
     let start = PlantState::at_rest(circle.reference(0.0).pose);
     let Ok(design) = HybridLqr::design(&Robot::paper(), &HybridLqrSettings::paper()) else {
         panic!("the paper's design must succeed");
     };
-    let robot_steps = robots.len() as u64 * 2_000;
+    let robot_steps = robots.len() as u64 * 5_000;
 
     let mut group = c.benchmark_group("closed_loop_per_robot_step");
     group.throughput(Throughput::Elements(robot_steps));

@@ -10,6 +10,11 @@
 //! nothing but a one-line result on standard output. The output files depend only on the
 //! scenarios and the options, never on the number of threads (`RAYON_NUM_THREADS`).
 //!
+//! `--robust STUDY.toml` tunes for a family of robots (one configuration of a robustness study,
+//! its robots drawn once from the study's seed) by the mean, CVaR90 or worst case over them,
+//! and checks the result against a nominal tuning on 256 fresh robots (`best.json`'s `robust`
+//! and `holdout`, and the printed line).
+//!
 //! Exit status 2 for bad arguments or scenario files (nothing is run), 1 when every candidate
 //! fails or an output file cannot be written. `--out` is checked and locked before the search;
 //! both files are put in place together ([`OutputSet`]) only after it succeeded.
@@ -23,12 +28,13 @@ use super::output_options::set_options_for_scenarios;
 use super::tuned_scenarios::ScenarioFiles;
 use crate::CliError;
 use crate::progress::progress_bar;
+use mecanum::robustness::Study;
 use mecanum::scenario::Scenario;
 use mecanum::tuning::report::{best_json, history_csv};
 use mecanum::tuning::tuned_scenario::TunedWeights;
 use mecanum::tuning::{
-    DEFAULT_EFFORT_WEIGHT, DEFAULT_SEED, OBJECTIVE_NAMES, Objective, TuningError, TuningResult,
-    TuningSettings, tune,
+    DEFAULT_EFFORT_WEIGHT, DEFAULT_SEED, OBJECTIVE_NAMES, Objective, ROBUST_STATISTIC_NAMES,
+    RobustSettings, RobustStatistic, TuningError, TuningResult, TuningSettings, tune, tune_robust,
 };
 use mecanum_output::OutputSet;
 
@@ -81,6 +87,24 @@ pub struct Args {
     /// simulation.duration), for the search and the reported runs.
     #[arg(long, value_name = "SECONDS", value_parser = parse_positive)]
     pub horizon: Option<f64>,
+    /// Tune for a family of robots instead of each scenario's own robot: one
+    /// [[configuration]] of this robustness study file (its parameters spreads, torque_limit,
+    /// noise and delay, with the study's [simulation] overrides). `-` reads it from standard
+    /// input.
+    #[arg(long, value_name = "STUDY.toml")]
+    pub robust: Option<PathBuf>,
+    /// The configuration of --robust, by name (required when the study has several).
+    #[arg(long, value_name = "NAME", requires = "robust")]
+    pub robust_configuration: Option<String>,
+    /// Robots N drawn from the study's seed, shared by every candidate [default: the study's
+    /// runs].
+    #[arg(long, value_name = "N", requires = "robust")]
+    pub robust_samples: Option<usize>,
+    /// The statistic over the robots' objectives: mean, cvar90 (the mean of the worst
+    /// ceil(0.1 N)) or worst.
+    #[arg(long, value_name = "STATISTIC", default_value = "cvar90", requires = "robust",
+          value_parser = ROBUST_STATISTIC_NAMES)]
+    pub robust_statistic: String,
     /// Also write each scenario, with the tuned q, r (and kinematic_gain with
     /// --tune-kinematic-gain) filled in and its comments kept, to DIR/<name>.toml (DIR may
     /// be --out).
@@ -175,6 +199,34 @@ fn option_error(error: TuningError) -> CliError {
     }
 }
 
+/// The robust family of `--robust` and its options, the study file read and checked
+/// (`None` without `--robust`).
+fn robust_settings(args: &Args) -> Result<Option<RobustSettings>, CliError> {
+    let Some(path) = &args.robust else {
+        return Ok(None);
+    };
+    if args.robust_samples == Some(0) {
+        return Err(CliError::input(
+            "--robust-samples 0: expected a number of robots >= 1",
+        ));
+    }
+    let study = Study::from_toml_path(path)?;
+    // The value parser admits only the names of ROBUST_STATISTIC_NAMES.
+    let statistic = RobustStatistic::parse(&args.robust_statistic).ok_or_else(|| {
+        CliError::input(format!(
+            "--robust-statistic {}: expected one of {}",
+            args.robust_statistic,
+            ROBUST_STATISTIC_NAMES.join(", ")
+        ))
+    })?;
+    Ok(Some(RobustSettings {
+        study,
+        configuration: args.robust_configuration.clone(),
+        samples: args.robust_samples,
+        statistic,
+    }))
+}
+
 /// Runs `mecanum tune`.
 ///
 /// # Errors
@@ -209,6 +261,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             mecanum::tuning::with_horizon(scenario, horizon).map_err(option_error)?;
         }
     }
+    let robust = robust_settings(args)?;
     // Refuse an unusable or busy output directory before a search that may take minutes.
     let options = set_options_for_scenarios(args.force, &args.scenarios, &scenarios);
     let mut files = OutputSet::begin(&args.out, "tune", &options)?;
@@ -221,7 +274,10 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         bar.set_position(record.evaluations as u64);
         bar.set_message(format!("{:.4e}", record.best_cost));
     };
-    let result = tune(&scenarios, &settings, Some(&mut update));
+    let result = match &robust {
+        Some(robust) => tune_robust(&scenarios, &settings, robust, Some(&mut update)),
+        None => tune(&scenarios, &settings, Some(&mut update)),
+    };
     bar.finish_and_clear();
     let result = result.map_err(option_error)?;
     let best_path = files.path("best.json");
@@ -267,7 +323,7 @@ fn summary(result: &TuningResult) -> String {
         Objective::Paper => String::new(),
         other => format!(" ({})", other.name()),
     };
-    format!(
+    let line = format!(
         "{} tuning: Q = {:?}, R = {:?}{kinematic_gain}, objective{objective} {:.6e} (the \
          files' weights: {baseline}) after {} evaluations ({} failed)",
         result.settings.method,
@@ -276,5 +332,25 @@ fn summary(result: &TuningResult) -> String {
         result.objective,
         result.evaluations,
         result.failed_evaluations
-    )
+    );
+    match &result.robust {
+        None => line,
+        Some(robust) => {
+            let h = &robust.holdout;
+            format!(
+                "{line}; robust over configuration `{}` ({} robots, {}); hold-out on {} fresh \
+                 robots, {}: robust weights {:.6e}, nominal weights (Q = {:?}, R = {:?}) \
+                 {:.6e}",
+                robust.configuration,
+                robust.samples,
+                robust.statistic,
+                h.robots,
+                robust.statistic,
+                h.robust.statistic,
+                h.nominal_q,
+                h.nominal_r,
+                h.nominal.statistic
+            )
+        }
+    }
 }

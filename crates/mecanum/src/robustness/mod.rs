@@ -71,6 +71,7 @@ mod study_raw;
 pub use controller::{DelayTooLong, PerturbedController};
 pub use error::{RobustnessError, StudyError};
 pub use figures::{BoxPlotMetric, FigureError, box_plot_svg, envelope_svg};
+pub(crate) use monte_carlo::configuration_scenario;
 pub use monte_carlo::{StudyResult, run_study};
 pub use outcome::{Divergence, MonteCarloRun, RunMetrics};
 pub use outputs::{

@@ -212,7 +212,7 @@ impl RunContext<'_> {
 
 /// The study's scenario for `configuration`: its torque limit replaces the scenario's
 /// `actuator.max_torque` (keeping its torque-speed line and desaturation), or is a plain clamp.
-fn configuration_scenario(
+pub(crate) fn configuration_scenario(
     setup: &StudySetup,
     study: &Study,
     index: usize,

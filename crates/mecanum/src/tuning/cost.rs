@@ -142,23 +142,7 @@ impl<'a> ControllerCost<'a> {
         self.scenarios
             .iter()
             .map(|scenario| {
-                let mut tuned = scenario
-                    .with_weights(candidate.q, candidate.r)
-                    .map_err(|e| CostError::new(e.to_string()))?;
-                if let (Some(kp), Some(settings)) = (candidate.kinematic_gain, tuned.hybrid_lqr()) {
-                    let settings = HybridLqrSettings {
-                        kinematic_gain: [kp; 3],
-                        ..*settings
-                    };
-                    let refused = |e: &dyn std::fmt::Display| {
-                        CostError::new(format!(
-                            "{}: kinematic gain K_p = {kp}: {e}",
-                            scenario.source()
-                        ))
-                    };
-                    settings.validate().map_err(|e| refused(&e))?;
-                    tuned = tuned.with_hybrid_lqr(settings).map_err(|e| refused(&e))?;
-                }
+                let tuned = candidate_scenario(scenario, candidate)?;
                 let output = tuned
                     .run(Recording::MetricsOnly)
                     .map_err(|e| CostError::new(e.to_string()))?;
@@ -207,6 +191,34 @@ impl<'a> ControllerCost<'a> {
     pub fn mean_objective(&self, q: [f64; 4], r: [f64; 4]) -> Result<f64, CostError> {
         Ok(Self::mean(&self.objectives(q, r)?))
     }
+}
+
+/// `scenario` with the weights of `candidate` (and its K_p, when it has one).
+///
+/// # Errors
+/// A [`CostError`] naming the scenario whose weights or gain are rejected.
+pub(crate) fn candidate_scenario(
+    scenario: &Scenario,
+    candidate: &Candidate,
+) -> Result<Scenario, CostError> {
+    let mut tuned = scenario
+        .with_weights(candidate.q, candidate.r)
+        .map_err(|e| CostError::new(e.to_string()))?;
+    if let (Some(kp), Some(settings)) = (candidate.kinematic_gain, tuned.hybrid_lqr()) {
+        let settings = HybridLqrSettings {
+            kinematic_gain: [kp; 3],
+            ..*settings
+        };
+        let refused = |e: &dyn std::fmt::Display| {
+            CostError::new(format!(
+                "{}: kinematic gain K_p = {kp}: {e}",
+                scenario.source()
+            ))
+        };
+        settings.validate().map_err(|e| refused(&e))?;
+        tuned = tuned.with_hybrid_lqr(settings).map_err(|e| refused(&e))?;
+    }
+    Ok(tuned)
 }
 
 impl CostFunction for ControllerCost<'_> {

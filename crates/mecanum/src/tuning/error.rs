@@ -31,6 +31,11 @@ pub enum TuningError {
         /// What is accepted.
         expected: String,
     },
+    /// The `--robust` study gives no family of robots for these scenarios: a configuration
+    /// that is not there, a study the scenarios refuse, a drawn robot the model rejects. The
+    /// message names the study file and its key.
+    #[error("{0}")]
+    RobustFamily(String),
     /// The optimizer rejected its settings or budget.
     #[error("optimizer: {0}")]
     Optimizer(#[from] AcoError),

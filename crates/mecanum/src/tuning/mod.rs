@@ -50,10 +50,11 @@ mod error;
 mod objective;
 pub mod report;
 mod result;
+pub mod robust;
 mod settings;
 pub mod tuned_scenario;
 
-use mecanum_aco::{IterationRecord, Memoized};
+use mecanum_aco::{CostFunction, IterationRecord, Memoized, OptimizationResult};
 use mecanum_sim::Recording;
 
 pub use bounds::{
@@ -66,6 +67,10 @@ pub use cost::ControllerCost;
 pub use error::TuningError;
 pub use objective::{DEFAULT_EFFORT_WEIGHT, OBJECTIVE_NAMES, Objective, RunMeasures};
 pub use result::{ScenarioObjective, TuningResult};
+pub use robust::{
+    DIVERGED_ROBOT_COST, HOLDOUT_FIRST_RUN, HOLDOUT_ROBOTS, HoldOut, HoldOutScores,
+    ROBUST_STATISTIC_NAMES, RobustReport, RobustSettings, RobustStatistic, tune_robust,
+};
 pub use settings::{DEFAULT_SEED, TUNING_METHODS, TuningSettings};
 
 use crate::scenario::Scenario;
@@ -111,15 +116,33 @@ pub fn tune(
     };
     let cost =
         ControllerCost::with_options(scenarios, settings.objective, settings.tune_kinematic_gain)?;
-    let bounds = cost.bounds();
-    // A closed-loop run is a deterministic function of the weights, and the graph ACO's grid
-    // makes its ants ask for the same weights again once the pheromone concentrates: each
-    // distinct candidate is simulated once (same values, same evaluation count).
+    let optimization = search(cost, &cost.bounds(), settings, progress)?;
+    report_search(&cost, settings, optimization)
+}
+
+/// Minimizes `cost` over `bounds` with the optimizer of `settings`, each distinct candidate
+/// simulated once: a closed-loop run is a deterministic function of the weights, and the
+/// graph ACO's grid makes its ants ask for the same weights again once the pheromone
+/// concentrates (same values, same evaluation count).
+fn search<C: CostFunction>(
+    cost: C,
+    bounds: &mecanum_aco::Bounds,
+    settings: &TuningSettings,
+    progress: Option<&mut dyn FnMut(&IterationRecord)>,
+) -> Result<OptimizationResult, TuningError> {
     let remembered = Memoized::new(cost);
     let (optimizer, budget) = settings.optimizer()?;
-    let optimization =
-        optimizer.minimize(&remembered, &bounds, &budget, settings.seed, progress)?;
-    let cost = remembered.inner();
+    Ok(optimizer.minimize(&remembered, bounds, &budget, settings.seed, progress)?)
+}
+
+/// The [`TuningResult`] of a search over `cost`'s parameters: the best candidate run again on
+/// each scenario and each scenario's own weights run once (not counted in `evaluations`).
+fn report_search(
+    cost: &ControllerCost<'_>,
+    settings: &TuningSettings,
+    optimization: OptimizationResult,
+) -> Result<TuningResult, TuningError> {
+    let scenarios = cost.scenarios();
     let all_failed = || TuningError::AllCandidatesFailed {
         evaluations: optimization.evaluations,
         first_failure: optimization
@@ -177,6 +200,7 @@ pub fn tune(
         settings: *settings,
         evaluations: optimization.evaluations,
         failed_evaluations: optimization.failed_evaluations,
+        robust: None,
         optimization,
     })
 }

@@ -9,7 +9,10 @@ use std::fmt::Write as _;
 use mecanum_aco::{IterationRecord, StopReason};
 use serde::Serialize;
 
-use super::{Candidate, Objective, RunMeasures, TuningResult, parameter_names, search_bounds};
+use super::{
+    Candidate, DIVERGED_ROBOT_COST, HoldOutScores, Objective, RunMeasures, TuningResult,
+    parameter_names, search_bounds,
+};
 
 /// The header row of `history.csv`, the column order of every row.
 pub const HISTORY_HEADER: &str =
@@ -115,6 +118,55 @@ struct FailureEntry {
     reason: String,
 }
 
+/// The robust family, as listed in `best.json`.
+#[derive(Debug, Serialize)]
+struct RobustEntry<'a> {
+    configuration: &'a str,
+    statistic: &'static str,
+    samples: usize,
+    seed: u64,
+    study: &'a str,
+    diverged_robot_cost: f64,
+}
+
+/// One set of weights' hold-out scores, as listed in `best.json`.
+#[derive(Debug, Serialize)]
+struct HoldOutScoresEntry {
+    q: [f64; 4],
+    r: [f64; 4],
+    kinematic_gain: Option<f64>,
+    statistic: f64,
+    mean: f64,
+    cvar90: f64,
+    worst: f64,
+    diverged: usize,
+}
+
+impl HoldOutScoresEntry {
+    fn new(candidate: Candidate, scores: &HoldOutScores) -> Self {
+        Self {
+            q: candidate.q,
+            r: candidate.r,
+            kinematic_gain: candidate.kinematic_gain,
+            statistic: scores.statistic,
+            mean: scores.mean,
+            cvar90: scores.cvar90,
+            worst: scores.worst,
+            diverged: scores.diverged,
+        }
+    }
+}
+
+/// The hold-out check, as listed in `best.json`.
+#[derive(Debug, Serialize)]
+struct HoldOutEntry {
+    robots: usize,
+    statistic: &'static str,
+    robust: HoldOutScoresEntry,
+    nominal: HoldOutScoresEntry,
+    nominal_objective: f64,
+}
+
 /// `best.json`.
 #[derive(Debug, Serialize)]
 struct Best<'a> {
@@ -125,6 +177,10 @@ struct Best<'a> {
     baseline_objective: Option<f64>,
     objective_definition: ObjectiveEntry,
     horizon: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    robust: Option<RobustEntry<'a>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    holdout: Option<HoldOutEntry>,
     evaluations: usize,
     failed_evaluations: usize,
     method: &'static str,
@@ -157,6 +213,12 @@ struct Bounds {
 /// - `objective_definition`: `kind` (`paper`, `effort`, `torque-bound`), `formula` (the
 ///   per-scenario cost), `effort_weight` and `torque_bound` (`null` unless used);
 /// - `horizon`: the `--horizon` in s, `null` when the scenarios ran their full duration;
+/// - only with `--robust`: `robust` (`configuration`, `statistic`, `samples`, `seed`, `study`,
+///   `diverged_robot_cost`: the family, see [`crate::tuning::robust`]) and `holdout`
+///   (`robots`, `statistic`, and for `robust` and `nominal` weights their `q`, `r`,
+///   `kinematic_gain`, `statistic`, `mean`, `cvar90`, `worst`, `diverged` on the hold-out
+///   robots; `nominal_objective`, the nominal tuning's own objective); `objective` and
+///   `baseline_objective` are then the robust statistic over the training robots;
 /// - `evaluations`, `failed_evaluations`: cost evaluations spent and failed (counted as +∞);
 /// - `method`, `seed`, `ants`, `iterations`: the settings; `iterations_run`: rows of the
 ///   history; `stop_reason`: `"iterations"` or `"evaluation-budget"`;
@@ -187,6 +249,38 @@ pub fn best_json(result: &TuningResult) -> Result<String, serde_json::Error> {
         baseline_objective: result.baseline_objective,
         objective_definition: result.settings.objective.into(),
         horizon: result.settings.horizon,
+        robust: result.robust.as_ref().map(|robust| RobustEntry {
+            configuration: &robust.configuration,
+            statistic: robust.statistic.name(),
+            samples: robust.samples,
+            seed: robust.seed,
+            study: &robust.study,
+            diverged_robot_cost: DIVERGED_ROBOT_COST,
+        }),
+        holdout: result.robust.as_ref().map(|robust| {
+            let h = &robust.holdout;
+            HoldOutEntry {
+                robots: h.robots,
+                statistic: robust.statistic.name(),
+                robust: HoldOutScoresEntry::new(
+                    Candidate {
+                        q: result.q,
+                        r: result.r,
+                        kinematic_gain: result.kinematic_gain,
+                    },
+                    &h.robust,
+                ),
+                nominal: HoldOutScoresEntry::new(
+                    Candidate {
+                        q: h.nominal_q,
+                        r: h.nominal_r,
+                        kinematic_gain: h.nominal_kinematic_gain,
+                    },
+                    &h.nominal,
+                ),
+                nominal_objective: h.nominal_objective,
+            }
+        }),
         evaluations: result.evaluations,
         failed_evaluations: result.failed_evaluations,
         method: result.settings.method.name(),

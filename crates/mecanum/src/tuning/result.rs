@@ -2,7 +2,7 @@
 
 use mecanum_aco::OptimizationResult;
 
-use super::{RunMeasures, TuningSettings};
+use super::{RobustReport, RunMeasures, TuningSettings};
 
 /// One scenario's objective with the tuned weights and with the weights of its own file.
 #[derive(Debug, Clone, PartialEq)]
@@ -49,6 +49,11 @@ pub struct TuningResult {
     pub evaluations: usize,
     /// Evaluations that failed (design failure or divergence) and counted as +∞.
     pub failed_evaluations: usize,
+    /// With [`crate::tuning::tune_robust`]: the family the weights were tuned for and the
+    /// hold-out check against the nominal tuning; `None` for [`crate::tuning::tune`]. Under
+    /// it, `objective` and `baseline_objective` are the robust statistic over the family, and
+    /// `scenarios` are the runs on each scenario's nominal robot.
+    pub robust: Option<RobustReport>,
     /// The optimizer's full report: per-iteration history, the first failures with their
     /// reasons, the stop reason and the wall-clock time.
     pub optimization: OptimizationResult,

@@ -68,7 +68,10 @@ impl LaneRobots {
     #[inline(always)]
     fn friction(&self, wheels: &[F4; 4]) -> [F4; 4] {
         let limit = self.friction_saturation_speed;
-        let saturated = wheels.iter().all(|w| w.abs().all_at_least(limit));
+        // Without an iterator adaptor: the test stays inline, branch-free up to the one `if`.
+        let at_limit = |w: F4| w.abs().all_at_least(limit);
+        let saturated =
+            at_limit(wheels[0]) & at_limit(wheels[1]) & at_limit(wheels[2]) & at_limit(wheels[3]);
         let amplitude = self.friction_amplitude;
         let signed = |a: f64, w: f64| f64::from_bits(a.to_bits() ^ (w.to_bits() & SIGN_BIT));
         if saturated {
