@@ -175,6 +175,41 @@ fn best_json_keys_are_the_documented_ones() {
 }
 
 #[test]
+fn robust_best_json_keys_are_the_documented_ones() {
+    let out = tempfile::tempdir().expect("temporary directory");
+    let dir = out.path().join("run");
+    // The robust keys come on top of the nominal ones.
+    let mut documented = documented_keys("### `best.json` keys");
+    documented.extend(documented_keys("### `best.json` keys with `--robust`"));
+    run(&[
+        "tune",
+        "fixtures/scenarios/paper-circle.toml",
+        "--ants",
+        "2",
+        "--iterations",
+        "1",
+        "--horizon",
+        "0.5",
+        "--robust",
+        "fixtures/robustness/robust-tuning.toml",
+        "--robust-samples",
+        "4",
+        "--out",
+        dir.to_str().expect("a UTF-8 path"),
+    ]);
+    let text = std::fs::read_to_string(dir.join("best.json")).expect("best.json");
+    let value: Value = serde_json::from_str(&text).expect("best.json is JSON");
+    let written = written_keys(&value, &documented);
+    let undocumented: Vec<_> = written.difference(&documented).collect();
+    let missing: Vec<_> = documented.difference(&written).collect();
+    assert!(
+        undocumented.is_empty() && missing.is_empty(),
+        "best.json with --robust: written but not documented: {undocumented:?}; documented but \
+         not written: {missing:?}"
+    );
+}
+
+#[test]
 fn gains_file_keys_are_the_documented_ones() {
     let out = tempfile::tempdir().expect("temporary directory");
     let gains = out.path().join("gains.json");
