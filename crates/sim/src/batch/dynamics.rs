@@ -6,7 +6,7 @@
 
 use mecanum_model::BodyDynamicsConstants;
 
-use super::lanes::F4;
+use super::lanes::{F4, each3, each4};
 
 /// The sign bit of an `f64`.
 const SIGN_BIT: u64 = 1 << 63;
@@ -75,10 +75,10 @@ impl LaneRobots {
         let amplitude = self.friction_amplitude;
         let signed = |a: f64, w: f64| f64::from_bits(a.to_bits() ^ (w.to_bits() & SIGN_BIT));
         if saturated {
-            wheels.map(|w| F4::gather(|i| signed(amplitude.0[i], w.0[i])))
+            each4(*wheels, |w| F4::gather(|i| signed(amplitude.0[i], w.0[i])))
         } else {
             let width = self.friction_width;
-            wheels.map(|w| {
+            each4(*wheels, |w| {
                 F4::gather(|i| {
                     let (a, speed) = (amplitude.0[i], w.0[i]);
                     if speed.abs() >= limit.0[i] {
@@ -103,13 +103,18 @@ impl LaneRobots {
     ) -> [F4; 3] {
         let [vx, vy, omega] = motion.nu;
         let friction = self.friction(&motion.wheels);
-        let n: [F4; 4] = core::array::from_fn(|i| torques[i] - friction[i]);
+        let n = [
+            torques[0] - friction[0],
+            torques[1] - friction[1],
+            torques[2] - friction[2],
+            torques[3] - friction[3],
+        ];
         // Jᵀ n: f_x = ((k n₁ + k n₂) + k n₃) + k n₄, f_y = ((k n₂ − k n₁) + k n₃) − k n₄,
         // f_w = ((kl n₂ − kl n₁) − kl n₃) + kl n₄.
-        let kn = n.map(|n| self.k * n);
+        let kn = each4(n, |n| self.k * n);
         let fx = ((kn[0] + kn[1]) + kn[2]) + kn[3];
         let fy = ((kn[1] + (-kn[0])) + kn[2]) + (-kn[3]);
-        let kln = n.map(|n| self.kl * n);
+        let kln = each4(n, |n| self.kl * n);
         let torque = ((kln[1] - kln[0]) - kln[2]) + kln[3];
         // p = m_p (v_x, v_y) + ω (−m_r h2, m_r h1); d = F + ω (p_y, −p_x);
         // d_w = τ_w − (v_x p_y − v_y p_x).
@@ -120,7 +125,7 @@ impl LaneRobots {
         let dw = torque - (vx * py - vy * px);
         // M_b⁻¹ d, each row left to right.
         let row = |m: &[F4; 3]| (m[0] * dx + m[1] * dy) + m[2] * dw;
-        let [ax, ay, aw] = self.mass_inverse.each_ref().map(row);
+        let [ax, ay, aw] = each3(self.mass_inverse, |m| row(&m));
         // q̈ = R(θ)ᵀ ν̇ + θ̇ (−ẏ, ẋ, 0), zero entries included.
         let zero = F4::splat(0.0);
         let theta_dot = q_dot[2];
@@ -148,8 +153,8 @@ pub(crate) struct LaneState {
 
 /// `a + b·h` per component.
 #[inline(always)]
-fn axpy<const N: usize>(a: &[F4; N], b: &[F4; N], h: F4) -> [F4; N] {
-    core::array::from_fn(|i| a[i] + b[i] * h)
+fn axpy(a: &[F4; 3], b: &[F4; 3], h: F4) -> [F4; 3] {
+    [a[0] + b[0] * h, a[1] + b[1] * h, a[2] + b[2] * h]
 }
 
 /// The RK4 step of the plant (`crate::plant::rk4_step`, with its stage order), from a state
@@ -189,16 +194,17 @@ pub(crate) fn rk4_step(
     let sixth = F4::splat(h / 6.0);
     let third = F4::splat(h / 3.0);
     let combine = |y: F4, k: [F4; 4]| y + k[0] * sixth + k[1] * third + k[2] * third + k[3] * sixth;
+    let q = |i: usize| combine(y.q[i], [k1_q[i], k2_q[i], k3_q[i], k4_q[i]]);
+    let q_dot = |i: usize| {
+        combine(
+            y.q_dot[i],
+            [k1_q_dot[i], k2_q_dot[i], k3_q_dot[i], k4_q_dot[i]],
+        )
+    };
+    let phi = |i: usize| combine(y.phi[i], [k1_phi[i], k2_phi[i], k3_phi[i], k4_phi[i]]);
     LaneState {
-        q: core::array::from_fn(|i| combine(y.q[i], [k1_q[i], k2_q[i], k3_q[i], k4_q[i]])),
-        q_dot: core::array::from_fn(|i| {
-            combine(
-                y.q_dot[i],
-                [k1_q_dot[i], k2_q_dot[i], k3_q_dot[i], k4_q_dot[i]],
-            )
-        }),
-        phi: core::array::from_fn(|i| {
-            combine(y.phi[i], [k1_phi[i], k2_phi[i], k3_phi[i], k4_phi[i]])
-        }),
+        q: [q(0), q(1), q(2)],
+        q_dot: [q_dot(0), q_dot(1), q_dot(2)],
+        phi: [phi(0), phi(1), phi(2), phi(3)],
     }
 }

@@ -39,8 +39,8 @@ impl F4 {
     /// (sin, cos) per lane, by std's `f64::sin_cos` (the scalar simulator's function).
     #[inline(always)]
     pub(crate) fn sin_cos(self) -> (Self, Self) {
-        let pairs = self.0.map(f64::sin_cos);
-        (F4(pairs.map(|pair| pair.0)), F4(pairs.map(|pair| pair.1)))
+        let [a, b, c, d] = each4(self.0, f64::sin_cos);
+        (F4([a.0, b.0, c.0, d.0]), F4([a.1, b.1, c.1, d.1]))
     }
 
     /// Whether every lane is ≥ the lane of `bound` (false for a NaN lane).
@@ -51,6 +51,20 @@ impl F4 {
             & (self.0[2] >= bound.0[2])
             & (self.0[3] >= bound.0[3])
     }
+}
+
+/// `f` of each of four values. Written out rather than `[T; 4]::map` or `array::from_fn`,
+/// whose closures the compiler leaves out of line inside the dispatched kernel (one call per
+/// element, measured by callgrind).
+#[inline(always)]
+pub(crate) fn each4<T: Copy, U>(values: [T; 4], f: impl Fn(T) -> U) -> [U; 4] {
+    [f(values[0]), f(values[1]), f(values[2]), f(values[3])]
+}
+
+/// `f` of each of three values (see [`each4`]).
+#[inline(always)]
+pub(crate) fn each3<T: Copy, U>(values: [T; 3], f: impl Fn(T) -> U) -> [U; 3] {
+    [f(values[0]), f(values[1]), f(values[2])]
 }
 
 /// Lane-wise binary operators.
