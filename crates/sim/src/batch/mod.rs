@@ -32,7 +32,11 @@
 //! use mecanum_trajectories::{Circle, Trajectory};
 //!
 //! let circle = Circle::paper();
-//! let settings = SimulationSettings { duration: 1.0, ..SimulationSettings::paper_circle() };
+//! let settings = SimulationSettings {
+//!     duration: 1.0,
+//!     settling_time: 0.5,
+//!     ..SimulationSettings::paper_circle()
+//! };
 //! let start = PlantState::at_rest(circle.reference(0.0).pose);
 //! // Five robots with 0 %, 5 %, ... 20 % more platform mass, one design for all.
 //! let robots: Vec<Robot> = (0..5)
