@@ -64,6 +64,7 @@ pub mod divergence;
 mod dopri;
 #[cfg(feature = "std")]
 mod error;
+pub mod estimator;
 #[cfg(feature = "gains-file")]
 pub mod gains_file;
 #[cfg(feature = "std")]
@@ -94,6 +95,10 @@ pub use desaturate::{Desaturate, WheelSpeedLimit};
 pub use dopri::{Dopri5Step, IntegrationStats, OdeVector, dopri5_integrate, dopri5_step};
 #[cfg(feature = "std")]
 pub use error::SimError;
+pub use estimator::{
+    FixError, GyroNoise, OdometryInput, PoseEstimator, SensorNoise, WheelSpeedEstimator,
+    WheelSpeedMethod,
+};
 #[cfg(feature = "std")]
 pub use metrics::{Metrics, MetricsAccumulator};
 #[cfg(feature = "std")]

@@ -83,3 +83,38 @@ fn a_metrics_only_simulation_allocates_nothing_per_step() {
     assert!(long_steps > 3 * short_steps, "{short_steps} {long_steps}");
     assert_eq!(short, long, "allocations of a 4 s and a 15 s run");
 }
+
+/// The pose estimator's steps allocate nothing: odometry with a gyro, and a late pose fix
+/// replayed over 100 samples of its history.
+#[test]
+fn the_pose_estimator_steps_without_allocating() {
+    use mecanum_sim::{GyroNoise, PoseEstimator, SensorNoise};
+    use nalgebra::{Matrix3, Vector3};
+    let robot = Robot::paper();
+    let noise = SensorNoise {
+        encoder_resolution: std::f64::consts::TAU / 4096.0,
+        wheel_slip_std: 0.01,
+        gyro: Some(GyroNoise {
+            noise_density: 0.002,
+            bias_std: 0.001,
+            bias_walk: 1e-4,
+        }),
+    };
+    let mut estimator =
+        PoseEstimator::<256>::new(&robot, noise, Vector3::zeros(), Matrix3::zeros());
+    let rates = robot.wheel_speeds_from_body(&Vector3::new(0.4, 0.1, 0.5));
+    let info = allocation_counter::measure(|| {
+        for k in 0..1000_u32 {
+            let t = f64::from(k) * 1e-3;
+            estimator.update(&(rates * t), Some(0.5e-3), 1e-3);
+            if k % 100 == 99 {
+                let fix = Vector3::new(0.4 * t, 0.1 * t, 0.5 * t);
+                estimator
+                    .fuse_pose_fix(u64::from(k) - 100, &fix, &Vector3::repeat(0.01))
+                    .unwrap();
+            }
+        }
+    });
+    assert_eq!(info.count_total, 0);
+    assert!(estimator.pose().x > 0.0);
+}
