@@ -263,3 +263,31 @@ fn a_key_missing_from_the_documentation_is_found() {
     );
     assert_eq!(written.difference(&documented).count(), 3);
 }
+
+#[test]
+fn summary_json_sensor_keys_are_the_documented_ones() {
+    let out = tempfile::tempdir().expect("temporary directory");
+    let dir = out.path().join("run");
+    // Every [sensors] key given, so that no documented value is null.
+    run(&[
+        "simulate",
+        "fixtures/scenarios/paper-circle-sensors.toml",
+        "--out",
+        dir.to_str().expect("a UTF-8 path"),
+    ]);
+    let text = std::fs::read_to_string(dir.join("summary.json")).expect("summary.json");
+    let value: Value = serde_json::from_str(&text).expect("summary.json is JSON");
+    let heading = "### `summary.json` keys with `[sensors]`";
+    let documented: BTreeSet<String> = documented_keys("### `summary.json` keys")
+        .union(&documented_keys(heading))
+        .cloned()
+        .collect();
+    let written = written_keys(&value, &documented);
+    let undocumented: Vec<_> = written.difference(&documented).collect();
+    let missing: Vec<_> = documented.difference(&written).collect();
+    assert!(
+        undocumented.is_empty() && missing.is_empty(),
+        "summary.json with [sensors]: written but not documented under `{heading}`: \
+         {undocumented:?}; documented but not written: {missing:?}"
+    );
+}

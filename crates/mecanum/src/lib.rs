@@ -27,6 +27,7 @@ pub mod lqr_problem;
 pub mod robustness;
 pub mod run_plots;
 pub mod scenario;
+pub mod sensors;
 pub mod source_text;
 pub mod tuning;
 

@@ -18,7 +18,8 @@ use super::tune::parse_non_negative;
 use crate::CliError;
 use mecanum::run_plots::{FigureRows, run_figures};
 use mecanum::scenario::Scenario;
-use mecanum::scenario::report::{LogCsvWriter, summary_json};
+use mecanum::scenario::report::{LogCsvWriter, summary_json_with_estimation};
+use mecanum::sensors::EstimationMetrics;
 use mecanum_output::OutputSet;
 
 /// Most integration steps `mecanum simulate` logs: 5·10⁶ rows (5000 s at 1 ms) hold about
@@ -77,12 +78,16 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let mut figure_rows = args.plot.then(|| FigureRows::new(scenario.simulation()));
     let mut run = None;
     files.write_with("log.csv", |file| {
-        let mut writer = LogCsvWriter::new(file, every)?;
-        let result = scenario.run_streaming(&mut |row| {
+        let mut writer = if scenario.sensors().is_some() {
+            LogCsvWriter::with_estimates(file, every)?
+        } else {
+            LogCsvWriter::new(file, every)?
+        };
+        let result = scenario.run_streaming_sensed(&mut |row, estimate| {
             if let Some(figure_rows) = &mut figure_rows {
                 figure_rows.push(row);
             }
-            writer.push(row)
+            writer.push_with_estimate(row, estimate)
         })?;
         if result.is_ok() {
             writer.finish()?;
@@ -90,9 +95,11 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         run = Some(result);
         Ok(())
     })?;
-    let output = run.ok_or_else(|| CliError::runtime("log.csv: the run did not start"))??;
-    let summary = summary_json(&scenario, &output.metrics)
-        .map_err(|e| CliError::runtime(format!("cannot encode summary.json: {e}")))?;
+    let sensed = run.ok_or_else(|| CliError::runtime("log.csv: the run did not start"))??;
+    let output = sensed.output;
+    let summary =
+        summary_json_with_estimation(&scenario, &output.metrics, sensed.estimation.as_ref())
+            .map_err(|e| CliError::runtime(format!("cannot encode summary.json: {e}")))?;
     let mut written = vec![files.path("log.csv"), files.path("summary.json")];
     if let Some(figure_rows) = figure_rows {
         let figures = run_figures(&scenario, &figure_rows.finish()).map_err(CliError::runtime)?;
@@ -107,6 +114,12 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         eprintln!("{warning}");
     }
     crate::out!("{}", table(&scenario, &output.metrics))?;
+    if let Some(estimation) = &sensed.estimation {
+        crate::out!(
+            "{}",
+            estimation_table(scenario.sensors().map_or(0, |s| s.latency), estimation)
+        )?;
+    }
     crate::outln!("wrote {}", enumerate(&written))?;
     Gates {
         max_error: args.max_error,
@@ -229,5 +242,28 @@ fn table(scenario: &Scenario, metrics: &Metrics) -> String {
         "{:<24}{:>12.4}{:>12.4}\n",
         "wheel speed (rad/s)", metrics.wheel_speed_min, metrics.wheel_speed_max
     ));
+    text
+}
+
+/// The estimation error printed after a run with `[sensors]`.
+fn estimation_table(latency: usize, estimation: &EstimationMetrics) -> String {
+    let row = |label: &str, [x, y, theta]: [f64; 3]| {
+        format!("{label:<24}{x:>12.4e}{y:>12.4e}{theta:>12.4e}\n")
+    };
+    let mut text = format!(
+        "{:<24}{:>12}{:>12}{:>12}\n",
+        "|estimate - truth|", "x (m)", "y (m)", "theta (rad)"
+    );
+    text.push_str(&row("max", estimation.max_abs_error));
+    text.push_str(&row("max settled", estimation.settled_max_abs_error));
+    text.push_str(&row("rms", estimation.rms_error));
+    if let Some(nees) = estimation.mean_nees {
+        text.push_str(&format!("{:<24}{:>12.4}\n", "mean NEES (3 dof)", nees));
+    }
+    if latency > 0 {
+        text.push_str(&format!(
+            "(the estimate of {latency} control period(s) ago against the truth of then)\n"
+        ));
+    }
     text
 }

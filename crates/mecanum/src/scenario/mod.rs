@@ -55,6 +55,7 @@ pub mod report;
 mod robot;
 pub mod robot_file;
 mod run;
+mod sensors;
 mod simulation;
 #[cfg(test)]
 pub(crate) mod test_support;
@@ -69,7 +70,8 @@ use nalgebra::Vector3;
 pub use controller::{CONTROLLER_KINDS, ControllerSpec, DESIGN_KINDS};
 pub use error::{ScenarioError, ScenarioRunError};
 pub use robot::{MODEL_VARIANTS, ROBOT_PRESETS};
-pub use run::ScenarioController;
+pub use run::{ScenarioController, SensedRun};
+pub use sensors::WHEEL_SPEED_ESTIMATES;
 pub use simulation::{DEFAULT_SETTLING_TIME, INTEGRATORS, default_settling_time};
 pub use trajectory::{TRAJECTORY_KINDS, TrajectorySpec};
 
@@ -93,6 +95,7 @@ pub struct Scenario {
     initial: PlantState,
     controller: ControllerSpec,
     simulation: SimulationSettings,
+    sensors: Option<crate::sensors::SensorConfig>,
 }
 
 /// A scenario file's text as read, with the name messages give it and the directory a relative
@@ -218,6 +221,11 @@ impl Scenario {
         if let ControllerSpec::HybridLqr(settings) = &controller {
             controller::check_design(check, raw_robot, &robot, settings)?;
         }
+        let sensors = raw
+            .sensors
+            .as_ref()
+            .map(|table| sensors::build(table, &raw.simulation, &simulation, check))
+            .transpose()?;
         Ok(Scenario {
             name,
             source: source.to_owned(),
@@ -226,6 +234,7 @@ impl Scenario {
             initial,
             controller,
             simulation,
+            sensors,
         })
     }
 }

@@ -46,6 +46,11 @@ impl Scenario {
         &self.simulation
     }
 
+    /// `[sensors]`: what the controller measures (`None`: the true state).
+    pub fn sensors(&self) -> Option<&crate::sensors::SensorConfig> {
+        self.sensors.as_ref()
+    }
+
     /// The hybrid LQR controller's settings, or `None` for open-loop torques.
     pub fn hybrid_lqr(&self) -> Option<&HybridLqrSettings> {
         match &self.controller {
@@ -204,6 +209,15 @@ impl Scenario {
         let sim = &self.simulation;
         sim.validate()
             .map_err(|e| super::simulation::sim_setting_error(check, e))?;
+        if self.sensors.is_some()
+            && matches!(sim.integrator, mecanum_sim::Integrator::DormandPrince(_))
+        {
+            return Err(check.invalid(
+                "simulation.integrator",
+                "\"dormand-prince\"",
+                "\"rk4\": the scenario's [sensors] are read once per control period",
+            ));
+        }
         if sim.settling_time >= sim.duration {
             return Err(check.invalid(
                 "simulation.settling_time",

@@ -28,6 +28,40 @@ pub(crate) struct RawScenario {
     pub(crate) simulation: RawSimulation,
     /// `[actuator]`: per-wheel torque limits; absent: unlimited.
     pub(crate) actuator: Option<RawActuator>,
+    /// `[sensors]`: what the controller measures; absent: the true state.
+    pub(crate) sensors: Option<RawSensors>,
+}
+
+/// `[sensors]` (see `sensors::build`); every key optional.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawSensors {
+    /// Counts per wheel revolution after quadrature decoding (an integer >= 1).
+    pub(crate) encoder_counts: Option<toml::Value>,
+    /// Per-wheel relative error of the effective radius, 4 numbers.
+    pub(crate) encoder_scale_error: Option<Vec<f64>>,
+    /// Relative standard deviation of each wheel increment.
+    pub(crate) wheel_slip_std: Option<f64>,
+    /// "difference" | "filtered".
+    pub(crate) wheel_speed_estimate: Option<String>,
+    /// filtered: cutoff, Hz.
+    pub(crate) wheel_speed_cutoff: Option<f64>,
+    /// rad/s/√Hz.
+    pub(crate) gyro_noise_density: Option<f64>,
+    /// rad/s (standard deviation of the turn-on bias).
+    pub(crate) gyro_bias: Option<f64>,
+    /// rad/s/√s.
+    pub(crate) gyro_bias_walk: Option<f64>,
+    /// Control periods, an integer in [0, 16].
+    pub(crate) latency: Option<toml::Value>,
+    /// s.
+    pub(crate) pose_fix_period: Option<f64>,
+    /// (m, m, rad).
+    pub(crate) pose_fix_std: Option<Vec<f64>>,
+    /// s.
+    pub(crate) pose_fix_latency: Option<f64>,
+    /// The sensor stream's seed, an integer >= 0.
+    pub(crate) seed: Option<toml::Value>,
 }
 
 /// `[actuator]`.

@@ -3,14 +3,20 @@
 
 use std::fmt::Write as _;
 
-use mecanum_sim::{LogRow, LqrDesign, Metrics};
+use mecanum_sim::{LogRow, LqrDesign, Metrics, WheelSpeedMethod};
+use nalgebra::Vector3;
 use serde::Serialize;
 
 use super::{ControllerSpec, Scenario};
+use crate::sensors::{EstimationMetrics, SensorConfig};
 
 /// The header row of `log.csv` (the column order of every row).
 pub const LOG_HEADER: &str = "t,x,y,theta,x_dot,y_dot,theta_dot,x_d,y_d,theta_d,e_x,e_y,e_theta,\
 phi_dot_1,phi_dot_2,phi_dot_3,phi_dot_4,tau_1,tau_2,tau_3,tau_4,phi_1,phi_2,phi_3,phi_4";
+
+/// The columns `log.csv` gains with `[sensors]`, after [`LOG_HEADER`]'s: the pose estimate
+/// the controller used at the row's latest control sample.
+pub const LOG_ESTIMATE_COLUMNS: &str = "x_hat,y_hat,theta_hat";
 
 /// Characters reserved per row: 25 numbers of at most ~24 characters each, with separators.
 /// Over-reserving a little avoids regrowing a multi-megabyte string.
@@ -77,8 +83,10 @@ pub struct LogCsvWriter<'w, W: std::io::Write> {
     /// Rows pushed so far.
     rows: usize,
     /// The last row pushed, when it was not written (it is written at the end).
-    held: Option<LogRow>,
+    held: Option<(LogRow, Option<Vector3<f64>>)>,
     line: String,
+    /// Whether the rows carry [`LOG_ESTIMATE_COLUMNS`].
+    estimates: bool,
 }
 
 impl<'w, W: std::io::Write> LogCsvWriter<'w, W> {
@@ -87,7 +95,24 @@ impl<'w, W: std::io::Write> LogCsvWriter<'w, W> {
     /// # Errors
     /// Whatever writing to `out` returns.
     pub fn new(out: &'w mut W, every: usize) -> std::io::Result<Self> {
+        Self::with_columns(out, every, false)
+    }
+
+    /// [`LogCsvWriter::new`] for a run with `[sensors]`: the header and every row end with
+    /// [`LOG_ESTIMATE_COLUMNS`] ([`LogCsvWriter::push_with_estimate`]).
+    ///
+    /// # Errors
+    /// Whatever writing to `out` returns.
+    pub fn with_estimates(out: &'w mut W, every: usize) -> std::io::Result<Self> {
+        Self::with_columns(out, every, true)
+    }
+
+    fn with_columns(out: &'w mut W, every: usize, estimates: bool) -> std::io::Result<Self> {
         out.write_all(LOG_HEADER.as_bytes())?;
+        if estimates {
+            out.write_all(b",")?;
+            out.write_all(LOG_ESTIMATE_COLUMNS.as_bytes())?;
+        }
         out.write_all(b"\n")?;
         Ok(Self {
             out,
@@ -95,6 +120,7 @@ impl<'w, W: std::io::Write> LogCsvWriter<'w, W> {
             rows: 0,
             held: None,
             line: String::with_capacity(ROW_CAPACITY),
+            estimates,
         })
     }
 
@@ -103,13 +129,27 @@ impl<'w, W: std::io::Write> LogCsvWriter<'w, W> {
     /// # Errors
     /// Whatever writing to `out` returns.
     pub fn push(&mut self, row: &LogRow) -> std::io::Result<()> {
+        self.push_with_estimate(row, None)
+    }
+
+    /// The next row of the run with the controller's pose estimate (written only by a
+    /// writer made [`with_estimates`](LogCsvWriter::with_estimates); a missing estimate
+    /// leaves the three fields empty).
+    ///
+    /// # Errors
+    /// Whatever writing to `out` returns.
+    pub fn push_with_estimate(
+        &mut self,
+        row: &LogRow,
+        estimate: Option<Vector3<f64>>,
+    ) -> std::io::Result<()> {
         let index = self.rows;
         self.rows += 1;
         if index.is_multiple_of(self.every) {
             self.held = None;
-            self.write(row)
+            self.write(row, estimate)
         } else {
-            self.held = Some(*row);
+            self.held = Some((*row, estimate));
             Ok(())
         }
     }
@@ -120,14 +160,27 @@ impl<'w, W: std::io::Write> LogCsvWriter<'w, W> {
     /// Whatever writing to `out` returns.
     pub fn finish(mut self) -> std::io::Result<()> {
         match self.held.take() {
-            Some(last) => self.write(&last),
+            Some((last, estimate)) => self.write(&last, estimate),
             None => Ok(()),
         }
     }
 
-    fn write(&mut self, row: &LogRow) -> std::io::Result<()> {
+    fn write(&mut self, row: &LogRow, estimate: Option<Vector3<f64>>) -> std::io::Result<()> {
         self.line.clear();
         push_row(&mut self.line, row);
+        if self.estimates {
+            self.line.pop();
+            match estimate {
+                Some(pose) => {
+                    for value in &pose {
+                        // Writing into a String cannot fail.
+                        let _ = write!(self.line, ",{value:?}");
+                    }
+                }
+                None => self.line.push_str(",,,"),
+            }
+            self.line.push('\n');
+        }
         self.out.write_all(self.line.as_bytes())
     }
 }
@@ -203,6 +256,76 @@ struct SettingsSummary {
     trajectory: &'static str,
     initial: InitialSummary,
     controller: ControllerSummary,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    sensors: Option<SensorsSummary>,
+}
+
+/// `[sensors]` as the run used it (only with the table).
+#[derive(Debug, Serialize)]
+struct SensorsSummary {
+    estimated: bool,
+    encoder_counts: Option<u32>,
+    encoder_scale_error: [f64; 4],
+    wheel_slip_std: f64,
+    wheel_speed_estimate: &'static str,
+    wheel_speed_cutoff: Option<f64>,
+    gyro_noise_density: Option<f64>,
+    gyro_bias: Option<f64>,
+    gyro_bias_walk: Option<f64>,
+    latency: usize,
+    pose_fix_period: Option<f64>,
+    pose_fix_std: Option<[f64; 3]>,
+    pose_fix_latency: Option<f64>,
+    seed: u64,
+}
+
+impl From<&SensorConfig> for SensorsSummary {
+    fn from(c: &SensorConfig) -> Self {
+        let (wheel_speed_estimate, wheel_speed_cutoff) = match c.wheel_speed_estimate {
+            WheelSpeedMethod::Difference => ("difference", None),
+            WheelSpeedMethod::Filtered { cutoff } => ("filtered", Some(cutoff)),
+        };
+        SensorsSummary {
+            estimated: c.estimated,
+            encoder_counts: c.encoder_counts,
+            encoder_scale_error: c.encoder_scale_error,
+            wheel_slip_std: c.wheel_slip_std,
+            wheel_speed_estimate,
+            wheel_speed_cutoff,
+            gyro_noise_density: c.gyro.map(|g| g.noise_density),
+            gyro_bias: c.gyro.map(|g| g.bias),
+            gyro_bias_walk: c.gyro.map(|g| g.bias_walk),
+            latency: c.latency,
+            pose_fix_period: c.pose_fix.map(|f| f.period),
+            pose_fix_std: c.pose_fix.map(|f| f.std),
+            pose_fix_latency: c.pose_fix.map(|f| f.latency),
+            seed: c.seed,
+        }
+    }
+}
+
+/// The estimation error of a run with `[sensors]`.
+#[derive(Debug, Serialize)]
+struct EstimationSummary {
+    samples: usize,
+    max_abs_error: Components,
+    settled_max_abs_error: Components,
+    rms_error: Components,
+    final_abs_error: Components,
+    mean_nees: Option<f64>,
+}
+
+impl From<&EstimationMetrics> for EstimationSummary {
+    fn from(m: &EstimationMetrics) -> Self {
+        EstimationSummary {
+            samples: m.samples,
+            max_abs_error: m.max_abs_error.into(),
+            settled_max_abs_error: m.settled_max_abs_error.into(),
+            rms_error: m.rms_error.into(),
+            final_abs_error: m.final_abs_error.into(),
+            mean_nees: m.mean_nees,
+        }
+    }
 }
 
 /// `[actuator]` as the run used it.
@@ -244,6 +367,8 @@ struct Summary<'a> {
     wheel_speed: Span,
     steps: usize,
     saturation: SaturationSummary,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    estimation: Option<EstimationSummary>,
     settings: SettingsSummary,
 }
 
@@ -256,6 +381,21 @@ struct Summary<'a> {
 /// Only if serde_json fails, which it does not for these plain fields (non-finite numbers
 /// become `null`); the error is returned rather than assumed away.
 pub fn summary_json(scenario: &Scenario, metrics: &Metrics) -> Result<String, serde_json::Error> {
+    summary_json_with_estimation(scenario, metrics, None)
+}
+
+/// [`summary_json`] of a run with `[sensors]`: `settings.sensors` (the table as run) and,
+/// given, `estimation` (the estimation error: estimate against truth); the error keys above
+/// it stay the true tracking error (truth against reference). Without `[sensors]` the same
+/// bytes as [`summary_json`].
+///
+/// # Errors
+/// As [`summary_json`].
+pub fn summary_json_with_estimation(
+    scenario: &Scenario,
+    metrics: &Metrics,
+    estimation: Option<&EstimationMetrics>,
+) -> Result<String, serde_json::Error> {
     let controller = match scenario.controller {
         ControllerSpec::HybridLqr(s) => {
             let (design, design_period) = match s.design {
@@ -295,6 +435,7 @@ pub fn summary_json(scenario: &Scenario, metrics: &Metrics) -> Result<String, se
             time: metrics.saturated_time,
             wheel_speed: metrics.wheel_speed_desaturated_fraction(),
         },
+        estimation: estimation.map(EstimationSummary::from),
         settings: SettingsSummary {
             duration: sim.duration,
             step: sim.step,
@@ -314,6 +455,7 @@ pub fn summary_json(scenario: &Scenario, metrics: &Metrics) -> Result<String, se
                 velocity: scenario.initial.q_dot.into(),
             },
             controller,
+            sensors: scenario.sensors.as_ref().map(SensorsSummary::from),
         },
     };
     let mut json = serde_json::to_string_pretty(&summary)?;

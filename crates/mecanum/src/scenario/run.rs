@@ -4,10 +4,14 @@
 
 use mecanum_model::{Robot, RobotParams};
 use mecanum_sim::{
-    Controller, HybridLqr, HybridLqrSettings, LogRow, OpenLoop, Recording, SimError,
-    SimulationOutput, StreamError, simulate, simulate_streaming,
+    ControlStep, Controller, HybridLqr, HybridLqrSettings, LogRow, OpenLoop, PlantState, Recording,
+    RunContext, SimError, SimulationOutput, StreamError, simulate, simulate_streaming,
 };
-use nalgebra::Vector4;
+use mecanum_trajectories::Reference;
+use nalgebra::{Vector3, Vector4};
+
+use crate::robustness::run_stream;
+use crate::sensors::{EstimationMetrics, SensedController};
 
 use super::{ControllerSpec, Scenario, ScenarioRunError};
 
@@ -38,11 +42,34 @@ impl Scenario {
     }
 
     /// The scenario's controller as [`Scenario::run`] runs it: the hybrid LQR designed on the
-    /// scenario's robot, or the open-loop torques.
+    /// scenario's robot, or the open-loop torques, behind the scenario's `[sensors]` when it
+    /// has them ([`SensedController`], its sensor stream seeded by `sensors.seed`).
     ///
     /// # Errors
     /// As [`Scenario::design`].
     pub fn controller_for_run(&self) -> Result<ScenarioController, ScenarioRunError> {
+        let controller = self.unsensed_controller()?;
+        let Some(config) = self.sensors else {
+            return Ok(controller);
+        };
+        let robot = Robot::new(self.robot).map_err(|e| self.run_error(e.into()))?;
+        let period = self
+            .simulation
+            .control_period
+            .unwrap_or(self.simulation.step);
+        Ok(ScenarioController::Sensed(Box::new(SensedController::new(
+            controller,
+            &robot,
+            config,
+            period,
+            self.initial.q,
+            self.simulation.settling_time,
+            run_stream(config.seed, 0, 0),
+        ))))
+    }
+
+    /// The hybrid LQR designed on the scenario's robot, or the open-loop torques.
+    fn unsensed_controller(&self) -> Result<ScenarioController, ScenarioRunError> {
         Ok(match &self.controller {
             ControllerSpec::HybridLqr(settings) => {
                 ScenarioController::HybridLqr(self.design(settings)?)
@@ -74,6 +101,21 @@ impl Scenario {
         &self,
         rows: &mut dyn FnMut(&LogRow) -> Result<(), E>,
     ) -> Result<Result<SimulationOutput, ScenarioRunError>, E> {
+        self.run_streaming_sensed(&mut |row, _| rows(row))
+            .map(|run| run.map(|run| run.output))
+    }
+
+    /// [`Scenario::run_streaming`] with the scenario's sensors seen: each row comes with the
+    /// pose estimate (x̂, ŷ, θ̂) the controller used at the row's latest control sample
+    /// (`None` without `[sensors]`, and before the first measurement arrives), and the run
+    /// returns the estimation error with the output.
+    ///
+    /// # Errors
+    /// As [`Scenario::run_streaming`].
+    pub fn run_streaming_sensed<E>(
+        &self,
+        rows: &mut dyn FnMut(&LogRow, Option<Vector3<f64>>) -> Result<(), E>,
+    ) -> Result<Result<SensedRun, ScenarioRunError>, E> {
         let plant = match Robot::new(self.robot) {
             Ok(plant) => plant,
             Err(e) => return Ok(Err(self.run_error(e.into()))),
@@ -82,16 +124,22 @@ impl Scenario {
             Ok(controller) => controller,
             Err(e) => return Ok(Err(e)),
         };
+        let tap = controller.sensed().map(SensedController::tap);
         let streamed = simulate_streaming(
             &plant,
             controller.as_controller(),
             self.trajectory.trajectory(),
             self.initial,
             &self.simulation,
-            rows,
+            &mut |row: &LogRow| rows(row, tap.as_ref().and_then(|tap| tap.pose())),
         );
         match streamed {
-            Ok(output) => Ok(Ok(output)),
+            Ok(output) => Ok(Ok(SensedRun {
+                output,
+                estimation: controller
+                    .sensed()
+                    .map(SensedController::estimation_metrics),
+            })),
             Err(StreamError::Simulation(e)) => Ok(Err(self.run_error(e))),
             Err(StreamError::Rows(e)) => Err(e),
         }
@@ -139,6 +187,8 @@ pub enum ScenarioController {
     HybridLqr(HybridLqr),
     /// Constant wheel torques.
     OpenLoop(OpenLoop),
+    /// One of the others behind the scenario's `[sensors]`.
+    Sensed(Box<SensedController<ScenarioController>>),
 }
 
 impl ScenarioController {
@@ -147,6 +197,71 @@ impl ScenarioController {
         match self {
             Self::HybridLqr(controller) => controller,
             Self::OpenLoop(controller) => controller,
+            Self::Sensed(controller) => controller.as_mut(),
         }
     }
+
+    /// The sensors' wrapper, with `[sensors]`.
+    pub fn sensed(&self) -> Option<&SensedController<ScenarioController>> {
+        match self {
+            Self::Sensed(controller) => Some(controller),
+            _ => None,
+        }
+    }
+}
+
+/// The scenario's controller is a [`Controller`] itself (what [`SensedController`] wraps):
+/// every call goes to the variant's own.
+impl Controller for ScenarioController {
+    fn torques(
+        &mut self,
+        t: f64,
+        state: &PlantState,
+        wheel_speeds: &Vector4<f64>,
+        reference: &Reference,
+    ) -> Vector4<f64> {
+        self.as_controller()
+            .torques(t, state, wheel_speeds, reference)
+    }
+
+    fn torques_with_heading(
+        &mut self,
+        t: f64,
+        state: &PlantState,
+        heading: (f64, f64),
+        wheel_speeds: &Vector4<f64>,
+        reference: &Reference,
+    ) -> Vector4<f64> {
+        self.as_controller()
+            .torques_with_heading(t, state, heading, wheel_speeds, reference)
+    }
+
+    fn reset(&mut self, run: &RunContext) {
+        self.as_controller().reset(run);
+    }
+
+    fn design_sample_period(&self) -> Option<f64> {
+        match self {
+            Self::HybridLqr(controller) => controller.design_sample_period(),
+            Self::OpenLoop(controller) => controller.design_sample_period(),
+            Self::Sensed(controller) => controller.design_sample_period(),
+        }
+    }
+
+    fn as_control_step(&self) -> Option<&ControlStep> {
+        match self {
+            Self::HybridLqr(controller) => controller.as_control_step(),
+            Self::OpenLoop(controller) => controller.as_control_step(),
+            Self::Sensed(controller) => controller.as_control_step(),
+        }
+    }
+}
+
+/// A scenario's run with its sensors ([`Scenario::run_streaming_sensed`]).
+#[derive(Debug, Clone)]
+pub struct SensedRun {
+    /// The simulator's output: metrics (of the true state against the reference) and log.
+    pub output: SimulationOutput,
+    /// The estimation error (estimate against truth), with `[sensors]`.
+    pub estimation: Option<EstimationMetrics>,
 }
