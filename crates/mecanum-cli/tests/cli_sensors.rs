@@ -112,3 +112,32 @@ fn sensors_add_the_estimate_and_the_estimation_error() {
     let summary = fs::read_to_string(plain.path().join("out/summary.json")).expect("summary");
     assert!(!summary.contains("estimation") && !summary.contains("sensors"));
 }
+
+#[test]
+fn plot_draws_the_estimate_with_sensors() {
+    let dir = tempfile::tempdir().expect("temp");
+    let file = dir.path().join("s.toml");
+    fs::write(
+        &file,
+        format!("{BASE}[sensors]\nencoder_counts = 1024\nwheel_slip_std = 0.02\n"),
+    )
+    .expect("write");
+    let output = Command::new(env!("CARGO_BIN_EXE_mecanum"))
+        .arg("simulate")
+        .arg(&file)
+        .arg("--out")
+        .arg(dir.path().join("out"))
+        .arg("--plot")
+        .output()
+        .expect("run mecanum");
+    assert_eq!(
+        output.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let path = fs::read_to_string(dir.path().join("out/path.svg")).expect("path.svg");
+    assert!(path.contains("estimate (x̂, ŷ the controller read)"));
+    let errors = fs::read_to_string(dir.path().join("out/errors.svg")).expect("errors.svg");
+    assert!(errors.contains("estimation error (estimate − truth)"));
+}

@@ -16,7 +16,7 @@ use super::gates::Gates;
 use super::output_options::set_options;
 use super::tune::parse_non_negative;
 use crate::CliError;
-use mecanum::run_plots::{FigureRows, run_figures};
+use mecanum::run_plots::{FigureRows, run_figures_with_estimates};
 use mecanum::scenario::Scenario;
 use mecanum::scenario::report::{LogCsvWriter, summary_json_with_estimation};
 use mecanum::sensors::EstimationMetrics;
@@ -85,7 +85,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         };
         let result = scenario.run_streaming_sensed(&mut |row, estimate| {
             if let Some(figure_rows) = &mut figure_rows {
-                figure_rows.push(row);
+                figure_rows.push_with_estimate(row, estimate);
             }
             writer.push_with_estimate(row, estimate)
         })?;
@@ -102,7 +102,9 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             .map_err(|e| CliError::runtime(format!("cannot encode summary.json: {e}")))?;
     let mut written = vec![files.path("log.csv"), files.path("summary.json")];
     if let Some(figure_rows) = figure_rows {
-        let figures = run_figures(&scenario, &figure_rows.finish()).map_err(CliError::runtime)?;
+        let (rows, estimates) = figure_rows.finish_with_estimates();
+        let figures = run_figures_with_estimates(&scenario, &rows, estimates.as_deref())
+            .map_err(CliError::runtime)?;
         for (name, svg) in figures {
             files.write(name, svg.as_bytes())?;
             written.push(files.path(name));

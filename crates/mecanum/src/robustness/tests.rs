@@ -465,4 +465,23 @@ fn every_wrapper_passes_the_run_context_and_design_period_on() {
     for spy in [probe.inner(), stacked.inner().inner()] {
         assert_eq!(spy.seen, [expected]);
     }
+
+    // The scenario's sensors (mecanum::sensors) wrap a controller the same way.
+    let config = crate::sensors::SensorConfig {
+        encoder_counts: Some(1024),
+        estimated: true,
+        ..crate::sensors::SensorConfig::latency_only(2)
+    };
+    let mut sensed = crate::sensors::SensedController::new(
+        ContextSpy::default(),
+        &robot,
+        config,
+        0.01,
+        initial.q,
+        0.0,
+        run_stream(7, 0, 0),
+    );
+    assert_eq!(sensed.design_sample_period(), Some(0.01));
+    run(&mut sensed);
+    assert_eq!(sensed.inner().seen, [expected]);
 }

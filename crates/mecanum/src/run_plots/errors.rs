@@ -18,15 +18,42 @@ const LOG_FLOOR: f64 = 1e-12;
 const SETTLING_THRESHOLD: f64 = 1e-3;
 
 /// The SVG text of `errors.svg`. `log` is not empty.
-pub(super) fn errors_svg(scenario: &Scenario, log: &[LogRow]) -> Result<String, String> {
+pub(super) fn errors_svg(
+    scenario: &Scenario,
+    log: &[LogRow],
+    estimated: Option<&[LogRow]>,
+) -> Result<String, String> {
     let rows = thinned(log);
+    let estimation_rows = estimated.map(thinned);
     let name = &scenario.name();
     let threshold = Limit {
         label: format!("settling threshold {}", log_label(&SETTLING_THRESHOLD)),
         level: SETTLING_THRESHOLD,
     };
-    render_svg(SIZE, |root| {
-        let panels = root.split_evenly((3, 1));
+    let size = if estimated.is_some() {
+        (SIZE.0, SIZE.1 + SIZE.1 / 3)
+    } else {
+        SIZE
+    };
+    render_svg(size, |root| {
+        let panels = root.split_evenly((if estimated.is_some() { 4 } else { 3 }, 1));
+        if let Some(estimation_rows) = &estimation_rows {
+            time_panel(
+                &panels[3],
+                estimation_rows,
+                TimePanel {
+                    title: &format!("{name}: estimation error (estimate − truth)"),
+                    y_desc: "m, rad",
+                    series: &[
+                        ("x̂ − x (m)", &|r: &LogRow| r.error[0]),
+                        ("ŷ − y (m)", &|r: &LogRow| r.error[1]),
+                        ("θ̂ − θ (rad)", &|r: &LogRow| r.error[2]),
+                    ],
+                    y_range: None,
+                    limit: None,
+                },
+            )?;
+        }
         time_panel(
             &panels[0],
             &rows,

@@ -3,6 +3,7 @@
 //! last, so that the figures of a long run take bounded memory and an SVG a viewer can open.
 
 use mecanum_sim::{Integrator, LogRow, SimulationSettings};
+use nalgebra::Vector3;
 
 /// Most rows kept for the figures (about 25 MB of rows, and SVG paths of that many points).
 pub const MAX_FIGURE_ROWS: usize = 100_000;
@@ -13,8 +14,10 @@ pub struct FigureRows {
     stride: usize,
     pushed: usize,
     rows: Vec<LogRow>,
-    /// The last row pushed, when the stride skipped it.
-    held: Option<LogRow>,
+    /// The pose estimate of each kept row, when the run has `[sensors]`.
+    estimates: Vec<Vector3<f64>>,
+    /// The last row pushed (and its estimate), when the stride skipped it.
+    held: Option<(LogRow, Option<Vector3<f64>>)>,
 }
 
 impl FigureRows {
@@ -36,6 +39,7 @@ impl FigureRows {
             stride,
             pushed: 0,
             rows: Vec::new(),
+            estimates: Vec::new(),
             held: None,
         }
     }
@@ -47,21 +51,41 @@ impl FigureRows {
 
     /// The next row of the run.
     pub fn push(&mut self, row: &LogRow) {
+        self.push_with_estimate(row, None);
+    }
+
+    /// The next row of the run, with the pose estimate the controller read (a run with
+    /// `[sensors]`: every row has one).
+    pub fn push_with_estimate(&mut self, row: &LogRow, estimate: Option<Vector3<f64>>) {
         let index = self.pushed;
         self.pushed += 1;
         if index.is_multiple_of(self.stride) {
             self.held = None;
-            self.rows.push(*row);
+            self.keep(row, estimate);
         } else {
-            self.held = Some(*row);
+            self.held = Some((*row, estimate));
+        }
+    }
+
+    fn keep(&mut self, row: &LogRow, estimate: Option<Vector3<f64>>) {
+        self.rows.push(*row);
+        if let Some(estimate) = estimate {
+            self.estimates.push(estimate);
         }
     }
 
     /// The rows kept, the run's last row included.
-    pub fn finish(mut self) -> Vec<LogRow> {
-        if let Some(last) = self.held.take() {
-            self.rows.push(last);
+    pub fn finish(self) -> Vec<LogRow> {
+        self.finish_with_estimates().0
+    }
+
+    /// The rows kept and, when every one had an estimate, the estimates.
+    pub fn finish_with_estimates(mut self) -> (Vec<LogRow>, Option<Vec<Vector3<f64>>>) {
+        if let Some((last, estimate)) = self.held.take() {
+            self.keep(&last, estimate);
         }
-        self.rows
+        let estimates = (!self.estimates.is_empty() && self.estimates.len() == self.rows.len())
+            .then_some(self.estimates);
+        (self.rows, estimates)
     }
 }

@@ -13,6 +13,7 @@ mod wheels;
 pub use figure_rows::{FigureRows, MAX_FIGURE_ROWS};
 
 use mecanum_sim::LogRow;
+use nalgebra::Vector3;
 
 use crate::scenario::Scenario;
 
@@ -33,17 +34,60 @@ pub fn run_figures(
     scenario: &Scenario,
     log: &[LogRow],
 ) -> Result<Vec<(&'static str, String)>, String> {
+    run_figures_with_estimates(scenario, log, None)
+}
+
+/// [`run_figures`] of a run with `[sensors]`: `estimates` holds the pose estimate of each row
+/// of `log` (the same length), drawn as its own path in `path.svg` and as a fourth panel of
+/// `errors.svg`, the estimation error estimate − truth. `None`: the figures of
+/// [`run_figures`], the same bytes.
+///
+/// # Errors
+/// As [`run_figures`]; also when `estimates` and `log` differ in length.
+pub fn run_figures_with_estimates(
+    scenario: &Scenario,
+    log: &[LogRow],
+    estimates: Option<&[Vector3<f64>]>,
+) -> Result<Vec<(&'static str, String)>, String> {
+    if estimates.is_some_and(|e| e.len() != log.len()) {
+        return Err("cannot draw the run's figures: one estimate per row expected".to_owned());
+    }
+    // The estimate as a log of its own (the same times, so thinned alike): its state the
+    // estimate, its error the estimation error estimate − truth.
+    let estimated: Option<Vec<LogRow>> = estimates.map(|estimates| {
+        log.iter()
+            .zip(estimates)
+            .map(|(row, estimate)| {
+                let mut error = estimate - row.state.q;
+                error.z = mecanum_sim::wrap_angle(error.z);
+                let mut state = row.state;
+                state.q = *estimate;
+                LogRow {
+                    state,
+                    error,
+                    ..*row
+                }
+            })
+            .collect()
+    });
     if log.is_empty() {
         return Err("cannot draw the run's figures: the log is empty".to_owned());
     }
     check_drawable(log)?;
+    if let Some(estimated) = &estimated {
+        check_drawable(estimated)?;
+    }
+    let estimated = estimated.as_deref();
     let named = |file: &'static str, svg: Result<String, String>| {
         svg.map(|svg| (file, svg))
             .map_err(|e| format!("cannot draw {file}: {e}"))
     };
     Ok(vec![
-        named(FIGURE_FILES[0], path::path_svg(scenario, log))?,
-        named(FIGURE_FILES[1], errors::errors_svg(scenario, log))?,
+        named(FIGURE_FILES[0], path::path_svg(scenario, log, estimated))?,
+        named(
+            FIGURE_FILES[1],
+            errors::errors_svg(scenario, log, estimated),
+        )?,
         named(FIGURE_FILES[2], wheels::wheels_svg(scenario, log))?,
     ])
 }

@@ -43,8 +43,12 @@ fn outline_rows(log: &[LogRow]) -> Vec<&LogRow> {
     indices.into_iter().filter_map(|i| log.get(i)).collect()
 }
 
-/// The SVG text of `path.svg`.
-pub(super) fn path_svg(scenario: &Scenario, log: &[LogRow]) -> Result<String, String> {
+/// The SVG text of `path.svg`; with `estimated` (the estimate as a log), its path too.
+pub(super) fn path_svg(
+    scenario: &Scenario,
+    log: &[LogRow],
+    estimated: Option<&[LogRow]>,
+) -> Result<String, String> {
     let rows = thinned(log);
     let robot = &scenario.robot();
     let outlines: Vec<_> = outline_rows(log)
@@ -53,7 +57,7 @@ pub(super) fn path_svg(scenario: &Scenario, log: &[LogRow]) -> Result<String, St
         .collect();
     let duration = log.last().map_or(0.0, |r| r.t);
     let actual = PALETTE[0];
-    let panel = PathPanel {
+    let mut panel = PathPanel {
         title: format!(
             "{}: desired and actual path ({} trajectory)",
             scenario.name(),
@@ -87,5 +91,16 @@ pub(super) fn path_svg(scenario: &Scenario, log: &[LogRow]) -> Result<String, St
         )),
         start: log.first().map(|r| ((r.state.q[0], r.state.q[1]), actual)),
     };
+    if let Some(estimated) = estimated {
+        panel.paths.push(PlanePath {
+            label: "estimate (x̂, ŷ the controller read)".to_owned(),
+            color: PALETTE[1],
+            width: 1.0,
+            points: thinned(estimated)
+                .iter()
+                .map(|r| (r.state.q[0], r.state.q[1]))
+                .collect(),
+        });
+    }
     render_svg(SIZE, |root| path_panel(root, &panel))
 }
