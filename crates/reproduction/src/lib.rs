@@ -19,6 +19,8 @@ mod results;
 mod robustness;
 mod robustness_report;
 mod runs;
+mod sensed;
+mod sensed_report;
 mod settled_levels;
 #[cfg(test)]
 mod test_support;
@@ -116,7 +118,10 @@ pub fn reproduce(root: &Path, args: &Options) -> Result<bool> {
     let robustness_run = robustness::run(&base.circle, &mut timings)?;
     let robustness_files = robustness::write_files(&out, &robustness_run)?;
     let robustness = robustness::RobustnessRecord::new(&robustness_run, robustness_files);
-    let results = results::Results::assemble(&base, &fixed, &tuned, &tuned_runs, robustness)?;
+    let mut results = results::Results::assemble(&base, &fixed, &tuned, &tuned_runs, robustness)?;
+    results.sensed = timings.time("the paper's runs with realistic sensors", || {
+        sensed::run(&base)
+    })?;
 
     let figure_files = timings.time("figures (SVG)", || {
         figures::write_all(&out, &fixed, &tuned_runs, &tuned)

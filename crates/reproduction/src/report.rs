@@ -134,6 +134,7 @@ pub(crate) fn render(results: &Results, timings: &Timings, figures: &[Figure]) -
     ablation_section(&mut s, results);
     sensitivity_section(&mut s, results);
     crate::robustness_report::sections(&mut s, &results.robustness);
+    crate::sensed_report::section(&mut s, &results.sensed);
 
     let _ = writeln!(s, "## Figures\n");
     for f in figures {
@@ -638,6 +639,7 @@ mod tests {
                 "## Sensitivity to the parameters the paper does not give",
                 "## Robustness",
                 "## Sampled-data control",
+                "## With realistic sensors",
                 "## Figures",
                 "## Timings",
             ]

@@ -264,6 +264,8 @@ pub(crate) struct Results {
     pub(crate) runs: Vec<RunRecord>,
     /// The robustness study and the sampled-data comparison on the circle.
     pub(crate) robustness: RobustnessRecord,
+    /// The paper's two runs with a realistic sensor set (filled after assembly).
+    pub(crate) sensed: Vec<crate::sensed::SensedRecord>,
 }
 
 impl Results {
@@ -531,6 +533,7 @@ impl Results {
             gain_sweep,
             runs,
             robustness,
+            sensed: Vec::new(),
         })
     }
 

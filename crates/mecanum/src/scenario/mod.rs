@@ -70,7 +70,7 @@ use nalgebra::Vector3;
 pub use controller::{CONTROLLER_KINDS, ControllerSpec, DESIGN_KINDS};
 pub use error::{ScenarioError, ScenarioRunError};
 pub use robot::{MODEL_VARIANTS, ROBOT_PRESETS};
-pub use run::{ScenarioController, SensedRun};
+pub use run::{ScenarioController, SensedRowSink, SensedRun};
 pub use sensors::WHEEL_SPEED_ESTIMATES;
 pub use simulation::{DEFAULT_SETTLING_TIME, INTEGRATORS, default_settling_time};
 pub use trajectory::{TRAJECTORY_KINDS, TrajectorySpec};

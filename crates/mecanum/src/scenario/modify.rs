@@ -158,6 +158,29 @@ impl Scenario {
         })
     }
 
+    /// The same scenario with other `[sensors]` (`None`: the controller reads the true state).
+    ///
+    /// # Errors
+    /// A [`ScenarioError`] naming the key: latency above 0 without a control period, or
+    /// sensors under Dormand–Prince.
+    pub fn with_sensors(
+        &self,
+        sensors: Option<crate::sensors::SensorConfig>,
+    ) -> Result<Scenario, ScenarioError> {
+        let check = self.checker();
+        if let Some(config) = &sensors
+            && config.latency > 0
+            && self.simulation.control_period.is_none()
+        {
+            return Err(check.invalid(
+                "sensors.latency",
+                config.latency.to_string(),
+                "a latency in control periods, which needs simulation.control_period",
+            ));
+        }
+        self.changed(|s| s.sensors = sensors)
+    }
+
     /// The same scenario over another duration, with another start of the settled-metrics
     /// window (everything else unchanged).
     ///

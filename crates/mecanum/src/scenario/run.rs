@@ -114,7 +114,7 @@ impl Scenario {
     /// As [`Scenario::run_streaming`].
     pub fn run_streaming_sensed<E>(
         &self,
-        rows: &mut dyn FnMut(&LogRow, Option<Vector3<f64>>) -> Result<(), E>,
+        rows: &mut SensedRowSink<'_, E>,
     ) -> Result<Result<SensedRun, ScenarioRunError>, E> {
         let plant = match Robot::new(self.robot) {
             Ok(plant) => plant,
@@ -256,6 +256,10 @@ impl Controller for ScenarioController {
         }
     }
 }
+
+/// What [`Scenario::run_streaming_sensed`] hands each row to: the row and the pose estimate
+/// the controller read.
+pub type SensedRowSink<'a, E> = dyn FnMut(&LogRow, Option<Vector3<f64>>) -> Result<(), E> + 'a;
 
 /// A scenario's run with its sensors ([`Scenario::run_streaming_sensed`]).
 #[derive(Debug, Clone)]

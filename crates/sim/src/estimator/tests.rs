@@ -13,7 +13,7 @@ fn robot() -> Robot {
 
 /// r and a + b of the paper's robot.
 fn r_and_l() -> (f64, f64) {
-    let p = robot().params().clone();
+    let p = *robot().params();
     (p.wheel_radius, p.half_length + p.half_width)
 }
 
