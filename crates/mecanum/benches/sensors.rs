@@ -6,6 +6,14 @@
 //! and estimator.
 //!
 //! Run: `cargo bench --workspace --bench sensors -- --warm-up-time 1 --measurement-time 5`.
+//!
+//! Measured on the 2-core development machine while other agents' builds shared it (load
+//! about 4.5; medians of 100 samples): `true_state` 8.31 ms per lap (529 ns per step; the
+//! same lap's `circle` bench targets 200 ns on an idle machine), `sensors_and_estimator`
+//! 29.05 ms (1.85 µs per step). The target is not met: the sensors and the estimator add
+//! about 1.3 µs per step on this loaded machine (the filter's 4 × 4 block products, six
+//! Box–Muller normals, the NEES's 3 × 3 inverse at every sample, a 50-sample replay every
+//! 100 ms).
 
 // Setup errors in a benchmark should abort it loudly.
 #![allow(clippy::unwrap_used)]

@@ -107,7 +107,8 @@ fn the_pose_estimator_steps_without_allocating() {
         for k in 0..1000_u32 {
             let t = f64::from(k) * 1e-3;
             estimator.update(&(rates * t), Some(0.5e-3), 1e-3);
-            if k % 100 == 99 {
+            if k % 100 == 99 && k >= 199 {
+                // A fix 100 samples late: applied at its sample, the 100 since replayed.
                 let fix = Vector3::new(0.4 * t, 0.1 * t, 0.5 * t);
                 estimator
                     .fuse_pose_fix(u64::from(k) - 100, &fix, &Vector3::repeat(0.01))
