@@ -13,7 +13,10 @@
 //! 29.05 ms (1.85 µs per step). The target is not met: the sensors and the estimator add
 //! about 1.3 µs per step on this loaded machine (the filter's 4 × 4 block products, six
 //! Box–Muller normals, the NEES's 3 × 3 inverse at every sample, a 50-sample replay every
-//! 100 ms).
+//! 100 ms). `perf record` of this bench: libm's `sincos` 23 % (the sensed loop evaluates
+//! about twelve per step: RK4 stages, the controller through the trait, two in `se2_exp`, the
+//! filter's mid-sample heading, the velocity estimate, three Box–Muller pairs), nalgebra's
+//! 4 × 4 products and `Belief::predict` 27 %, the plant's RK4 14 %, the normal draws 6 %.
 
 // Setup errors in a benchmark should abort it loudly.
 #![allow(clippy::unwrap_used)]
