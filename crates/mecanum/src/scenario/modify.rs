@@ -46,6 +46,11 @@ impl Scenario {
         &self.simulation
     }
 
+    /// `[sensors]`: what the controller measures (`None`: the true state).
+    pub fn sensors(&self) -> Option<&crate::sensors::SensorConfig> {
+        self.sensors.as_ref()
+    }
+
     /// The hybrid LQR controller's settings, or `None` for open-loop torques.
     pub fn hybrid_lqr(&self) -> Option<&HybridLqrSettings> {
         match &self.controller {
@@ -153,6 +158,29 @@ impl Scenario {
         })
     }
 
+    /// The same scenario with other `[sensors]` (`None`: the controller reads the true state).
+    ///
+    /// # Errors
+    /// A [`ScenarioError`] naming the key: latency above 0 without a control period, or
+    /// sensors under Dormand–Prince.
+    pub fn with_sensors(
+        &self,
+        sensors: Option<crate::sensors::SensorConfig>,
+    ) -> Result<Scenario, ScenarioError> {
+        let check = self.checker();
+        if let Some(config) = &sensors
+            && config.latency > 0
+            && self.simulation.control_period.is_none()
+        {
+            return Err(check.invalid(
+                "sensors.latency",
+                config.latency.to_string(),
+                "a latency in control periods, which needs simulation.control_period",
+            ));
+        }
+        self.changed(|s| s.sensors = sensors)
+    }
+
     /// The same scenario over another duration, with another start of the settled-metrics
     /// window (everything else unchanged).
     ///
@@ -204,6 +232,15 @@ impl Scenario {
         let sim = &self.simulation;
         sim.validate()
             .map_err(|e| super::simulation::sim_setting_error(check, e))?;
+        if self.sensors.is_some()
+            && matches!(sim.integrator, mecanum_sim::Integrator::DormandPrince(_))
+        {
+            return Err(check.invalid(
+                "simulation.integrator",
+                "\"dormand-prince\"",
+                "\"rk4\": the scenario's [sensors] are read once per control period",
+            ));
+        }
         if sim.settling_time >= sim.duration {
             return Err(check.invalid(
                 "simulation.settling_time",

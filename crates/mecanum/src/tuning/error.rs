@@ -20,6 +20,17 @@ pub enum TuningError {
         /// Its `controller.kind`.
         kind: &'static str,
     },
+    /// A scenario with `[sensors]` given to the robust tuning, whose robots run on the true
+    /// state.
+    #[error(
+        "{file}: table `[sensors]` with --robust: expected a scenario without it (the robust \
+         family's robots are simulated on the true state); tune it without --robust, or remove \
+         the table"
+    )]
+    SensorsInRobustTuning {
+        /// The scenario file.
+        file: String,
+    },
     /// A tuning setting is out of range (for example zero ants).
     #[error("tuning setting `{name}` = {value}: expected {expected}")]
     InvalidSetting {

@@ -103,6 +103,13 @@ impl RobustCost<'_> {
                     scenario.source()
                 )));
             }
+            // `tune_robust` refuses such a scenario before the search.
+            ScenarioController::Sensed(_) => {
+                return Err(CostError::new(format!(
+                    "{}: a scenario with [sensors] is not tuned robustly",
+                    scenario.source()
+                )));
+            }
         };
         let mut controllers: Vec<Box<dyn Controller>> = robots
             .iter()

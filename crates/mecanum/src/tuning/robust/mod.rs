@@ -169,6 +169,11 @@ pub fn tune_robust(
     if scenarios.is_empty() {
         return Err(TuningError::NoScenarios);
     }
+    if let Some(sensed) = scenarios.iter().find(|s| s.sensors().is_some()) {
+        return Err(TuningError::SensorsInRobustTuning {
+            file: sensed.source().to_owned(),
+        });
+    }
     let family = RobustFamily::new(scenarios, robust, settings.horizon)?;
     // The family's scenarios are already shortened to the horizon.
     let on_family = TuningSettings {
