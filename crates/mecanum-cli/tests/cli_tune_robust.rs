@@ -152,3 +152,44 @@ fn refusals_exit_2_naming_the_option() {
         assert!(!Path::new(out).join("best.json").exists(), "{args:?}");
     }
 }
+
+/// A scenario with `[sensors]` is refused before the search (the family's robots run on the
+/// true state), exit 2 naming the file and the table.
+#[test]
+fn a_scenario_with_sensors_is_refused_naming_the_table() {
+    let dir = tempfile::tempdir().expect("temporary directory");
+    let (_, study) = files(dir.path());
+    let sensed = dir.path().join("sensed.toml");
+    fs::write(
+        &sensed,
+        format!(
+            "{}control_period = 0.004\n[sensors]\nencoder_counts = 4096\n",
+            SHORT.replace("name = \"rest\"", "name = \"sensed\"")
+        ),
+    )
+    .expect("write scenario");
+    let out = dir.path().join("out");
+    let output = tune(
+        &[
+            sensed.to_str().expect("UTF-8"),
+            "--robust",
+            &study,
+            "--robust-configuration",
+            "spread",
+            "--ants",
+            "2",
+            "--iterations",
+            "1",
+            "--out",
+            out.to_str().expect("UTF-8"),
+        ],
+        1,
+    );
+    let stderr = text(&output.stderr);
+    assert_eq!(output.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("sensed.toml: table `[sensors]` with --robust"),
+        "{stderr}"
+    );
+    assert!(!out.join("best.json").exists());
+}
