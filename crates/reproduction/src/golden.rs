@@ -171,6 +171,26 @@ impl Golden {
             }
         }
         put_robustness(&results.robustness, &mut put);
+        for record in &results.sensed {
+            let prefix = format!("sensed.{}", record.track);
+            for (axis, name) in AXES.iter().enumerate() {
+                put(
+                    format!("{prefix}.ideal_settled_max_abs_error.{name}"),
+                    record.ideal_settled_max_abs_error[axis],
+                );
+                put(
+                    format!("{prefix}.sensed_settled_max_abs_error.{name}"),
+                    record.sensed_settled_max_abs_error[axis],
+                );
+                put(
+                    format!("{prefix}.estimation_settled_max_abs_error.{name}"),
+                    record.estimation_settled_max_abs_error[axis],
+                );
+            }
+            if let Some(nees) = record.mean_nees {
+                put(format!("{prefix}.mean_nees"), nees);
+            }
+        }
         let tolerances = BTreeMap::from([
             ("fixed weights (every other key)".to_owned(), FIXED),
             ("tuned (keys with `tuning.` or `tuned`)".to_owned(), TUNED),
