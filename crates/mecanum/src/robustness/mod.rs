@@ -62,6 +62,7 @@ mod random;
 mod report;
 mod sampled;
 mod sampled_report;
+mod sensing;
 mod setup;
 mod statistics;
 mod study;
@@ -80,7 +81,7 @@ pub use outputs::{
 pub use perturb::perturbed_params;
 pub use probe::EnvelopeProbe;
 pub use quantile::{Percentiles, nearest_rank};
-pub use random::{StandardNormal, run_stream};
+pub use random::{StandardNormal, run_stream, sensor_seed};
 pub use report::{describe, envelope_csv, study_json, study_markdown};
 pub use sampled::{
     BREAKDOWN_SEARCH_LIMIT, DesignOutcome, SampledDataRow, continuous_breakdown_period,
@@ -90,9 +91,12 @@ pub use sampled_report::{sampled_data_json, sampled_data_markdown};
 pub use setup::StudySetup;
 pub use statistics::{ConfigurationResult, Envelope, MAX_ENVELOPE_RUNS};
 pub use study::{
-    Configuration, DEFAULT_SAMPLED_DATA_PERIODS, DEFAULT_STUDY_TOML, Distribution, MAX_DELAY,
-    MAX_RUNS, ParameterSpreads, SimulationOverrides, Study,
+    Configuration, ConfigurationSensors, DEFAULT_SAMPLED_DATA_PERIODS, DEFAULT_STUDY_TOML,
+    Distribution, MAX_DELAY, MAX_RUNS, ParameterSpreads, SimulationOverrides, Study,
 };
 
 #[cfg(test)]
 mod tests;
+
+#[cfg(test)]
+mod sensing_tests;

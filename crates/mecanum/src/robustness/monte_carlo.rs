@@ -7,7 +7,9 @@
 //! memory grows by a few numbers per run.
 
 use mecanum_model::Robot;
-use mecanum_sim::{ActuatorLimits, HybridLqr, Recording, SimulationSettings};
+use mecanum_sim::{
+    ActuatorLimits, Controller, HybridLqr, Recording, SimulationOutput, SimulationSettings,
+};
 use rayon::prelude::*;
 use std::sync::{Mutex, OnceLock, PoisonError};
 
@@ -16,11 +18,13 @@ use super::error::{RobustnessError, StudyError};
 use super::outcome::{Divergence, MonteCarloRun, finished};
 use super::perturb::perturbed_params;
 use super::probe::EnvelopeProbe;
-use super::random::run_stream;
+use super::random::{run_stream, sensor_seed};
+use super::sensing::configuration_sensors;
 use super::setup::{StudySetup, sample_period, whole_multiple};
 use super::statistics::{ConfigurationResult, MAX_ENVELOPE_RUNS};
 use super::study::{Configuration, Study};
-use crate::scenario::Scenario;
+use crate::scenario::{Scenario, ScenarioRunError};
+use crate::sensors::{SensedController, SensorConfig};
 
 /// The results of a study.
 #[derive(Debug, Clone)]
@@ -69,8 +73,16 @@ pub fn run_study(
         .enumerate()
         .map(|(index, configuration)| configuration_scenario(&setup, study, index, configuration))
         .collect::<Result<Vec<_>, _>>()?;
+    let sensors = study
+        .configurations
+        .iter()
+        .enumerate()
+        .map(|(index, configuration)| configuration_sensors(&setup, study, index, configuration))
+        .collect::<Result<Vec<_>, _>>()?;
     let context = RunContext {
         scenarios: &scenarios,
+        sensors: &sensors,
+        period,
         study,
         setup: &setup,
         controller: &controller,
@@ -145,6 +157,10 @@ pub fn run_study(
 struct RunContext<'a> {
     /// Per configuration: the study's scenario with its torque limit.
     scenarios: &'a [Scenario],
+    /// Per configuration: what its runs measure (`None`: the true state).
+    sensors: &'a [Option<SensorConfig>],
+    /// The controller's sample period, s.
+    period: f64,
     study: &'a Study,
     setup: &'a StudySetup,
     controller: &'a HybridLqr,
@@ -163,11 +179,11 @@ impl RunContext<'_> {
     ) -> Result<(MonteCarloRun, Vec<f64>), RobustnessError> {
         let configuration: &Configuration = &self.study.configurations[index];
         // Indices fit: at most MAX_RUNS runs, and a study file cannot hold 2³² tables.
-        let mut rng = run_stream(
-            self.study.seed,
+        let (c, r) = (
             u32::try_from(index).unwrap_or(u32::MAX),
             u32::try_from(run).unwrap_or(u32::MAX),
         );
+        let mut rng = run_stream(self.study.seed, c, r);
         let scenario = &self.scenarios[index];
         let params = perturbed_params(
             scenario.robot(),
@@ -196,9 +212,24 @@ impl RunContext<'_> {
         })?;
         // The same controller either way (the probe only records): the same run, bit for bit.
         let capacity = if envelope { self.capacity } else { 0 };
-        let mut probe = EnvelopeProbe::new(perturbed, self.every, capacity);
-        let result = scenario.simulate(&plant, &mut probe, Recording::MetricsOnly);
-        let envelope = probe.into_samples();
+        let (result, envelope) = match self.sensors[index] {
+            None => probed(scenario, &plant, perturbed, self.every, capacity),
+            // The sensors read the true state and hand their estimate to the perturbed
+            // controller (its pose noise then adds to the estimate, its delay to the torques).
+            Some(config) => {
+                let seed = sensor_seed(self.study.seed, c, r);
+                let sensed = SensedController::new(
+                    perturbed,
+                    &self.setup.nominal,
+                    SensorConfig { seed, ..config },
+                    self.period,
+                    self.setup.scenario.initial().q,
+                    self.setup.simulation().settling_time,
+                    run_stream(seed, 0, 0),
+                );
+                probed(scenario, &plant, sensed, self.every, capacity)
+            }
+        };
         match finished(result) {
             Ok(Ok(metrics)) => Ok((MonteCarloRun::Completed(metrics), envelope)),
             Ok(Err(divergence)) => Ok((MonteCarloRun::Diverged(divergence), envelope)),
@@ -208,6 +239,20 @@ impl RunContext<'_> {
             }),
         }
     }
+}
+
+/// `controller` run on `plant` behind an [`EnvelopeProbe`] (which records the true error
+/// every `every` calls, up to `capacity` samples): the run and the samples.
+fn probed<C: Controller>(
+    scenario: &Scenario,
+    plant: &Robot,
+    controller: C,
+    every: usize,
+    capacity: usize,
+) -> (Result<SimulationOutput, ScenarioRunError>, Vec<f64>) {
+    let mut probe = EnvelopeProbe::new(controller, every, capacity);
+    let result = scenario.simulate(plant, &mut probe, Recording::MetricsOnly);
+    (result, probe.into_samples())
 }
 
 /// The study's scenario for `configuration`: its torque limit replaces the scenario's

@@ -17,6 +17,23 @@ pub fn run_stream(seed: u64, configuration: u32, run: u32) -> ChaCha8Rng {
     rng
 }
 
+/// The word of a run's stream at which its sensor seed is read: 2⁶⁴ words (2⁶⁰ ChaCha blocks)
+/// in, a part of the stream that the run's perturbation and noise draws, a few million words
+/// at most, never reach.
+const SENSOR_SEED_WORD: u128 = 1 << 64;
+
+/// The sensor seed of run `run` of configuration `configuration` in a study seeded with
+/// `seed`: the 64-bit word of that run's [`run_stream`] at word position 2⁶⁴, shifted right
+/// by one bit (a scenario's `sensors.seed` is at most 2⁶³ − 1). The run's
+/// sensors draw from `run_stream(sensor_seed(..), 0, 0)`, as a scenario with
+/// `[sensors] seed = sensor_seed(..)` does, so that a study's run can be rerun alone; the
+/// sensor stream is keyed differently from the noise stream and is independent of it.
+pub fn sensor_seed(seed: u64, configuration: u32, run: u32) -> u64 {
+    let mut rng = run_stream(seed, configuration, run);
+    rng.set_word_pos(SENSOR_SEED_WORD);
+    rng.next_u64() >> 1
+}
+
 /// A uniform draw in [−1, 1).
 pub(super) fn symmetric_uniform<R: RngCore>(rng: &mut R) -> f64 {
     2.0 * rng.random::<f64>() - 1.0
@@ -66,6 +83,22 @@ mod tests {
             run_stream(7, 0, 0).random::<u64>(),
             run_stream(8, 0, 0).random::<u64>()
         );
+    }
+
+    #[test]
+    fn sensor_seeds_differ_between_runs_and_from_the_noise_stream() {
+        let seeds: Vec<u64> = (0..4)
+            .flat_map(|c| (0..4).map(move |r| sensor_seed(7, c, r)))
+            .collect();
+        for (i, a) in seeds.iter().enumerate() {
+            assert!(seeds[i + 1..].iter().all(|b| b != a), "seed {i} repeats");
+        }
+        assert_eq!(sensor_seed(7, 1, 2), sensor_seed(7, 1, 2));
+        assert_ne!(sensor_seed(7, 0, 0), sensor_seed(8, 0, 0));
+        // Not the first draws of the noise stream.
+        let mut noise = run_stream(7, 0, 0);
+        let first: Vec<u64> = (0..1000).map(|_| noise.next_u64()).collect();
+        assert!(!first.iter().any(|w| w >> 1 == sensor_seed(7, 0, 0)));
     }
 
     #[test]

@@ -113,6 +113,18 @@ pub struct Configuration {
     pub delay: usize,
     /// Per-wheel torque saturation, N m; `None` keeps the scenario's (if any).
     pub torque_limit: Option<f64>,
+    /// The configuration's sensors (`[configuration.sensors]`), replacing the scenario's
+    /// `[sensors]`; `None` keeps the scenario's (or the true state, without them).
+    pub sensors: Option<ConfigurationSensors>,
+}
+
+/// A configuration's `sensors` table as written. Its keys are the scenario's `[sensors]`
+/// keys but `seed` (each run's sensor stream derives from the study's seed); the scenario's
+/// checker validates them against the study's simulation settings when the study meets its
+/// scenario, before any run, and names `configuration[i].sensors.<key>` in its errors.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ConfigurationSensors {
+    pub(crate) raw: crate::scenario::raw::RawSensors,
 }
 
 impl Configuration {
@@ -125,6 +137,7 @@ impl Configuration {
             wheel_speed_noise: 0.0,
             delay: 0,
             torque_limit: None,
+            sensors: None,
         }
     }
 }

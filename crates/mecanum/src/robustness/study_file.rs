@@ -7,8 +7,8 @@ use std::path::Path;
 
 use super::error::StudyError;
 use super::study::{
-    Configuration, DEFAULT_SAMPLED_DATA_PERIODS, DEFAULT_STUDY_TOML, Distribution, MAX_DELAY,
-    MAX_RUNS, ParameterSpreads, SimulationOverrides, Study,
+    Configuration, ConfigurationSensors, DEFAULT_SAMPLED_DATA_PERIODS, DEFAULT_STUDY_TOML,
+    Distribution, MAX_DELAY, MAX_RUNS, ParameterSpreads, SimulationOverrides, Study,
 };
 use super::study_raw::{RawConfiguration, RawParameters, RawStudy};
 use crate::scenario::ScenarioError;
@@ -224,6 +224,15 @@ fn configuration(
         .as_ref()
         .map(|v| check.value_number(&key("torque_limit"), v, Range::Positive))
         .transpose()?;
+    if let Some(seed) = raw.sensors.as_ref().and_then(|table| table.seed.as_ref()) {
+        return Err(check.invalid(
+            &key("sensors.seed"),
+            seed.to_string(),
+            "no seed in a study: each run's sensor stream derives from the study's `seed`, \
+             the configuration's index and the run's index",
+        ));
+    }
+    let sensors = raw.sensors.clone().map(|raw| ConfigurationSensors { raw });
     Ok(Configuration {
         name: name.to_owned(),
         parameters,
@@ -231,6 +240,7 @@ fn configuration(
         wheel_speed_noise,
         delay,
         torque_limit,
+        sensors,
     })
 }
 

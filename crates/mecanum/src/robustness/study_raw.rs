@@ -8,6 +8,8 @@ use std::fmt;
 use serde::Deserialize;
 use serde::de::{self, MapAccess, Visitor};
 
+use crate::scenario::raw::RawSensors;
+
 /// The whole file.
 #[derive(Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -48,6 +50,8 @@ pub(super) struct RawConfiguration {
     pub(super) wheel_speed_noise: Option<toml::Value>,
     pub(super) delay: Option<toml::Value>,
     pub(super) torque_limit: Option<toml::Value>,
+    /// `sensors = { ... }` or `[configuration.sensors]`: the scenario's `[sensors]` keys.
+    pub(super) sensors: Option<RawSensors>,
 }
 
 /// `parameters`: one spread for every group (a number), or a closed table of spreads per

@@ -50,12 +50,12 @@ mod controller;
 mod error;
 pub(crate) mod locate;
 mod modify;
-mod raw;
+pub(crate) mod raw;
 pub mod report;
 mod robot;
 pub mod robot_file;
 mod run;
-mod sensors;
+pub(crate) mod sensors;
 mod simulation;
 #[cfg(test)]
 pub(crate) mod test_support;

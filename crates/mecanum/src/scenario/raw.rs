@@ -33,7 +33,7 @@ pub(crate) struct RawScenario {
 }
 
 /// `[sensors]` (see `sensors::build`); every key optional.
-#[derive(Debug, Clone, Default, Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawSensors {
     /// Counts per wheel revolution after quadrature decoding (an integer >= 1).
