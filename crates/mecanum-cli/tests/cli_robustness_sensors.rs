@@ -122,3 +122,33 @@ fn a_study_with_sensors_writes_the_same_bytes_on_one_and_two_threads() {
     };
     assert_eq!(read("1"), read("2"));
 }
+
+#[test]
+fn robust_tuning_refuses_a_configuration_with_sensors() {
+    // The robust tuning's family runs on the true state, as it refuses a scenario's [sensors].
+    let dir = tempfile::tempdir().expect("temporary directory");
+    let scenario = write(dir.path(), "circle.toml", SHORT_CIRCLE);
+    let study = write(
+        dir.path(),
+        "sensed.toml",
+        &study_with("encoder_counts = 1024", true),
+    );
+    let out = dir.path().join("out");
+    let output = Command::new(env!("CARGO_BIN_EXE_mecanum"))
+        .arg("tune")
+        .arg(&scenario)
+        .args(["--ants", "2", "--iterations", "1", "--out"])
+        .arg(&out)
+        .arg("--robust")
+        .arg(&study)
+        .args(["--robust-configuration", "sensed"])
+        .output()
+        .expect("the binary runs");
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("sensed") && stderr.contains("without a sensors table"),
+        "{stderr}"
+    );
+    assert!(!out.join("best.json").exists(), "{stderr}");
+}

@@ -48,8 +48,8 @@ impl RobustFamily {
     /// The family of `settings` over `scenarios`, each shortened to `horizon` if given.
     ///
     /// # Errors
-    /// [`TuningError::InvalidSetting`] naming `robust-configuration` (unknown, or missing for
-    /// a study with several configurations) or `robust-samples` (0, or above the study's
+    /// [`TuningError::InvalidSetting`] naming `robust-configuration` (unknown, missing for
+    /// a study with several configurations, or with a `sensors` table) or `robust-samples` (0, or above the study's
     /// largest run count); [`TuningError::RobustFamily`] when a scenario refuses the study's
     /// overrides or the configuration's torque limit, or a drawn robot is rejected;
     /// [`TuningError::InvalidSetting`] naming `horizon` as [`with_horizon`].
@@ -60,6 +60,16 @@ impl RobustFamily {
     ) -> Result<Self, TuningError> {
         let study = &settings.study;
         let (index, configuration) = select_configuration(settings)?;
+        if configuration.sensors.is_some() {
+            // As a scenario's [sensors] with --robust: the family's robots run on the true state.
+            return Err(TuningError::InvalidSetting {
+                name: "robust-configuration",
+                value: configuration.name.clone(),
+                expected: "a configuration without a sensors table (the family's robots are \
+                           simulated on the true state)"
+                    .to_owned(),
+            });
+        }
         let samples = settings.samples.unwrap_or(study.runs);
         if samples == 0 || samples > crate::robustness::MAX_RUNS {
             return Err(TuningError::InvalidSetting {
