@@ -34,6 +34,9 @@ pub struct WheelSpeedEstimator {
     method: WheelSpeedMethod,
     last_angles: Option<Vector4<f64>>,
     speeds: Vector4<f64>,
+    /// The filter's gain 1 − e^(−2π f_c T) for the period T it was computed for (the loop's
+    /// period is fixed, so the exponential is evaluated once).
+    gain: Option<(f64, f64)>,
 }
 
 impl WheelSpeedEstimator {
@@ -43,6 +46,7 @@ impl WheelSpeedEstimator {
             method,
             last_angles: None,
             speeds: Vector4::zeros(),
+            gain: None,
         }
     }
 
@@ -65,7 +69,14 @@ impl WheelSpeedEstimator {
             self.speeds = match self.method {
                 WheelSpeedMethod::Difference => difference,
                 WheelSpeedMethod::Filtered { cutoff } => {
-                    let alpha = 1.0 - libm_exp(-TAU * cutoff * period);
+                    let alpha = match self.gain {
+                        Some((gain_period, gain)) if gain_period == period => gain,
+                        _ => {
+                            let gain = 1.0 - libm_exp(-TAU * cutoff * period);
+                            self.gain = Some((period, gain));
+                            gain
+                        }
+                    };
                     self.speeds + (difference - self.speeds) * alpha
                 }
             };
