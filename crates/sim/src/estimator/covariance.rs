@@ -183,13 +183,7 @@ impl Belief {
             }
             next_cc[3][3] += gyro_noise.bias_walk * gyro_noise.bias_walk * input.period;
         }
-        self.cc = Matrix4::from_fn(|i, j| {
-            if i <= j {
-                next_cc[i][j]
-            } else {
-                next_cc[j][i]
-            }
-        });
+        self.cc = Matrix4::from_fn(|i, j| if i <= j { next_cc[i][j] } else { next_cc[j][i] });
         self.ce = Matrix4::from_fn(|i, j| if i < 3 { -m[i][j] * q } else { 0.0 });
         self.ee = Matrix4::identity() * q;
         self.core = Vector4::new(next.x, next.y, next.z, self.core.w);
@@ -249,10 +243,7 @@ fn exp_coefficients(dw: f64) -> (f64, f64) {
         )
     } else {
         let half = nalgebra::ComplexField::sin(dw / 2.0);
-        (
-            nalgebra::ComplexField::sin(dw) / dw,
-            2.0 * half * half / dw,
-        )
+        (nalgebra::ComplexField::sin(dw) / dw, 2.0 * half * half / dw)
     }
 }
 
