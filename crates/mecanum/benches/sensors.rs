@@ -7,16 +7,19 @@
 //!
 //! Run: `cargo bench --workspace --bench sensors -- --warm-up-time 1 --measurement-time 5`.
 //!
-//! Measured on the 2-core development machine while other agents' builds shared it (load
-//! about 4.5; medians of 100 samples): `true_state` 8.31 ms per lap (529 ns per step; the
-//! same lap's `circle` bench targets 200 ns on an idle machine), `sensors_and_estimator`
-//! 29.05 ms (1.85 µs per step). The target is not met: the sensors and the estimator add
-//! about 1.3 µs per step on this loaded machine (the filter's 4 × 4 block products, six
-//! Box–Muller normals, the NEES's 3 × 3 inverse at every sample, a 50-sample replay every
-//! 100 ms). `perf record` of this bench: libm's `sincos` 23 % (the sensed loop evaluates
-//! about twelve per step: RK4 stages, the controller through the trait, two in `se2_exp`, the
-//! filter's mid-sample heading, the velocity estimate, three Box–Muller pairs), nalgebra's
-//! 4 × 4 products and `Belief::predict` 27 %, the plant's RK4 14 %, the normal draws 6 %.
+//! Wall clock on the shared 2-core development machine is too noisy to compare commits (the
+//! true-state lap alone varied 8.3–9.2 ms between runs under a load average of 2–4.5); the
+//! instruction counts of `examples/lap_cost.rs` under callgrind repeat exactly. On
+//! 2026-12-24: `true_state` 8.76–9.24 ms per lap (558–588 ns per step),
+//! `sensors_and_estimator` 29.2–30.4 ms (1.86–1.94 µs per step); 2,119 instructions per step
+//! with the true state, 5,985 with sensors and estimator (7,219 before the filter's
+//! covariance products were written out for the structure of its Jacobians and the
+//! prediction's two headings shared one sin/cos). The target is not met. Of the 3,866
+//! instructions the sensors and the estimator add per step, about 1,650 are the filter's
+//! predictions (1.5 per step: each 10 Hz fix replays the about 50 samples since its pose), about
+//! 790 the six normal draws (Box–Muller: `ln`, `sqrt`, `sincos`), about 210 the measured
+//! velocity's rotation, about 150 the estimation metrics' NEES, about 150 `memcpy` (the
+//! history's copy of the belief, the latency line's packets).
 
 // Setup errors in a benchmark should abort it loudly.
 #![allow(clippy::unwrap_used)]
