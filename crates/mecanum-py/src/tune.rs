@@ -5,6 +5,7 @@
 use std::path::PathBuf;
 
 use mecanum::design::GainsFile;
+use mecanum::design::design_gains;
 use mecanum::scenario::Scenario;
 use mecanum::tuning::report::best_json;
 use mecanum::tuning::{
@@ -13,7 +14,6 @@ use mecanum::tuning::{
 };
 use mecanum_aco::Method;
 use mecanum_cli::CliError;
-use mecanum::design::design_gains;
 use mecanum_cli::commands::tune::{MAX_ANTS, MAX_EVALUATIONS, MAX_ITERATIONS};
 use nalgebra::Vector3;
 use numpy::ndarray::{Array1, Array2};
@@ -220,7 +220,9 @@ pub(crate) fn tune<'py>(
 #[pyo3(signature = (scenario))]
 pub(crate) fn design<'py>(py: Python<'py>, scenario: PathBuf) -> PyResult<Bound<'py, PyDict>> {
     let scenario = Scenario::from_toml_path(&scenario).map_err(py_err)?;
-    let gains = py.detach(|| design_gains(&scenario)).map_err(|e| to_py(e.into()))?;
+    let gains = py
+        .detach(|| design_gains(&scenario))
+        .map_err(|e| to_py(e.into()))?;
     let text = GainsFile::new(gains, scenario.source(), scenario.name())
         .to_json()
         .map_err(|e| to_py(CliError::runtime(format!("cannot encode the gains: {e}"))))?;
