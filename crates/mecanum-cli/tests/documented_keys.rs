@@ -84,15 +84,27 @@ fn written_keys(value: &Value, documented: &BTreeSet<String>) -> BTreeSet<String
 }
 
 fn assert_same_keys(what: &str, heading: &str, value: &Value) {
-    let documented = documented_keys(heading);
+    assert_same_keys_of_tables(what, &[heading], value);
+}
+
+/// As [`assert_same_keys`], with the keys of several documented tables together (the keys an
+/// option adds come on top of the table of every run).
+fn assert_same_keys_of_tables(what: &str, headings: &[&str], value: &Value) {
+    let documented: BTreeSet<String> = headings.iter().flat_map(|h| documented_keys(h)).collect();
     let written = written_keys(value, &documented);
     let undocumented: Vec<_> = written.difference(&documented).collect();
     let missing: Vec<_> = documented.difference(&written).collect();
     assert!(
         undocumented.is_empty() && missing.is_empty(),
-        "{what}: written but not documented under `{heading}`: {undocumented:?}; documented but \
-         not written: {missing:?}"
+        "{what}: written but not documented under {headings:?}: {undocumented:?}; documented \
+         but not written: {missing:?}"
     );
+}
+
+/// The JSON file `name` a command wrote in `dir`.
+fn json_file(dir: &Path, name: &str) -> Value {
+    let text = std::fs::read_to_string(dir.join(name)).unwrap_or_else(|e| panic!("{name}: {e}"));
+    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{name} is not JSON: {e}"))
 }
 
 fn run(args: &[&str]) -> std::process::Output {
@@ -129,8 +141,7 @@ fn summary_json_keys_are_the_documented_ones() {
         "--out",
         dir.to_str().expect("a UTF-8 path"),
     ]);
-    let text = std::fs::read_to_string(dir.join("summary.json")).expect("summary.json");
-    let value: Value = serde_json::from_str(&text).expect("summary.json is JSON");
+    let value = json_file(&dir, "summary.json");
     assert_same_keys("summary.json", "### `summary.json` keys", &value);
 }
 
@@ -147,8 +158,7 @@ fn robustness_json_keys_are_the_documented_ones() {
         "--out",
         dir.to_str().expect("a UTF-8 path"),
     ]);
-    let text = std::fs::read_to_string(dir.join("robustness.json")).expect("robustness.json");
-    let value: Value = serde_json::from_str(&text).expect("robustness.json is JSON");
+    let value = json_file(&dir, "robustness.json");
     assert_same_keys("robustness.json", "### `robustness.json` keys", &value);
 }
 
@@ -169,8 +179,7 @@ fn best_json_keys_are_the_documented_ones() {
         "--out",
         dir.to_str().expect("a UTF-8 path"),
     ]);
-    let text = std::fs::read_to_string(dir.join("best.json")).expect("best.json");
-    let value: Value = serde_json::from_str(&text).expect("best.json is JSON");
+    let value = json_file(&dir, "best.json");
     assert_same_keys("best.json", "### `best.json` keys", &value);
 }
 
@@ -178,9 +187,6 @@ fn best_json_keys_are_the_documented_ones() {
 fn robust_best_json_keys_are_the_documented_ones() {
     let out = tempfile::tempdir().expect("temporary directory");
     let dir = out.path().join("run");
-    // The robust keys come on top of the nominal ones.
-    let mut documented = documented_keys("### `best.json` keys");
-    documented.extend(documented_keys("### `best.json` keys with `--robust`"));
     run(&[
         "tune",
         "fixtures/scenarios/paper-circle.toml",
@@ -197,15 +203,15 @@ fn robust_best_json_keys_are_the_documented_ones() {
         "--out",
         dir.to_str().expect("a UTF-8 path"),
     ]);
-    let text = std::fs::read_to_string(dir.join("best.json")).expect("best.json");
-    let value: Value = serde_json::from_str(&text).expect("best.json is JSON");
-    let written = written_keys(&value, &documented);
-    let undocumented: Vec<_> = written.difference(&documented).collect();
-    let missing: Vec<_> = documented.difference(&written).collect();
-    assert!(
-        undocumented.is_empty() && missing.is_empty(),
-        "best.json with --robust: written but not documented: {undocumented:?}; documented but \
-         not written: {missing:?}"
+    let value = json_file(&dir, "best.json");
+    // The robust keys come on top of the nominal ones.
+    assert_same_keys_of_tables(
+        "best.json with --robust",
+        &[
+            "### `best.json` keys",
+            "### `best.json` keys with `--robust`",
+        ],
+        &value,
     );
 }
 
@@ -246,8 +252,7 @@ fn comparison_json_keys_are_the_documented_ones() {
         "--out",
         dir.to_str().expect("a UTF-8 path"),
     ]);
-    let text = std::fs::read_to_string(dir.join("comparison.json")).expect("comparison.json");
-    let value: Value = serde_json::from_str(&text).expect("comparison.json is JSON");
+    let value = json_file(&dir, "comparison.json");
     assert_same_keys("comparison.json", "### `comparison.json` keys", &value);
 }
 
@@ -310,19 +315,13 @@ fn summary_json_sensor_keys_are_the_documented_ones() {
         "--out",
         dir.to_str().expect("a UTF-8 path"),
     ]);
-    let text = std::fs::read_to_string(dir.join("summary.json")).expect("summary.json");
-    let value: Value = serde_json::from_str(&text).expect("summary.json is JSON");
-    let heading = "### `summary.json` keys with `[sensors]`";
-    let documented: BTreeSet<String> = documented_keys("### `summary.json` keys")
-        .union(&documented_keys(heading))
-        .cloned()
-        .collect();
-    let written = written_keys(&value, &documented);
-    let undocumented: Vec<_> = written.difference(&documented).collect();
-    let missing: Vec<_> = documented.difference(&written).collect();
-    assert!(
-        undocumented.is_empty() && missing.is_empty(),
-        "summary.json with [sensors]: written but not documented under `{heading}`: \
-         {undocumented:?}; documented but not written: {missing:?}"
+    let value = json_file(&dir, "summary.json");
+    assert_same_keys_of_tables(
+        "summary.json with [sensors]",
+        &[
+            "### `summary.json` keys",
+            "### `summary.json` keys with `[sensors]`",
+        ],
+        &value,
     );
 }
