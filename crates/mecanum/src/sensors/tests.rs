@@ -41,6 +41,26 @@ impl Controller for Recorder {
 
 const PERIOD: f64 = 0.001;
 
+/// `config`'s sensors around a [`Recorder`], sampled every [`PERIOD`], starting at the origin
+/// with its metrics settled from t = 0, reset for a run without a wheel-speed limit.
+fn recording(
+    robot: &Robot,
+    config: SensorConfig,
+    stream: rand_chacha::ChaCha8Rng,
+) -> SensedController<Recorder> {
+    let mut wrapped = SensedController::new(
+        Recorder::default(),
+        robot,
+        config,
+        PERIOD,
+        Vector3::zeros(),
+        0.0,
+        stream,
+    );
+    wrapped.reset(&RunContext::unlimited(Some(PERIOD)));
+    wrapped
+}
+
 fn robot() -> Robot {
     Robot::paper()
 }
@@ -83,16 +103,7 @@ fn drive(
     seed: u64,
 ) -> Vec<Vector3<f64>> {
     let robot = robot();
-    let mut wrapped = SensedController::new(
-        Recorder::default(),
-        &robot,
-        config,
-        PERIOD,
-        Vector3::zeros(),
-        0.0,
-        run_stream(seed, 7, 0),
-    );
-    wrapped.reset(&RunContext::unlimited(Some(PERIOD)));
+    let mut wrapped = recording(&robot, config, run_stream(seed, 7, 0));
     let wheel_rates = robot.wheel_speeds_from_body(&twist);
     let reference = Reference {
         pose: Vector3::zeros(),
@@ -304,16 +315,7 @@ fn nees_is_within_its_chi_square_bounds() {
     let samples = 2017;
     let mut total = 0.0;
     for seed in 0..runs {
-        let mut wrapped = SensedController::new(
-            Recorder::default(),
-            &robot,
-            config,
-            PERIOD,
-            Vector3::zeros(),
-            0.0,
-            run_stream(seed, 3, 0),
-        );
-        wrapped.reset(&RunContext::unlimited(Some(PERIOD)));
+        let mut wrapped = recording(&robot, config, run_stream(seed, 3, 0));
         let reference = Reference {
             pose: Vector3::zeros(),
             velocity: Vector3::zeros(),
@@ -348,16 +350,11 @@ fn nees_is_within_its_chi_square_bounds() {
 fn latency_delays_the_measurement_and_its_timestamp() {
     let robot = robot();
     for latency in [0, 1, 3, MAX_LATENCY] {
-        let mut wrapped = SensedController::new(
-            Recorder::default(),
+        let mut wrapped = recording(
             &robot,
             SensorConfig::latency_only(latency),
-            PERIOD,
-            Vector3::zeros(),
-            0.0,
             run_stream(0, 0, 0),
         );
-        wrapped.reset(&RunContext::unlimited(Some(PERIOD)));
         let reference = Reference {
             pose: Vector3::zeros(),
             velocity: Vector3::zeros(),
@@ -390,16 +387,7 @@ fn the_controller_reads_the_estimated_wheel_speeds() {
     let robot = robot();
     let twist = Vector3::new(0.5, 0.0, 0.0);
     let rates = robot.wheel_speeds_from_body(&twist);
-    let mut wrapped = SensedController::new(
-        Recorder::default(),
-        &robot,
-        config,
-        PERIOD,
-        Vector3::zeros(),
-        0.0,
-        run_stream(0, 0, 0),
-    );
-    wrapped.reset(&RunContext::unlimited(Some(PERIOD)));
+    let mut wrapped = recording(&robot, config, run_stream(0, 0, 0));
     let reference = Reference {
         pose: Vector3::zeros(),
         velocity: Vector3::zeros(),
