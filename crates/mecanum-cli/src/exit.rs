@@ -86,7 +86,9 @@ pub fn stdout() -> Result<std::io::StdoutLock<'static>, CliError> {
             .as_fd()
             .try_clone_to_owned()
             .map_err(|e| stdout_error(&e))?;
-        if closed_before_start_up(descriptor) {
+        // What start-up left on descriptor 1 does not change: asked once per process.
+        static CLOSED_BEFORE_START_UP: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+        if *CLOSED_BEFORE_START_UP.get_or_init(|| closed_before_start_up(descriptor)) {
             return Err(stdout_error(&std::io::Error::from_raw_os_error(
                 rustix::io::Errno::BADF.raw_os_error(),
             )));
